@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace walktune {
+
+enum class Side { kLeft = 0, kRight = 1 };
+inline const char* SideName(Side s) { return s == Side::kLeft ? "L" : "R"; }
+
+// Joints of one side that the procedure drives. -1 when not mapped.
+struct LimbRoles {
+  int hip = -1, knee = -1, ankle = -1, toe = -1;
+  int clavicle = -1, shoulder = -1, elbow = -1, wrist = -1;
+};
+
+// Joint roles of a humanoid: which joint is the pelvis, the spine chain, the neck, the head, and per
+// side the leg and arm joints. The procedure is defined on roles, so it runs on any mapped skeleton.
+struct RoleMap {
+  std::string preset;              // Name of the preset that matched ("cmu_cgspeed", "mixamo", ...).
+  int pelvis = -1;
+  std::vector<int> spine;          // From the pelvis upward, excluding it; may be empty.
+  std::vector<int> neck;           // From the chest upward; may be empty.
+  int head = -1;
+  LimbRoles side[2];               // Indexed by Side.
+
+  const LimbRoles& limb(Side s) const { return side[int(s)]; }
+  // True when every role the procedure needs (pelvis, head, and per side hip, knee, ankle, toe,
+  // shoulder, elbow, wrist) is mapped; otherwise lists the missing roles in `missing`.
+  bool IsComplete(std::vector<std::string>* missing = nullptr) const;
+};
+
+// Names of the presets, in the order auto-detection tries them.
+std::vector<std::string> RolePresetNames();
+
+// Maps joint names to roles. preset "auto" tries each preset and keeps the one that maps the most
+// roles (ties: the first). Throws walktune::Error naming the preset when an explicit one is unknown.
+RoleMap MapRoles(const std::vector<std::string>& names, const std::vector<int>& parents,
+                 const std::string& preset = "auto");
+
+}  // namespace walktune

@@ -1,0 +1,8 @@
+#include "bindings.h"
+
+namespace walktune::python {
+
+// Placeholder until this area's bindings land; registers nothing.
+void BindLibrary(pybind11::module_& m) {}
+
+}  // namespace walktune::python

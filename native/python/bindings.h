@@ -1,0 +1,16 @@
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace walktune::python {
+
+// One function per area, each in its own bind_<area>.cpp.
+void BindErrors(pybind11::module_& m);
+void BindBvh(pybind11::module_& m);
+void BindSkeleton(pybind11::module_& m);
+void BindGait(pybind11::module_& m);
+void BindProcedure(pybind11::module_& m);
+void BindTuner(pybind11::module_& m);
+void BindLibrary(pybind11::module_& m);
+
+}  // namespace walktune::python
