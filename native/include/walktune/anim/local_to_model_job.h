@@ -28,6 +28,12 @@ struct LocalToModelJob {
 // World positions of every joint on every frame: [frame * joint_count + joint].
 std::vector<Eigen::Vector3d> ComputeModelPositions(const Skeleton& skeleton, const Motion& motion);
 
+// World positions of frames [first_frame, first_frame + frame_count) into out_positions
+// ([(frame - first_frame) * joint_count + joint]), allocating nothing per frame. Frames are
+// independent, so threads may each take a range. Throws walktune::Error on inconsistent input.
+void ComputeModelPositions(const Skeleton& skeleton, const Motion& motion, int first_frame,
+                           int frame_count, Eigen::Vector3d* out_positions);
+
 // World positions of the end sites of joints that have one, on one frame, given the world transforms.
 // (Used for drawing and for toe tips.)
 Eigen::Vector3d EndSitePosition(const Skeleton& skeleton, int joint, const Eigen::Vector3d& world_pos,

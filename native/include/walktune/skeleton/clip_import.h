@@ -26,6 +26,9 @@ Eigen::Matrix3d AxisConversion(const std::string& axis_forward, const std::strin
 
 // Detects metres per file unit from the rest skeleton's height along the up axis (a standing human is
 // 1.2-2.2 m): CMU units, centimetres, inches, millimetres or metres. Returns 0 when nothing fits.
+// The height spans rest joint positions and end sites. In 1.2-2.2 m the candidates cannot be confused;
+// failing that, a 0.6-3 m pass takes CMU units when cgspeed's joint names (LHipJoint, LowerBack) are
+// present, else the unit giving the height nearest 1.7 m. Throws walktune::Error for a bad axis name.
 double DetectUnitScale(const bvh::RawClip& clip, const std::string& axis_up = "Y");
 
 // A clip in the core's conventions, with what is needed to write it back in the file's own.

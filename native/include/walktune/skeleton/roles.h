@@ -35,6 +35,12 @@ std::vector<std::string> RolePresetNames();
 
 // Maps joint names to roles. preset "auto" tries each preset and keeps the one that maps the most
 // roles (ties: the first). Throws walktune::Error naming the preset when an explicit one is unknown.
+// Precisely, presets are ranked by required roles mapped, then all roles mapped (spine and neck count
+// one each), then structure: how many of the preset's joints exist under their expected ancestor
+// (this tells cgspeed from a namespace-less Mixamo rig). Name presets ignore a "namespace:" prefix.
+// "generic" matches keywords and sides case-insensitively and uses the hierarchy to choose (the hip
+// nearest above the knee, a "shoulder" above the upper arm is the clavicle, the pelvis is the common
+// ancestor of both legs and the head). parents[i] must be < i (-1 for roots); throws otherwise.
 RoleMap MapRoles(const std::vector<std::string>& names, const std::vector<int>& parents,
                  const std::string& preset = "auto");
 

@@ -1,0 +1,53 @@
+"""What walktune remembers about an imported clip, stored on the armature object.
+
+One JSON string in the custom property ``obj["walktune_clip"]``: custom properties are saved in the
+.blend file and survive undo, so the panel can show the gait analysis after the file is reopened
+without the BVH at hand. JSON (not nested ID properties) keeps lists of steps compact and lets the
+batch entry point print exactly what is stored.
+"""
+
+import json
+
+PROPERTY = "walktune_clip"
+FORMAT = "walktune.clip_info"
+VERSION = 1
+
+
+def store(obj, info):
+    """Writes `info` (a JSON-serialisable dict) on `obj`, tagged with format and version."""
+    payload = dict(info)
+    payload["format"] = FORMAT
+    payload["version"] = VERSION
+    obj[PROPERTY] = json.dumps(payload, separators=(",", ":"))
+
+
+def load(obj):
+    """The stored info of `obj`, or None when it has none or it is not walktune's (never raises)."""
+    if obj is None:
+        return None
+    text = obj.get(PROPERTY)
+    if not isinstance(text, str):
+        return None
+    try:
+        info = json.loads(text)
+    except ValueError:
+        return None
+    if not isinstance(info, dict) or info.get("format") != FORMAT:
+        return None
+    return info
+
+
+def scene_frame(info, clip_frame):
+    """Scene frame on which clip frame `clip_frame` was keyed."""
+    return info.get("frame_start", 1) + clip_frame * info.get("time_scale", 1.0)
+
+
+def step_summary(info):
+    """(count, mean step length m, mean step height m) of the stored analysis; zeros when none."""
+    gait = info.get("gait") or {}
+    steps = gait.get("steps") or []
+    if not steps:
+        return 0, 0.0, 0.0
+    lengths = [s["step_length_m"] for s in steps]
+    heights = [s["step_height_m"] for s in steps]
+    return len(steps), sum(lengths) / len(lengths), sum(heights) / len(heights)

@@ -1,0 +1,56 @@
+"""Turns a clip's motion into pose-bone keys on a built armature: one Action, every frame keyed.
+
+All channels are computed for all frames at once with numpy from the core's local pose
+(pose_channels), then written curve by curve in bulk (fcurves); nothing here loops over frames.
+"""
+
+import bpy
+import numpy as np
+
+from . import fcurves, pose_channels
+
+
+def key_times(frame_count, frame_start, time_scale=1.0):
+    """Scene frame of each clip frame: clip frame i lands on frame_start + i * time_scale."""
+    return float(frame_start) + np.arange(frame_count, dtype=np.float64) * float(time_scale)
+
+
+def write_motion(built, clip, action_name, times, created):
+    """Keys every joint of `clip` on `built.obj` at scene frames `times` in a new Action.
+
+    Location is keyed only for joints the file animates the position of (as the bundled importer
+    does); rotation for every joint, in the pose bone's rotation mode. The Action is appended to
+    `created` as soon as it exists.
+    """
+    translations = np.asarray(clip.translations, dtype=np.float64)
+    frame_count = translations.shape[0]
+    if len(times) != frame_count:
+        raise ValueError("%d key times for a clip of %d frames" % (len(times), frame_count))
+    location_joints = np.flatnonzero(built.has_location)
+    basis_loc, basis_q = pose_channels.basis_channels(
+        clip.parents, translations, clip.rotations, clip.rest_translations, built.rest_rotations,
+        built.bone_rest, location_joints)
+
+    writer = fcurves.ActionWriter(built.obj, action_name)
+    created.append(writer.action)
+    rotation_of = {}
+    for mode in set(built.rotation_modes):
+        joints = [j for j, m in enumerate(built.rotation_modes) if m == mode]
+        if mode == "QUATERNION":
+            values = pose_channels.continuous_quaternions(basis_q[:, joints])
+            prop = "rotation_quaternion"
+        else:
+            values = pose_channels.quaternions_to_eulers(basis_q[:, joints], mode)
+            prop = "rotation_euler"
+        for column, jnt in enumerate(joints):
+            rotation_of[jnt] = (prop, values[:, column])
+    location_of = {jnt: column for column, jnt in enumerate(location_joints)}
+
+    for jnt, bone_name in enumerate(built.bone_names):
+        prefix = 'pose.bones["%s"].' % bpy.utils.escape_identifier(bone_name)
+        group = bone_name
+        if jnt in location_of:
+            writer.add_curves(prefix + "location", times, basis_loc[:, location_of[jnt]], group)
+        prop, values = rotation_of[jnt]
+        writer.add_curves(prefix + prop, times, values, group)
+    return writer.action

@@ -1,0 +1,222 @@
+"""``walktune inspect CLIP.bvh``: what is in a clip, and what the gait analysis finds in it.
+
+Prints the skeleton (joints), the timing (frames, fps), the units (scale, detected or given), the
+subject's height, the joint-role mapping, the steps and gait cycles, and the walking direction and
+speed; with --json the same as one JSON object.
+"""
+
+from .common import CliError, add_clip_options, format_table, load_clip, print_json
+
+LIMB_ROLES = ("hip", "knee", "ankle", "toe", "clavicle", "shoulder", "elbow", "wrist")
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "inspect",
+        prog="walktune inspect",
+        help="show a BVH clip's skeleton, units, role mapping, steps and gait cycles",
+        description="Show a BVH clip's skeleton, units, subject height, joint roles, steps, gait cycles, "
+                    "walking direction and speed.",
+    )
+    parser.add_argument("clip", metavar="CLIP.bvh", help="BVH file to inspect")
+    parser.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
+    parser.add_argument("--preset", default="auto",
+                        help="joint-name preset for the role mapping (default: auto-detect)")
+    add_clip_options(parser)
+    parser.set_defaults(func=run)
+    return parser
+
+
+def rest_height_m(clip):
+    """Height of the rest pose along Z (metres): top to bottom of every joint and end site.
+
+    Composes the rest rotations too, so rigs whose bones carry a rest orientation measure correctly.
+    """
+    import numpy as np
+
+    parents = clip.parents
+    offsets = clip.rest_translations
+    rest_rot = clip.rest_rotations
+    ends = clip.end_sites
+    has_end = clip.has_end_site
+    count = len(parents)
+    if count == 0:
+        return 0.0
+    pos = np.zeros((count, 3))
+    rot = np.zeros((count, 4))
+    for j in range(count):
+        p = parents[j]
+        if p < 0:
+            pos[j] = offsets[j]
+            rot[j] = rest_rot[j]
+        else:
+            pos[j] = pos[p] + _rotate(rot[p], offsets[j])
+            rot[j] = _quat_mul(rot[p], rest_rot[j])
+    points = [pos]
+    tips = [pos[j] + _rotate(rot[j], ends[j]) for j in range(count) if has_end[j]]
+    if tips:
+        points.append(np.array(tips))
+    z = np.concatenate(points)[:, 2]
+    return float(z.max() - z.min())
+
+
+def _quat_mul(a, b):
+    import numpy as np
+
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw])
+
+
+def _rotate(q, v):
+    import numpy as np
+
+    w, u = q[0], np.asarray(q[1:])
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def _role_names(roles, names):
+    """The role dictionary with joint names instead of indices (None where unmapped)."""
+
+    def name(i):
+        return names[i] if 0 <= i < len(names) else None
+
+    out = {
+        "preset": roles["preset"],
+        "complete": bool(roles["complete"]),
+        "missing": list(roles["missing"]),
+        "pelvis": name(roles["pelvis"]),
+        "spine": [name(i) for i in roles["spine"]],
+        "neck": [name(i) for i in roles["neck"]],
+        "head": name(roles["head"]),
+    }
+    for side in ("left", "right"):
+        out[side] = {role: name(roles[side][role]) for role in LIMB_ROLES}
+    return out
+
+
+def inspect_clip(clip, preset="auto"):
+    """The report of one clip as a dict (what --json prints)."""
+    from ..native import _native
+
+    names = list(clip.joint_names)
+    roles = _native.map_roles(names, list(clip.parents), preset)
+    report = {
+        "source": clip.source,
+        "joints": {"count": len(names), "names": names},
+        "frames": clip.frame_count,
+        "fps": clip.fps,
+        "duration_s": clip.frame_count / clip.fps if clip.fps > 0 else 0.0,
+        "unit_scale": clip.unit_scale,
+        "unit_detected": bool(clip.unit_detected),
+        "height_m": rest_height_m(clip),
+        "roles": _role_names(roles, names),
+        "gait_error": None,
+        "first_frame": None,
+        "steps": [],
+        "cycles": [],
+        "contacts": 0,
+        "direction": None,
+        "speed_mps": None,
+        "leg_length_m": None,
+    }
+    try:
+        gait = _native.analyze_gait(clip, preset)
+    except _native.Error as exc:
+        # A clip without a mapped pair of legs is still worth inspecting; say why there is no gait.
+        report["gait_error"] = exc.message
+        return report
+    report["first_frame"] = gait["first_frame"]
+    report["steps"] = [
+        {key: s[key] for key in ("foot", "contact_frame", "step_length_m", "step_height_m", "rise_m")}
+        for s in gait["steps"]
+    ]
+    report["cycles"] = [{key: c[key] for key in ("foot", "start_frame", "end_frame")} for c in gait["cycles"]]
+    report["contacts"] = len(gait["contacts"])
+    report["direction"] = list(gait["direction"])
+    report["speed_mps"] = gait["speed_mps"]
+    report["leg_length_m"] = gait["leg_length_m"]
+    return report
+
+
+def _mean(values):
+    return sum(values) / len(values) if values else float("nan")
+
+
+def format_report(r):
+    """Readable text of a report: a summary block, then the roles, steps and cycles tables."""
+    lines = []
+    unit = "%.6g m per file unit (%s)" % (r["unit_scale"], "detected" if r["unit_detected"] else "given")
+    summary = [
+        ("clip", r["source"]),
+        ("joints", "%d" % r["joints"]["count"]),
+        ("frames", "%d at %.6g fps (%.2f s)" % (r["frames"], r["fps"], r["duration_s"])),
+        ("unit scale", unit),
+        ("height", "%.3f m (rest pose)" % r["height_m"]),
+    ]
+    if r["gait_error"] is None:
+        d = r["direction"]
+        summary += [
+            ("leg length", "%.3f m" % r["leg_length_m"]),
+            ("first frame", "%d" % r["first_frame"]),
+            ("direction", "(%.3f, %.3f, %.3f)" % tuple(d)),
+            ("speed", "%.3f m/s" % r["speed_mps"]),
+            ("contacts", "%d" % r["contacts"]),
+        ]
+    width = max(len(k) for k, _ in summary)
+    lines += ["%-*s  %s" % (width, k, v) for k, v in summary]
+
+    lines += ["", "joint names: " + ", ".join(r["joints"]["names"])]
+
+    roles = r["roles"]
+    lines += ["", "roles (preset %s, %s)" % (roles["preset"] or "none",
+                                             "complete" if roles["complete"] else "incomplete")]
+    rows = [("pelvis", roles["pelvis"] or "-"), ("spine", ", ".join(n or "-" for n in roles["spine"]) or "-"),
+            ("neck", ", ".join(n or "-" for n in roles["neck"]) or "-"), ("head", roles["head"] or "-")]
+    lines.append(format_table(("role", "joint"), rows, align="<<"))
+    side_rows = [(role, roles["left"][role] or "-", roles["right"][role] or "-") for role in LIMB_ROLES]
+    lines += ["", format_table(("role", "left", "right"), side_rows, align="<<<")]
+    if roles["missing"]:
+        lines.append("missing roles: " + ", ".join(roles["missing"]))
+
+    if r["gait_error"] is not None:
+        lines += ["", "gait: not analysed: " + r["gait_error"]]
+        return "\n".join(lines)
+
+    steps = r["steps"]
+    lines += ["", "steps (%d)" % len(steps)]
+    if steps:
+        lines.append(format_table(
+            ("foot", "contact_frame", "step_length_m", "step_height_m", "rise_m"),
+            [(s["foot"], s["contact_frame"], s["step_length_m"], s["step_height_m"], s["rise_m"])
+             for s in steps],
+            align="<>>>>"))
+        lengths = [s["step_length_m"] for s in steps]
+        heights = [s["step_height_m"] for s in steps]
+        lines.append("mean step length %.3f m, mean step height %.3f m" % (_mean(lengths), _mean(heights)))
+    cycles = r["cycles"]
+    lines += ["", "gait cycles (%d)" % len(cycles)]
+    if cycles:
+        rows = [(c["foot"], c["start_frame"], c["end_frame"], c["end_frame"] - c["start_frame"])
+                for c in cycles]
+        lines.append(format_table(("foot", "start_frame", "end_frame", "frames"), rows, align="<>>>"))
+    return "\n".join(lines)
+
+
+def run(args):
+    from ..native import _native
+
+    presets = ["auto"] + list(_native.role_presets())
+    if args.preset not in presets:
+        raise CliError("--preset: unknown preset %r; use one of %s" % (args.preset, ", ".join(presets)))
+    clip = load_clip(args.clip, args.unit_scale, args.axis_forward, args.axis_up)
+    report = inspect_clip(clip, args.preset)
+    if args.json:
+        print_json(report)
+    else:
+        print(format_report(report))
+    return 0

@@ -1,0 +1,1 @@
+"""File formats and file handling with no Blender in them: atomic writes, validated JSON."""

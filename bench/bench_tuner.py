@@ -1,0 +1,194 @@
+"""The annealer against scipy's dual_annealing and CMA-ES on exactly the same C++ objective.
+
+Run from the repository root:
+    PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [CLIP.bvh ...]
+
+Every method starts from the default parameters, works in the same bounded box of 194 parameters and
+gets the same number of objective evaluations (--budget, default 24000, the CLI's default) on the
+middle gait cycle of each clip (default: two shared clips). The objective is the native WalkObjective:
+the peers call it as a Python callable (a full evaluation each call, GIL released); the annealer uses
+its cheap one-parameter re-evaluation, so its wall time per evaluation is lower by design.
+
+Printed per clip and method, over the seeds: median final f, median MPJPE, median number of
+evaluations after which the method's best f first reached the final f of its peer (the annealer's peer
+is dual_annealing with local search; every other method's peer is the annealer; "-" = never within the
+budget), and median wall time. Then 1 versus 2 threads evaluations per second for the annealer (whose
+result does not depend on the thread count, which is checked).
+
+Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
+CMA-ES (python3-cmaes, `from cmaes import CMA`) in coordinates normalised to the unit box, sigma 0.2,
+its default population size.
+"""
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "addon"))
+MOCAP = os.path.join(ROOT, "..", "shared", "mocap")
+DEFAULT_CLIPS = ["cmu_07_03_walk.bvh", "cmu_08_06_walk.bvh"]
+
+
+class Budgeted:
+    """The objective as a Python callable that counts calls, keeps the best-so-far trace and refuses to
+    go over the budget (returns the best value so far, which moves no optimiser anywhere)."""
+
+    def __init__(self, objective, budget):
+        self.objective = objective
+        self.budget = budget
+        self.calls = 0
+        self.best = np.inf
+        self.best_x = None
+        self.trace = []  # (calls, best) whenever the best improves.
+
+    def __call__(self, x):
+        if self.calls >= self.budget:
+            return self.best
+        x = np.clip(np.asarray(x, dtype=float), self.objective.lower, self.objective.upper)
+        f = self.objective(x)
+        self.calls += 1
+        if f < self.best:
+            self.best = f
+            self.best_x = x.copy()
+            self.trace.append((self.calls, f))
+        return f
+
+
+def evaluations_to_reach(trace, target):
+    for calls, f in trace:
+        if f <= target:
+            return calls
+    return None
+
+
+def run_annealer(objective, x0, seed, budget, threads=2):
+    from walktune.native import _native
+
+    trace = []
+    start = time.perf_counter()
+    r = _native.anneal(objective, x0, seed=seed, threads=threads, max_evaluations=budget,
+                       progress=lambda p: trace.append((p["evaluations"], p["best_f"])), progress_hz=1e9)
+    wall = time.perf_counter() - start
+    return r["best_x"], r["best_f"], r["evaluations"], wall, trace
+
+
+def run_dual_annealing(objective, x0, seed, budget, local_search):
+    from scipy.optimize import dual_annealing
+
+    fn = Budgeted(objective, budget)
+    bounds = list(zip(objective.lower, objective.upper))
+    start = time.perf_counter()
+    dual_annealing(fn, bounds, x0=x0, maxfun=budget, seed=seed, no_local_search=not local_search)
+    wall = time.perf_counter() - start
+    return fn.best_x, fn.best, fn.calls, wall, fn.trace
+
+
+def run_cmaes(objective, x0, seed, budget):
+    from cmaes import CMA
+
+    lo, hi = objective.lower, objective.upper
+    span = np.where(hi > lo, hi - lo, 1.0)
+    fn = Budgeted(objective, budget)
+    opt = CMA(mean=(x0 - lo) / span, sigma=0.2, bounds=np.tile([0.0, 1.0], (len(x0), 1)), seed=seed)
+    start = time.perf_counter()
+    while fn.calls < budget:
+        solutions = []
+        for _ in range(opt.population_size):
+            u = opt.ask()
+            solutions.append((u, fn(lo + u * span)))
+        opt.tell(solutions)
+    wall = time.perf_counter() - start
+    return fn.best_x, fn.best, fn.calls, wall, fn.trace
+
+
+METHODS = [
+    ("walktune annealer", lambda o, x0, s, b: run_annealer(o, x0, s, b)),
+    ("dual_annealing (no local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, False)),
+    ("dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
+    ("CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
+]
+PEER = {"walktune annealer": "dual_annealing (local search)"}
+
+
+def mpjpe(objective, x):
+    objective(x)
+    return objective.report()["mpjpe_m"]
+
+
+def main(argv):
+    from walktune.cli.common import load_clip
+    from walktune.native import _native
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("clips", nargs="*")
+    ap.add_argument("--budget", type=int, default=24000)
+    ap.add_argument("--seeds", type=int, default=5)
+    args = ap.parse_args(argv[1:])
+    clips = args.clips or [os.path.join(MOCAP, c) for c in DEFAULT_CLIPS]
+    missing = [c for c in clips if not os.path.exists(c)]
+    if missing:
+        print("bench_tuner: skipped: %s not found (the shared MoCap folder ../shared/mocap is absent)"
+              % ", ".join(missing))
+        return 0
+    seeds = list(range(1, args.seeds + 1))
+    print("budget %d evaluations per run, seeds %s, machine load average %.1f"
+          % (args.budget, seeds, os.getloadavg()[0]))
+    for clip_path in clips:
+        fit = _native.prepare_clip_fit(load_clip(clip_path))
+        cycle = _native.default_cycle(fit)
+        objective = _native.make_cycle_objective(fit, cycle)
+        x0 = objective.state.copy()
+        f0 = objective(x0)
+        results = {}
+        for name, method in METHODS:
+            runs = []
+            for seed in seeds:
+                best_x, best_f, evals, wall, trace = method(objective, x0, seed, args.budget)
+                runs.append({"f": best_f, "mpjpe": mpjpe(objective, best_x), "evals": evals, "wall": wall,
+                             "trace": trace})
+                print("  %s %s seed %d: f %.3f, MPJPE %.2f cm, %d evaluations, %.1f s"
+                      % (os.path.basename(clip_path), name, seed, best_f, 100 * runs[-1]["mpjpe"], evals, wall),
+                      flush=True)
+            results[name] = runs
+        medians = {name: statistics.median(r["f"] for r in runs) for name, runs in results.items()}
+        print()
+        print("%s, cycle %d: f at the defaults %.3f" % (os.path.basename(clip_path), cycle, f0))
+        header = ("method", "median f", "median MPJPE cm", "evals to peer's f", "median wall s")
+        print("%-34s %10s %16s %18s %14s" % header)
+        print("%-34s %10s %16s %18s %14s" % tuple("-" * len(h) if i else "-" * 34 for i, h in enumerate(header)))
+        for name, runs in results.items():
+            peer = PEER.get(name, "walktune annealer")
+            reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
+            reached = [v for v in reach if v is not None]
+            reach_text = ("%d" % statistics.median(reached)) if len(reached) * 2 > len(reach) else "-"
+            reach_text += " (%d/%d)" % (len(reached), len(reach))
+            print("%-34s %10.3f %16.2f %18s %14.2f" % (name, medians[name],
+                                                       100 * statistics.median(r["mpjpe"] for r in runs),
+                                                       reach_text, statistics.median(r["wall"] for r in runs)))
+        print("(peer of the annealer: dual_annealing with local search; of the others: the annealer)")
+        print()
+
+    # Thread scaling of the annealer on the first clip; the result must not depend on the threads.
+    fit = _native.prepare_clip_fit(load_clip(clips[0]))
+    objective = _native.make_cycle_objective(fit, _native.default_cycle(fit))
+    x0 = objective.state.copy()
+    rates = {}
+    best = {}
+    for threads in (1, 2):
+        start = time.perf_counter()
+        r = _native.anneal(objective, x0, seed=1, threads=threads, max_evaluations=args.budget)
+        rates[threads] = r["evaluations"] / (time.perf_counter() - start)
+        best[threads] = r["best_x"]
+    same = bool(np.array_equal(best[1], best[2]))
+    print("annealer evaluations/s: 1 thread %.0f, 2 threads %.0f (%.2fx); identical results: %s; load %.1f"
+          % (rates[1], rates[2], rates[2] / rates[1], same, os.getloadavg()[0]))
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

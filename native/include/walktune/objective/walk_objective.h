@@ -1,0 +1,104 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "walktune/objective/cycle_target.h"
+#include "walktune/procedure/walk_procedure.h"
+#include "walktune/tune/objective_interface.h"
+
+// Eq. 1 of the paper: f(A) = sum_i sum_j w_j || p_j(P_A[i]) - p_j(M[i]) ||, i over the K frames of one
+// cycle, j over every joint of the clip's skeleton (the procedure drives the clip's own skeleton, so
+// joints correspond one to one). P_A is expressed in the walking frame exactly as the target is: its
+// frame k, at phase k / K, has the steady progression 2 L k / K (L = step length) removed along +Y.
+//
+// Cost. A full evaluation runs the procedure on every frame, FK over the flat parents array and the
+// distances. A proposal that changes a few parameters recomputes only what they influence (see
+// walktune::Influence): the frames of their phase intervals, the joint groups they drive and the FK
+// subtrees below those groups. Per-frame sums are kept and the total is always re-added in frame order
+// from them, so a proposal's value is a full evaluation's to rounding (1e-16 relative measured) and
+// nothing drifts over millions of accepted moves.
+namespace walktune {
+
+// How well a parameter set fits, in metres.
+struct FitReport {
+  double objective = 0.0;
+  double mpjpe_m = 0.0;              // Mean over frames and joints of the unweighted distance.
+  double max_joint_error_m = 0.0;    // Largest per-joint mean distance (the worst-fitting joint).
+  int worst_joint = -1;
+  double peak_error_m = 0.0;         // Largest distance of any joint on any frame.
+  std::vector<double> joint_errors_m;  // Per joint, mean over frames.
+};
+
+class WalkObjective final : public IncrementalObjective {
+ public:
+  // `skeleton` and `roles` are copied. `weights` has one entry per joint (walktune::JointWeights).
+  // Throws walktune::Error when the rig cannot be built or sizes disagree.
+  WalkObjective(const Skeleton& skeleton, const RoleMap& roles, CycleTarget target, std::vector<double> weights);
+
+  int dimension() const override { return kParamCount; }
+  const std::vector<double>& lower() const override;
+  const std::vector<double>& upper() const override;
+  // Throws walktune::Error naming the parameter when x is of the wrong size, not finite or out of bounds.
+  double Reset(const std::vector<double>& x) override;
+  double Propose(const int* indices, const double* values, int count) override;
+  void Accept() override;
+  const std::vector<double>& state() const override { return x_; }
+  std::unique_ptr<IncrementalObjective> Clone() const override;
+
+  // Full evaluation at x without changing the current state (uses a scratch copy).
+  double Evaluate(const std::vector<double>& x) const;
+  // Value of the current state.
+  double value() const { return total_; }
+  // Fit of the current state.
+  FitReport Report() const;
+
+  // The procedure's world positions of the current state in the walking frame, [k * J + j].
+  std::vector<Eigen::Vector3d> ProcedurePositions() const;
+  const CycleTarget& target() const;
+  const Skeleton& skeleton() const;
+  const std::vector<double>& weights() const;
+  int frames_per_cycle() const;
+  int joint_count() const;
+
+  // The FK + distance half of a full evaluation on given local poses ([k * J + j], as WalkPoseJob
+  // writes them) and step length (metres): what the numpy benchmark reimplements.
+  double FkDistance(const Eigen::Vector3d* local_translations, const Eigen::Quaterniond* local_rotations,
+                    double step_length_m) const;
+  // Local poses of the current state (for the same benchmark).
+  const std::vector<Eigen::Vector3d>& local_translations() const { return cur_.t; }
+  const std::vector<Eigen::Quaterniond>& local_rotations() const { return cur_.q; }
+
+  struct Data;  // Immutable, shared between clones.
+
+ private:
+  struct Buffers {
+    std::vector<Eigen::Vector3d> t;    // Local translations.
+    std::vector<Eigen::Quaterniond> q; // Local pose rotations.
+    std::vector<Eigen::Vector3d> wp;   // World positions.
+    std::vector<Eigen::Quaterniond> wq;// World rotations.
+    std::vector<double> term;          // Weighted distance per frame and joint.
+    std::vector<double> frame_sum;     // Per frame.
+  };
+
+  void FullEvaluate(const std::vector<double>& x, Buffers* b) const;
+  // FK, distances and frame sums of `joints` on `frame` of `b` (their parents already up to date).
+  void UpdateFrame(int frame, const std::vector<int>& joints, double step_length_m, Buffers* b) const;
+  double StepLengthMetres(const std::vector<double>& x) const;
+  void RestorePending();
+
+  std::shared_ptr<const Data> data_;
+  std::vector<double> x_, xp_;
+  Buffers cur_, prop_;
+  double total_ = 0.0, prop_total_ = 0.0;
+  // The proposal not yet accepted or discarded: the frames and joints where prop_ differs from cur_.
+  bool pending_ = false;
+  const std::vector<int>* pending_frames_ = nullptr;
+  const std::vector<int>* pending_joints_ = nullptr;
+  std::vector<int> pending_indices_;
+};
+
+}  // namespace walktune

@@ -1,0 +1,109 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "walktune/procedure/params.h"
+#include "walktune/skeleton/roles.h"
+#include "walktune/skeleton/skeleton.h"
+
+// The four-keyframe walk: parameters + a role-mapped skeleton -> local joint poses.
+//
+// Conventions. The walk goes along world +Y, Z up, the character's left is -X. Frame k of a walk
+// sampled with K frames per cycle has phase (k mod K) / K in cycle c = k / K. With L the step length,
+// the left heel strikes at phase 0 of cycle c on the footprint y = 2 L c and the right heel at phase
+// 0.5 on y = (2 c + 1) L, so footprints alternate every L along +Y. Stance ankles stay exactly on their
+// footprint (the gait analysis measures the ankle), legs are solved by analytic two-bone IK, and the
+// pelvis is lowered smoothly wherever a planned foot would be out of reach.
+//
+// Rest orientation. Every driven joint is aimed in world space relative to its rest world pose, and
+// the local pose rotation is solved from local = rest_rotation * pose_rotation, so rigs with any rest
+// layout (T-pose, A-pose, bones along Y) get the same world motion.
+namespace walktune {
+
+// Precomputed, immutable data the procedure needs about one skeleton (ozz-style runtime data).
+struct WalkRig {
+  const Skeleton* skeleton = nullptr;  // Not owned; must outlive the rig.
+  RoleMap roles;
+  int joint_count = 0;
+  double leg_length_m = 0.0;           // walktune::LegLength of the skeleton.
+
+  // Rest pose in world space (pose rotations identity).
+  std::vector<Eigen::Vector3d> rest_world_positions;
+  std::vector<Eigen::Quaterniond> rest_world_rotations;
+  // Yaw that turns the rest skeleton to face +Y (from its hips: forward = left x up).
+  Eigen::Quaterniond facing = Eigen::Quaterniond::Identity();
+
+  // Per side: bone lengths and the rest heights the feet are planted with.
+  double thigh_m[2] = {0, 0}, shin_m[2] = {0, 0};
+  double ankle_height_m[2] = {0, 0};   // Rest ankle above the rest sole (as the gait analysis says).
+  double hip_lateral_m[2] = {0, 0};    // Rest hip offset from the pelvis along the facing's lateral axis.
+  double rest_pelvis_height_m = 0.0;   // Rest pelvis above the mean rest sole.
+
+  // Joints each group writes (JointGroup bit b -> group_joints[b]), for the objective's caches.
+  std::vector<int> group_joints[6];
+  // Every joint the procedure writes a non-rest pose to.
+  std::vector<int> driven_joints;
+
+  // Per-joint layout for the pose job's single pass over the joints (index = joint).
+  std::vector<uint8_t> action;                    // What the job does at the joint (internal code).
+  std::vector<uint8_t> side;                      // 0 left, 1 right (for sided actions).
+  std::vector<int> chain_index;                   // Position in the spine or neck chain.
+  std::vector<uint32_t> group;                    // JointGroup bit of the joint, 0 = none.
+  std::vector<Eigen::Vector3d> aim_local;         // Bone direction to aim, in the joint's rest frame.
+  std::vector<uint8_t> has_aim;
+  std::vector<Eigen::Quaterniond> faced_rest_rotations;  // facing * rest_world_rotations.
+  std::vector<Eigen::Vector3d> faced_rest_positions;     // facing * rest_world_positions.
+  int arm_reference[2] = {-1, -1};                // Joint whose motion the arm targets follow (chest).
+};
+
+// Largest skeleton the pose job handles (its per-frame scratch lives on the stack).
+constexpr int kMaxWalkJoints = 1024;
+
+// Builds the rig. Throws walktune::Error naming the missing roles when the map is incomplete, or when
+// bone lengths are degenerate.
+WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles);
+
+// Joint indices (of rig's skeleton) that channel `channel` can change, from ChannelGroups(channel).
+std::vector<int> ChannelJoints(const WalkRig& rig, int channel);
+
+// Evaluates local poses for selected frames into caller-owned buffers. Never allocates.
+// Joints outside `groups` are left untouched in the output, so a caller can re-evaluate a subset of
+// groups over a subset of frames in place (the annealer's one-parameter moves, see Influence()).
+// Joints the procedure does not drive (fingers, a root above the pelvis, ...) belong to no group; they
+// get their rest translation and identity pose rotation only when groups == kAllGroups.
+struct WalkPoseJob {
+  // Job input.
+  const WalkRig* rig = nullptr;
+  const double* params = nullptr;  // kParamCount values, within bounds (checked by Validate()).
+  int frames_per_cycle = 0;        // K >= 4.
+  const int* frames = nullptr;     // Frame indices to evaluate; nullptr = all output_frames frames.
+  int frame_count = 0;             // Entries of `frames` (ignored when frames == nullptr).
+  uint32_t groups = kAllGroups;    // JointGroup bits to write.
+  // Job output: output_frames * joint_count entries each, [frame * joint_count + joint]; frame is the
+  // actual frame index (not the position in `frames`).
+  int output_frames = 0;
+  Eigen::Vector3d* out_translations = nullptr;   // Local translations (root: world position).
+  Eigen::Quaterniond* out_rotations = nullptr;   // Pose rotations (local = rest * pose).
+
+  // Validates job parameters (non-null buffers, K >= 4, frames within output_frames, params finite
+  // and within bounds).
+  bool Validate() const;
+  // Runs the job; returns false (and does nothing) when Validate() fails.
+  bool Run() const;
+};
+
+// A whole walk: `cycles` cycles of `frames_per_cycle` frames (cycles * K frames; it loops), as a
+// Motion at `fps`. Throws walktune::Error (naming the parameter) on invalid parameters or counts.
+Motion SynthesizeWalk(const WalkRig& rig, const std::vector<double>& params, int cycles,
+                      int frames_per_cycle, double fps);
+
+// Value of channel `channel` of the left-side curve at `phase` (any real; periodic, except
+// kChFootProgress which grows by 1 per cycle). Exposed for tests and plots.
+double ChannelCurve(const double* params, int channel, double phase);
+// The four key values of a channel's left-side curve (K0..K3), as the parameters define them.
+void ChannelKeys(const double* params, int channel, double out_keys[kKeyCount]);
+
+}  // namespace walktune

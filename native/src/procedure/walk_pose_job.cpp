@@ -1,0 +1,304 @@
+#include <cmath>
+
+#include "channel_curves.h"
+#include "walk_actions.h"
+#include "walktune/error.h"
+#include "walktune/procedure/walk_procedure.h"
+
+namespace walktune {
+namespace {
+
+using procedure_internal::Action;
+using procedure_internal::ChannelCurves;
+
+constexpr double kDeg = M_PI / 180.0;
+// Planned feet are kept within this fraction of the leg's full reach: a knee that is never quite
+// straight keeps the IK's knee angle smooth (its derivative is infinite at full extension).
+constexpr double kReachFraction = 0.99;
+// Width of the smooth minimum that lowers the pelvis to keep feet in reach, in leg lengths.
+constexpr double kReachSoftness = 0.02;
+
+Eigen::Quaterniond AxisAngle(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+}
+
+// Smooth minimum: never above min(a, b), within k/2 of it, infinitely differentiable. A hard min would
+// put a velocity jump where the reach limit starts to bind.
+double SoftMin(double a, double b, double k) { return 0.5 * (a + b - std::sqrt((a - b) * (a - b) + k * k)); }
+
+// Rotation of least angle taking `from` to `to` times `base` (both unit-free directions).
+Eigen::Quaterniond Aim(const Eigen::Quaterniond& base, const Eigen::Vector3d& from_local,
+                       const Eigen::Vector3d& to_world) {
+  const Eigen::Vector3d from = base * from_local;
+  if (to_world.squaredNorm() < 1e-24) return base;
+  // Products of unit quaternions stay unit to rounding; renormalising every joint costs a third of
+  // the job's time for nothing.
+  return Eigen::Quaterniond::FromTwoVectors(from, to_world) * base;
+}
+
+// Knee position of a two-bone chain hip -> knee -> ankle with bone lengths a, b, bending toward
+// `pole`. The target distance is clamped into the reachable shell.
+Eigen::Vector3d SolveKnee(const Eigen::Vector3d& hip, const Eigen::Vector3d& target, double a, double b,
+                          const Eigen::Vector3d& pole) {
+  Eigen::Vector3d axis = target - hip;
+  double d = axis.norm();
+  const double d_min = std::abs(a - b) + 1e-9, d_max = (a + b) * (1.0 - 1e-9);
+  if (d < 1e-12) {
+    axis = -Eigen::Vector3d::UnitZ();
+    d = d_min;
+  } else {
+    axis /= d;
+  }
+  d = std::min(std::max(d, d_min), d_max);
+  const double x = (a * a - b * b + d * d) / (2.0 * d);
+  const double h = std::sqrt(std::max(0.0, a * a - x * x));
+  Eigen::Vector3d n = pole - pole.dot(axis) * axis;
+  if (n.squaredNorm() < 1e-16) n = Eigen::Vector3d::UnitY() - axis.y() * axis;
+  n.normalize();
+  return hip + x * axis + h * n;
+}
+
+// Everything of one frame that does not depend on the joint being written.
+struct FrameTargets {
+  Eigen::Vector3d pelvis;
+  Eigen::Quaterniond pelvis_delta;   // World rotation applied to the faced rest pelvis.
+  Eigen::Quaterniond spine_step;     // Per spine joint share of the chest rotation.
+  Eigen::Quaterniond spine_total;
+  Eigen::Quaterniond neck_step;      // Per neck/head joint share of the head rotation.
+  Eigen::Vector3d ankle[2];
+  Eigen::Quaterniond foot[2];        // World delta of the foot.
+  Eigen::Quaterniond toe[2];
+  Eigen::Vector3d pole[2];
+  double clavicle[2], swing[2], abduction[2], elbow[2], wrist[2];
+};
+
+// Plans one frame. Feet and pelvis are always needed (the pelvis height depends on the feet); the
+// trunk and arm targets only when those groups are evaluated.
+void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, double time, uint32_t groups,
+               FrameTargets* f) {
+  const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
+  const double leg = rig.leg_length_m;
+  const double L = p[kStepLength] * leg;
+  const double half_width = 0.5 * p[kStepWidth] * leg;
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+
+  // Feet: the right side reads the left curves half a cycle later, mirrored in x.
+  for (int s = 0; s < 2; ++s) {
+    const double sigma = s == 0 ? 1.0 : -1.0;
+    const double phase = s == 0 ? time : time - 0.5;
+    const double base = s == 0 ? 0.0 : L;
+    const double progress = c.Left(kChFootProgress, phase);
+    const double lift = c.Left(kChFootLift, phase) * leg;
+    const double lateral = c.Left(kChFootLateral, phase) * leg;
+    f->ankle[s] = Eigen::Vector3d(-sigma * (half_width + lateral), base + 2.0 * L * progress,
+                                  rig.ankle_height_m[s] + lift);
+    f->foot[s] = AxisAngle(c.Left(kChFootPitch, phase) * kDeg, X);
+    f->toe[s] = f->foot[s] * AxisAngle(c.Left(kChToePitch, phase) * kDeg, X);
+    if (!(groups & (s == 0 ? kGroupLeftArm : kGroupRightArm))) continue;
+    f->clavicle[s] = sigma * c.Left(kChClavicleSwing, phase) * kDeg;
+    f->swing[s] = c.Left(kChShoulderSwing, phase) * kDeg;
+    f->abduction[s] = sigma * c.Left(kChShoulderAbduction, phase) * kDeg;
+    f->elbow[s] = c.Left(kChElbowFlex, phase) * kDeg;
+    f->wrist[s] = c.Left(kChWristFlex, phase) * kDeg;
+  }
+
+  // Pelvis: steady progression (over the left ankle at left mid-stance) plus the channel offsets.
+  const double yaw = c.Value(kChPelvisYaw, time) * kDeg;
+  f->pelvis_delta = AxisAngle(-yaw, Z) * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
+                    AxisAngle(-c.Value(kChPelvisTilt, time) * kDeg, X);
+  Eigen::Vector3d pelvis(-c.Value(kChPelvisSway, time) * leg,
+                         2.0 * L * time - 0.5 * L + c.Value(kChPelvisSurge, time) * leg,
+                         rig.rest_pelvis_height_m + c.Value(kChPelvisHeight, time) * leg);
+  const Eigen::Vector3d pelvis_rest = rig.faced_rest_positions[size_t(rig.roles.pelvis)];
+  double z_limit[2];
+  Eigen::Vector3d hip_offset[2];
+  for (int s = 0; s < 2; ++s) {
+    hip_offset[s] = f->pelvis_delta * (rig.faced_rest_positions[size_t(rig.roles.side[s].hip)] - pelvis_rest);
+    const Eigen::Vector3d hip = pelvis + hip_offset[s];
+    const double reach = kReachFraction * (rig.thigh_m[s] + rig.shin_m[s]);
+    const double dx = f->ankle[s].x() - hip.x(), dy = f->ankle[s].y() - hip.y();
+    const double horizontal2 = dx * dx + dy * dy;
+    const double rise = horizontal2 < reach * reach ? std::sqrt(reach * reach - horizontal2) : 0.0;
+    z_limit[s] = f->ankle[s].z() + rise - hip_offset[s].z();
+  }
+  // Symmetric in the two legs, so the mirrored frame half a cycle later gets the same height.
+  const double k = kReachSoftness * leg;
+  pelvis.z() = SoftMin(pelvis.z(), SoftMin(z_limit[0], z_limit[1], k), k);
+  f->pelvis = pelvis;
+  const Eigen::Vector3d pole = AxisAngle(-yaw, Z) * Y;  // Knees point where the pelvis faces.
+  f->pole[0] = f->pole[1] = pole;
+
+  // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
+  // shared by the neck joints and the head.
+  if (!trunk) return;
+  const Eigen::Quaterniond chest = AxisAngle(-c.Value(kChSpineTwist, time) * kDeg, Z) *
+                                   AxisAngle(-c.Value(kChSpineSideBend, time) * kDeg, Y) *
+                                   AxisAngle(-c.Value(kChSpinePitch, time) * kDeg, X);
+  const Eigen::Quaterniond head = AxisAngle(-c.Value(kChHeadYaw, time) * kDeg, Z) *
+                                  AxisAngle(-c.Value(kChHeadPitch, time) * kDeg, X);
+  f->spine_total = chest;
+  const Eigen::AngleAxisd chest_aa(chest), head_aa(head);
+  const double spine_n = rig.roles.spine.empty() ? 1.0 : double(rig.roles.spine.size());
+  const double neck_n = double(rig.roles.neck.size() + 1);
+  f->spine_step = AxisAngle(chest_aa.angle() / spine_n, chest_aa.axis());
+  f->neck_step = AxisAngle(head_aa.angle() / neck_n, head_aa.axis());
+}
+
+bool ShouldWrite(uint32_t joint_group, uint32_t groups) {
+  return joint_group ? (joint_group & groups) != 0 : groups == kAllGroups;
+}
+
+// One pass over the joints in parent-first order. Joints of groups that are not evaluated, and
+// that no evaluated group depends on, just follow their parent (their result is not written).
+void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
+                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t,
+                   Eigen::Quaterniond* out_r) {
+  const bool legs[2] = {(groups & kGroupLeftLeg) != 0, (groups & kGroupRightLeg) != 0};
+  const bool arms[2] = {(groups & kGroupLeftArm) != 0, (groups & kGroupRightArm) != 0};
+  const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
+  const Skeleton& sk = *rig.skeleton;
+  const int n = rig.joint_count;
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d down = -Z;
+  Eigen::Vector3d knee_target[2];
+  for (int j = 0; j < n; ++j) {
+    const int parent = sk.parents[size_t(j)];
+    const Eigen::Quaterniond& rest_local = sk.rest_rotations[size_t(j)];
+    const Eigen::Quaterniond parent_rot = parent >= 0 ? W[parent] : Eigen::Quaterniond::Identity();
+    const Eigen::Vector3d parent_pos = parent >= 0 ? pos[parent] : Eigen::Vector3d::Zero();
+    const Eigen::Quaterniond inherit = parent_rot * rest_local;
+    const Eigen::Quaterniond& faced = rig.faced_rest_rotations[size_t(j)];
+    Eigen::Vector3d translation = sk.rest_translations[size_t(j)];
+    pos[j] = parent_pos + parent_rot * translation;
+    const int s = rig.side[size_t(j)];
+    Eigen::Quaterniond world = inherit;
+    switch (Action(rig.action[size_t(j)])) {
+      case Action::kNone: world = inherit; break;
+      case Action::kPelvis:
+        world = f.pelvis_delta * faced;
+        pos[j] = f.pelvis;
+        translation = parent >= 0 ? Eigen::Vector3d(parent_rot.conjugate() * (f.pelvis - parent_pos)) : f.pelvis;
+        break;
+      case Action::kSpine: {
+        if (!trunk) break;
+        Eigen::Quaterniond d = D[rig.roles.pelvis];
+        for (int k = 0; k <= rig.chain_index[size_t(j)]; ++k) d = d * f.spine_step;
+        world = d * faced;
+        break;
+      }
+      case Action::kNeck:
+      case Action::kHead: {
+        if (!trunk) break;
+        // Chest = the pelvis delta times the whole spine rotation; each neck joint adds one share.
+        Eigen::Quaterniond d = D[rig.roles.pelvis] * f.spine_total;
+        const int shares = rig.action[size_t(j)] == uint8_t(Action::kHead) ? int(rig.roles.neck.size()) + 1
+                                                                           : rig.chain_index[size_t(j)] + 1;
+        for (int k = 0; k < shares; ++k) d = d * f.neck_step;
+        world = d * faced;
+        break;
+      }
+      case Action::kHip: {
+        if (!legs[s]) break;
+        knee_target[s] = SolveKnee(pos[j], f.ankle[s], rig.thigh_m[s], rig.shin_m[s], f.pole[s]);
+        world = Aim(inherit, rig.aim_local[size_t(j)], knee_target[s] - pos[j]);
+        break;
+      }
+      case Action::kKnee:
+        if (!legs[s]) break;
+        world = Aim(inherit, rig.aim_local[size_t(j)], f.ankle[s] - pos[j]); break;
+      case Action::kAnkle: world = f.foot[s] * faced; break;
+      case Action::kToe: world = f.toe[s] * faced; break;
+      case Action::kClavicle:
+        if (!arms[s]) break;
+        world = D[rig.arm_reference[s]] * AxisAngle(-f.clavicle[s], Z) * faced;
+        break;
+      case Action::kShoulder:
+      case Action::kElbow:
+      case Action::kWrist: {
+        const Action a = Action(rig.action[size_t(j)]);
+        if (!arms[s] || !rig.has_aim[size_t(j)]) break;
+        double flex = f.swing[s];
+        if (a != Action::kShoulder) flex += f.elbow[s];
+        if (a == Action::kWrist) flex += f.wrist[s];
+        const Eigen::Vector3d dir =
+            D[rig.arm_reference[s]] * (AxisAngle(flex, X) * (AxisAngle(f.abduction[s], Y) * down));
+        world = Aim(inherit, rig.aim_local[size_t(j)], dir);
+        break;
+      }
+    }
+    W[j] = world;
+    D[j] = world * faced.conjugate();
+    if (ShouldWrite(rig.group[size_t(j)], groups)) {
+      out_t[j] = translation;
+      out_r[j] = inherit.conjugate() * world;
+    }
+  }
+}
+
+}  // namespace
+
+bool WalkPoseJob::Validate() const {
+  if (rig == nullptr || rig->skeleton == nullptr || params == nullptr) return false;
+  if (rig->joint_count <= 0 || rig->joint_count > kMaxWalkJoints ||
+      rig->skeleton->joint_count() != rig->joint_count || int(rig->action.size()) != rig->joint_count ||
+      int(rig->skeleton->rest_rotations.size()) != rig->joint_count)
+    return false;
+  if (frames_per_cycle < 4 || output_frames <= 0) return false;
+  if (out_translations == nullptr || out_rotations == nullptr) return false;
+  if (frames != nullptr) {
+    if (frame_count < 0) return false;
+    for (int k = 0; k < frame_count; ++k)
+      if (frames[k] < 0 || frames[k] >= output_frames) return false;
+  }
+  return CheckParams(params, kParamCount).empty();
+}
+
+bool WalkPoseJob::Run() const {
+  if (!Validate()) return false;
+  ChannelCurves curves;
+  curves.Build(params);
+  const int n = rig->joint_count;
+  Eigen::Quaterniond W[kMaxWalkJoints];
+  Eigen::Quaterniond D[kMaxWalkJoints];
+  Eigen::Vector3d pos[kMaxWalkJoints];
+  const int count = frames ? frame_count : output_frames;
+  FrameTargets targets;
+  for (int k = 0; k < count; ++k) {
+    const int frame = frames ? frames[k] : k;
+    const double time = double(frame) / double(frames_per_cycle);
+    PlanFrame(*rig, curves, params, time, groups, &targets);
+    const size_t row = size_t(frame) * size_t(n);
+    EvaluateFrame(*rig, targets, groups, W, pos, D, out_translations + row, out_rotations + row);
+  }
+  return true;
+}
+
+Motion SynthesizeWalk(const WalkRig& rig, const std::vector<double>& params, int cycles, int frames_per_cycle,
+                      double fps) {
+  ValidateParams(params.data(), int(params.size()));
+  if (cycles < 1) throw Error("walk synthesis: cycles must be at least 1 (got " + std::to_string(cycles) + ")");
+  if (frames_per_cycle < 4)
+    throw Error("walk synthesis: frames per cycle must be at least 4 (got " + std::to_string(frames_per_cycle) + ")");
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw Error("walk synthesis: fps must be a positive number (got " + std::to_string(fps) + ")");
+  if (double(cycles) * double(frames_per_cycle) * double(rig.joint_count) > 2e8)
+    throw Error("walk synthesis: " + std::to_string(cycles) + " cycles of " + std::to_string(frames_per_cycle) +
+                " frames is too long a walk");
+  Motion m;
+  m.frame_count = cycles * frames_per_cycle;
+  m.joint_count = rig.joint_count;
+  m.fps = fps;
+  m.translations.assign(size_t(m.frame_count) * size_t(m.joint_count), Eigen::Vector3d::Zero());
+  m.rotations.assign(size_t(m.frame_count) * size_t(m.joint_count), Eigen::Quaterniond::Identity());
+  WalkPoseJob job;
+  job.rig = &rig;
+  job.params = params.data();
+  job.frames_per_cycle = frames_per_cycle;
+  job.output_frames = m.frame_count;
+  job.out_translations = m.translations.data();
+  job.out_rotations = m.rotations.data();
+  if (!job.Run()) throw Error("walk synthesis: the rig is not valid for the pose job");
+  return m;
+}
+
+}  // namespace walktune

@@ -1,0 +1,81 @@
+"""Helpers shared by the Blender-side tests: paths, the bundled importer, pose sampling."""
+
+import builtins
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ADDON_DIR = os.path.join(REPO_ROOT, "addon")
+DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+SHARED_MOCAP_DIR = os.path.normpath(os.path.join(REPO_ROOT, "..", "shared", "mocap"))
+
+# CMU cgspeed files: 1 unit = 1/0.45 inch.
+CMU_UNIT = 0.056444
+
+
+def data_file(name):
+    return os.path.join(DATA_DIR, name)
+
+
+def shared_clip(name):
+    """Path of a clip in ../shared/mocap/, skipping the test when the folder or clip is absent."""
+    path = os.path.join(SHARED_MOCAP_DIR, name)
+    if not os.path.isfile(path):
+        pytest.skip("shared MoCap clip %s not found (expected the folder ../shared/mocap/ next to the "
+                    "repository)" % name)
+    return path
+
+
+def _open_without_universal_newlines(path, mode="r", *args, **kwargs):
+    # Python 3.11 removed the 'U' mode the bundled importer of Blender 3.4 still asks for.
+    return builtins.open(path, mode.replace("U", ""), *args, **kwargs)
+
+
+def bundled_import(path, scale, axis_forward="-Z", axis_up="Y", rotate_mode="NATIVE", frame_start=1):
+    """Imports with Blender's bundled BVH importer and returns its armature object."""
+    from bpy_extras.io_utils import axis_conversion
+    from io_anim_bvh import import_bvh
+
+    import_bvh.open = _open_without_universal_newlines
+    before = set(bpy.data.objects)
+    import_bvh.load(bpy.context, path, global_scale=scale, rotate_mode=rotate_mode, frame_start=frame_start,
+                    global_matrix=axis_conversion(from_forward=axis_forward, from_up=axis_up).to_4x4())
+    (obj,) = [o for o in bpy.data.objects if o not in before and o.type == 'ARMATURE']
+    return obj
+
+
+def walktune_import(path, **options):
+    """Imports with walktune's operator and returns its armature object."""
+    before = set(bpy.data.objects)
+    result = bpy.ops.walktune.import_bvh(filepath=path, **options)
+    assert result == {'FINISHED'}
+    (obj,) = [o for o in bpy.data.objects if o not in before]
+    return obj
+
+
+def world_heads(objects, frames, bone_names):
+    """{object name: (len(frames), len(bone_names), 3)} world head positions on each frame."""
+    scene = bpy.context.scene
+    out = {obj.name: np.empty((len(frames), len(bone_names), 3)) for obj in objects}
+    for row, frame in enumerate(frames):
+        scene.frame_set(frame)
+        for obj in objects:
+            matrix = obj.matrix_world
+            bones = obj.pose.bones
+            out[obj.name][row] = [tuple(matrix @ bones[name].head) for name in bone_names]
+    return out
+
+
+def scene_state():
+    """A comparable snapshot of what an import may touch."""
+    scene = bpy.context.scene
+    return {
+        "objects": sorted(o.name for o in bpy.data.objects),
+        "armatures": sorted(a.name for a in bpy.data.armatures),
+        "actions": sorted(a.name for a in bpy.data.actions),
+        "fps": (scene.render.fps, scene.render.fps_base),
+        "range": (scene.frame_start, scene.frame_end, scene.frame_current),
+    }

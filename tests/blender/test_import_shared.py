@@ -1,0 +1,73 @@
+"""walktune.import_bvh on real CMU clips from ../shared/mocap/ (skipped when that folder is absent)."""
+
+import bpy
+import numpy as np
+import pytest
+
+import support
+from walktune.blender import clip_info, fcurves
+
+EQUALITY_CLIPS = ["cmu_07_01_walk.bvh", "cmu_02_01_walk.bvh", "cmu_143_17_walk_up_stairs_and_over.bvh"]
+
+
+@pytest.mark.parametrize("name", EQUALITY_CLIPS)
+def test_joint_positions_equal_the_bundled_importer_on_every_frame(name):
+    path = support.shared_clip(name)
+    ours = support.walktune_import(path, scale=support.CMU_UNIT, rotate_mode='NATIVE')
+    theirs = support.bundled_import(path, support.CMU_UNIT, rotate_mode='NATIVE')
+    frame_count = clip_info.load(ours)["frame_count"]
+    bones = [b.name for b in ours.pose.bones]
+    heads = support.world_heads([ours, theirs], range(1, frame_count + 1), bones)
+    error = np.abs(heads[ours.name] - heads[theirs.name]).max()
+    assert error <= 1e-4, "%s: worst joint position difference %.3g m" % (name, error)
+
+
+def test_quaternion_mode_equals_the_bundled_importer():
+    path = support.shared_clip("cmu_07_01_walk.bvh")
+    ours = support.walktune_import(path, scale=support.CMU_UNIT, rotate_mode='QUATERNION')
+    theirs = support.bundled_import(path, support.CMU_UNIT, rotate_mode='QUATERNION')
+    bones = [b.name for b in ours.pose.bones]
+    frames = range(1, clip_info.load(ours)["frame_count"] + 1, 7)
+    heads = support.world_heads([ours, theirs], frames, bones)
+    assert np.abs(heads[ours.name] - heads[theirs.name]).max() <= 1e-4
+    # Same bones (rest matrices, tails) and so the same keys, curve for curve.
+    for name in bones:
+        np.testing.assert_allclose(np.array(ours.data.bones[name].matrix_local),
+                                   np.array(theirs.data.bones[name].matrix_local), atol=1e-5)
+        np.testing.assert_allclose(ours.data.bones[name].tail_local, theirs.data.bones[name].tail_local, atol=1e-5)
+
+    def keys(obj):
+        return {(c.data_path, c.array_index): np.array([k.co for k in c.keyframe_points])
+                for c in fcurves.action_fcurves(obj)}
+
+    ours_keys, theirs_keys = keys(ours), keys(theirs)
+    assert set(ours_keys) == set(theirs_keys)
+    for curve, values in ours_keys.items():
+        np.testing.assert_allclose(values, theirs_keys[curve], atol=1e-5, err_msg=str(curve))
+
+
+def test_detected_unit_scale_and_gait_analysis_stored():
+    scene = bpy.context.scene
+    obj = support.walktune_import(support.shared_clip("cmu_07_01_walk.bvh"), scale=0.0)
+    info = clip_info.load(obj)
+    assert info["unit_detected"] is True
+    assert info["unit_scale"] == pytest.approx(support.CMU_UNIT, rel=1e-3)
+    assert info["frame_count"] == 317 and info["joint_count"] == 31
+    # Frame Time 0.0083333: 120 fps exactly, not fps_base 0.999996.
+    assert (scene.render.fps, scene.render.fps_base) == (120, 1.0)
+    assert (scene.frame_start, scene.frame_end) == (1, 317)
+    gait = info["gait"]
+    assert gait is not None, info["gait_error"]
+    assert len(gait["steps"]) >= 2
+    for step in gait["steps"]:
+        assert step["foot"] in ("L", "R")
+        assert 0.2 < step["step_length_m"] < 1.2
+    assert gait["roles"]["complete"] is True
+
+
+def test_every_joint_keyed_on_every_frame():
+    obj = support.walktune_import(support.shared_clip("cmu_02_01_walk.bvh"), scale=support.CMU_UNIT)
+    curves = fcurves.action_fcurves(obj)
+    # Hips: location and rotation; every other joint: rotation (31 joints, Euler).
+    assert len(curves) == 3 + 31 * 3
+    assert {len(c.keyframe_points) for c in curves} == {344}

@@ -1,0 +1,72 @@
+"""Shared set-up for the bpy-free Python tests (run: /usr/bin/python3 -m pytest tests/python).
+
+Puts addon/ on sys.path so ``import walktune`` finds the package in this checkout, and gives fixtures
+for the project's own test data, the shared CMU clips (tests skip when they are absent) and a helper
+that runs the CLI as a subprocess.
+"""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ADDON_DIR = os.path.join(REPO_ROOT, "addon")
+TEST_DATA_DIR = os.path.join(REPO_ROOT, "tests", "data")
+CLI_FIXTURES = os.path.join(TEST_DATA_DIR, "bvh", "cli")
+# The shared CMU clips live beside the checkout; users' clones do not have them.
+SHARED_MOCAP_DIR = os.path.normpath(os.path.join(REPO_ROOT, "..", "shared", "mocap"))
+SHARED_SKIP_MESSAGE = ("shared MoCap folder not found (expected ../shared/mocap beside the checkout); "
+                       "skipping a test that needs the CMU clips")
+
+if ADDON_DIR not in sys.path:
+    sys.path.insert(0, ADDON_DIR)
+
+
+def fixture_path(*parts):
+    return os.path.join(CLI_FIXTURES, *parts)
+
+
+@pytest.fixture(scope="session")
+def native():
+    """The compiled core; a clear failure (not a skip) when it is missing or built for another Python."""
+    try:
+        from walktune.native import _native
+    except ImportError as exc:
+        pytest.fail("walktune._native cannot be imported: %s" % exc, pytrace=False)
+    return _native
+
+
+def shared_clip_path(name):
+    path = os.path.join(SHARED_MOCAP_DIR, name)
+    if not os.path.isdir(SHARED_MOCAP_DIR):
+        pytest.skip(SHARED_SKIP_MESSAGE)
+    if not os.path.isfile(path):
+        pytest.skip("shared clip %s is not in ../shared/mocap" % name)
+    return path
+
+
+@pytest.fixture
+def shared_walk():
+    """Path of one plain CMU walk (subject 2, trial 1)."""
+    return shared_clip_path("cmu_02_01_walk.bvh")
+
+
+def cli_env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = ADDON_DIR + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.pop("WALKTUNE_DEBUG", None)
+    return env
+
+
+def run_cli(*args, timeout=120):
+    """Runs ``python3 -m walktune ARGS`` (the interpreter running the tests) from the repository root."""
+    return subprocess.run([sys.executable, "-m", "walktune", *args], cwd=REPO_ROOT, env=cli_env(),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def run_python(code, timeout=120):
+    """Runs a snippet in a fresh interpreter with addon/ on the path."""
+    return subprocess.run([sys.executable, "-c", code], cwd=REPO_ROOT, env=cli_env(), capture_output=True,
+                          text=True, timeout=timeout)
