@@ -17,7 +17,7 @@ result does not depend on the thread count, which is checked).
 
 Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
 CMA-ES (python3-cmaes, `from cmaes import CMA`) in coordinates normalised to the unit box, sigma 0.2,
-its default population size.
+its default population size, samples clipped into the box.
 """
 
 import argparse
@@ -94,13 +94,16 @@ def run_cmaes(objective, x0, seed, budget):
     lo, hi = objective.lower, objective.upper
     span = np.where(hi > lo, hi - lo, 1.0)
     fn = Budgeted(objective, budget)
-    opt = CMA(mean=(x0 - lo) / span, sigma=0.2, bounds=np.tile([0.0, 1.0], (len(x0), 1)), seed=seed)
+    # No `bounds` given to CMA: with 194 dimensions almost every sample has some coordinate outside the
+    # unit box and cmaes's resampling then dominates the run; samples are clipped into the box instead
+    # (Budgeted clips), the usual treatment of box constraints in CMA-ES.
+    opt = CMA(mean=(x0 - lo) / span, sigma=0.2, seed=seed)
     start = time.perf_counter()
     while fn.calls < budget:
         solutions = []
         for _ in range(opt.population_size):
             u = opt.ask()
-            solutions.append((u, fn(lo + u * span)))
+            solutions.append((u, fn(lo + np.clip(u, 0.0, 1.0) * span)))
         opt.tell(solutions)
     wall = time.perf_counter() - start
     return fn.best_x, fn.best, fn.calls, wall, fn.trace

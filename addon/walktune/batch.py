@@ -4,6 +4,12 @@
 
 Commands (``-- --help`` lists them, ``-- <command> --help`` their options):
     import CLIP.bvh [--scale S] [--save OUT.blend] [--json]
+    tune [--armature NAME | --all] [--cycle K | --all-cycles] [--budget N] [--seed S] [--threads T]
+    library build|load|save|show [-o LIB.json] [--selected]
+
+Commands chain in one run, each command name starting the next one, e.g.
+    -- import A.bvh import B.bvh import C.bvh tune --all --all-cycles library build -o lib.json --save out.blend
+Every command is checked before any runs; the chain stops at the first failure. See docs/addon.md.
 
 Exit codes: 0 success, 1 the command failed (e.g. a malformed clip), 2 bad arguments (one line on
 stderr). ``--python-exit-code 1`` makes an unexpected exception exit 1 too instead of Blender's 0.

@@ -12,5 +12,6 @@ void BindGait(pybind11::module_& m);
 void BindProcedure(pybind11::module_& m);
 void BindTuner(pybind11::module_& m);
 void BindLibrary(pybind11::module_& m);
+void BindBoneBasis(pybind11::module_& m);
 
 }  // namespace walktune::python

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_native, m) {
   walktune::python::BindProcedure(m);
   walktune::python::BindTuner(m);
   walktune::python::BindLibrary(m);
+  walktune::python::BindBoneBasis(m);
 }

@@ -102,8 +102,12 @@ class ActionWriter:
             coords[1::2] = values[:, index]
             points.foreach_set("co", coords)
             points.foreach_set("interpolation", modes)
-            # Recomputes the handles from the new keys (they start at the origin after add()).
-            fcurve.update()
+            # Bezier keys need their handles computed from the new keys (they start at the origin
+            # after add()); linear and constant keys evaluate without them, and Blender recomputes
+            # handles itself whenever keys are edited, so the pass is skipped for them (the bundled
+            # importer skips it too). Keys are written in time order, so nothing needs sorting.
+            if interpolation == "BEZIER":
+                fcurve.update()
             curves.append(fcurve)
         return curves
 

@@ -27,23 +27,24 @@ def write_motion(built, clip, action_name, times, created):
     if len(times) != frame_count:
         raise ValueError("%d key times for a clip of %d frames" % (len(times), frame_count))
     location_joints = np.flatnonzero(built.has_location)
-    basis_loc, basis_q = pose_channels.basis_channels(
-        clip.parents, translations, clip.rotations, clip.rest_translations, built.rest_rotations,
-        built.bone_rest, location_joints)
+    basis_loc = pose_channels.basis_locations(
+        clip.parents, translations, clip.rest_translations, built.rest_rotations, built.bone_rest,
+        location_joints)
 
     writer = fcurves.ActionWriter(built.obj, action_name)
     created.append(writer.action)
+    # The rotations of every bone on every frame are the importer's hot loop: the core computes them
+    # (the same math as pose_channels.basis_channels + quaternions_to_eulers, which tests compare).
+    from ..native import _native
+
+    to_bone = pose_channels.bone_frames(built.bone_rest, built.rest_rotations)
+    basis = _native.bone_basis(clip.rotations, to_bone, list(built.rotation_modes))
     rotation_of = {}
-    for mode in set(built.rotation_modes):
-        joints = [j for j, m in enumerate(built.rotation_modes) if m == mode]
+    for jnt, mode in enumerate(built.rotation_modes):
         if mode == "QUATERNION":
-            values = pose_channels.continuous_quaternions(basis_q[:, joints])
-            prop = "rotation_quaternion"
+            rotation_of[jnt] = ("rotation_quaternion", basis[:, jnt, :])
         else:
-            values = pose_channels.quaternions_to_eulers(basis_q[:, joints], mode)
-            prop = "rotation_euler"
-        for column, jnt in enumerate(joints):
-            rotation_of[jnt] = (prop, values[:, column])
+            rotation_of[jnt] = ("rotation_euler", basis[:, jnt, :3])
     location_of = {jnt: column for column, jnt in enumerate(location_joints)}
 
     for jnt, bone_name in enumerate(built.bone_names):

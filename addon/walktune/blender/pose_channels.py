@@ -172,6 +172,12 @@ def quaternion_multiply(a, b):
                      aw * bz + ax * by - ay * bx + az * bw], axis=-1)
 
 
+def bone_frames(bone_rest, rest_world_rotations):
+    """M_j = B_j^T * G_rest_j (J, 3, 3): conjugating a local pose rotation by it gives the basis."""
+    bone_rest = np.asarray(bone_rest, dtype=np.float64)
+    return np.ascontiguousarray(np.swapaxes(bone_rest, -1, -2) @ np.asarray(rest_world_rotations, dtype=np.float64))
+
+
 def basis_channels(parents, translations, rotations, rest_translations, rest_world_rotations, bone_rest,
                    location_joints):
     """Basis rotations (F, J, 4 quaternions) of every bone and basis locations of some joints.
@@ -198,15 +204,25 @@ def basis_channels(parents, translations, rotations, rest_translations, rest_wor
     basis_q[..., 0] = rotations[..., 0]
     basis_q[..., 1:] = (rotations[..., None, 1:] @ np.swapaxes(to_bone, -1, -2)[None])[..., 0, :]
 
+    locations = basis_locations(parents, translations, rest_translations, rest_world_rotations, bone_rest,
+                                location_joints)
+    return locations, basis_q
+
+
+def basis_locations(parents, translations, rest_translations, rest_world_rotations, bone_rest, location_joints):
+    """Basis locations (F, L, 3) of the L joints in `location_joints` (see basis_channels)."""
+    parents = np.asarray(parents, dtype=np.int64)
+    bone_rest = np.asarray(bone_rest, dtype=np.float64)
+    rest_world_rotations = np.asarray(rest_world_rotations, dtype=np.float64)
     location_joints = [int(j) for j in location_joints]
-    locations = np.zeros((rotations.shape[0], len(location_joints), 3))
+    locations = np.zeros((np.shape(translations)[0], len(location_joints), 3))
     for column, jnt in enumerate(location_joints):
         par = parents[jnt]
         parent_rest = rest_world_rotations[par] if par >= 0 else np.eye(3)
         to_local = bone_rest[jnt].T @ parent_rest
         offset = np.asarray(translations[:, jnt], dtype=np.float64) - np.asarray(rest_translations[jnt])
         locations[:, column] = offset @ to_local.T
-    return locations, basis_q
+    return locations
 
 
 def quaternions_to_eulers(q, mode):

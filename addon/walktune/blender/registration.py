@@ -7,10 +7,11 @@ points at them); some also export ``MENUS`` ((menu, draw function) pairs) and ``
 
 import bpy
 
-from . import import_bvh, panels, properties
+from . import (import_bvh, library_ops, library_panel, panels, preferences, properties, tune_ops,
+               tune_panel)
 
 # Property groups first: panels and pointers refer to them.
-MODULES = (properties, import_bvh, panels)
+MODULES = (preferences, properties, import_bvh, tune_ops, library_ops, panels, tune_panel, library_panel)
 
 _registered = []
 

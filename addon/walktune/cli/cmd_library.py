@@ -1,6 +1,10 @@
-"""``walktune library build|query|plot``: the gait library from tuned parameter sets.
+"""``walktune library build|build-default|query|validate|plot``: the gait library.
 
     walktune library build P.json ... | DIR -o LIB.json [--merge-distance D]
+    walktune library build-default --mocap DIR -o LIB.json [--budget N] [--seed S] [--threads T]
+                           [--max-cycles-per-clip K] [--max-mpjpe M] [--consistency reference|none] [--neighbour-pass]
+                           [--log LOG.txt]
+    walktune library validate LIB.json [--json] [--mocap DIR ...] [--method barycentric|natural]
     walktune library query LIB.json --step-length L --step-height H [--leg-length M | --relative]
                            [--method barycentric|natural] [--json] [-o P.json]
     walktune library plot LIB.json -o tri.png [--title T] [--leg-length M]
@@ -39,6 +43,47 @@ def register(subparsers):
                             "sites per axis; default 0.001)")
     build.add_argument("--json", action="store_true", help="print the summary as JSON")
     build.set_defaults(func=run_build)
+
+    from ..library_build import default_build as db
+
+    default = sub.add_parser("build-default", prog="walktune library build-default",
+                             help="tune every usable gait cycle of a MoCap folder and build the library")
+    default.add_argument("--mocap", required=True, metavar="DIR", help="folder of BVH walks")
+    default.add_argument("-o", "--output", required=True, metavar="LIB.json", help="library file to write")
+    default.add_argument("--budget", type=int, default=None, metavar="EVALS",
+                         help="objective evaluations per cycle (default %d; the reference cycle gets %d times it)"
+                              % (db.DEFAULT_BUDGET, db.REFERENCE_BUDGET_FACTOR))
+    default.add_argument("--seed", type=int, default=1, help="random seed of every cycle (default 1)")
+    default.add_argument("--threads", type=int, default=None, help="annealing threads (default: min(2, CPUs))")
+    default.add_argument("--max-cycles-per-clip", type=int, default=None, metavar="K",
+                         help="tune at most K usable cycles per clip, evenly spread over the take (default %d)"
+                              % db.DEFAULT_MAX_CYCLES_PER_CLIP)
+    default.add_argument("--max-mpjpe", type=float, default=None, metavar="M",
+                         help="drop a tuned cycle whose MPJPE is above M metres (default %g)" % db.DEFAULT_MAX_MPJPE_M)
+    default.add_argument("--consistency", choices=db.CONSISTENCY_MODES, default="reference",
+                         help="reference (default): warm-start every cycle from a shared tuned reference set; "
+                              "none: tune each cycle from the defaults")
+    default.add_argument("--neighbour-pass", action="store_true",
+                         help="then re-tune every sample warm from the blend of the other samples at its site")
+    default.add_argument("--log", default=None, metavar="LOG.txt",
+                         help="build log to write (default: beside -o, OUTPUT.log.txt)")
+    default.add_argument("--compact", action="store_true", help="write the library without indentation")
+    default.add_argument("--quiet", action="store_true", help="no line per tuned cycle")
+    default.set_defaults(func=run_build_default)
+
+    validate = sub.add_parser("validate", prog="walktune library validate",
+                              help="leave-one-out: each sample interpolated from the others")
+    validate.add_argument("library", metavar="LIB.json")
+    validate.add_argument("--mocap", action="append", default=[], metavar="DIR",
+                          help="folder to find the samples' clips in by file name (repeatable); clips are "
+                               "first looked up as given and beside the library file")
+    validate.add_argument("--method", choices=METHODS, default="barycentric",
+                          help="interpolation of the held-out sample (default barycentric)")
+    validate.add_argument("--frames-per-cycle", type=int, default=60, metavar="K",
+                          help="frames the MoCap cycle is resampled to for the MPJPE (default 60, the tuner's)")
+    validate.add_argument("--no-motion", action="store_true", help="parameter errors only (no clips)")
+    validate.add_argument("--json", action="store_true", help="print one JSON object")
+    validate.set_defaults(func=run_validate)
 
     query = sub.add_parser("query", prog="walktune library query",
                            help="interpolate a parameter set at a step length and height")
@@ -130,6 +175,109 @@ def run_build(args):
     return 0
 
 
+def run_build_default(args):
+    from ..library_build import default_build as db
+
+    budget = db.DEFAULT_BUDGET if args.budget is None else args.budget
+    if budget <= 0:
+        raise CliError("--budget: %d must be a positive number of evaluations" % budget)
+    if args.seed < 0:
+        raise CliError("--seed: %d must not be negative" % args.seed)
+    threads = args.threads if args.threads is not None else max(1, min(2, os.cpu_count() or 1))
+    if threads < 1:
+        raise CliError("--threads: %d must be at least 1" % threads)
+    cap = db.DEFAULT_MAX_CYCLES_PER_CLIP if args.max_cycles_per_clip is None else args.max_cycles_per_clip
+    if cap < 1:
+        raise CliError("--max-cycles-per-clip: %d must be at least 1" % cap)
+    max_mpjpe = _positive(db.DEFAULT_MAX_MPJPE_M if args.max_mpjpe is None else args.max_mpjpe, "--max-mpjpe")
+    _check_output_folder(args.output)
+    log_path = args.log or os.path.splitext(args.output)[0] + ".log.txt"
+    _check_output_folder(log_path, "--log")
+    if not os.path.isdir(args.mocap):
+        raise CliError("--mocap %s: not a folder" % args.mocap)
+    try:
+        outcome = db.build_default(args.mocap, budget=budget, seed=args.seed, threads=threads,
+                                   consistency=args.consistency, max_cycles_per_clip=cap, max_mpjpe_m=max_mpjpe,
+                                   neighbour_pass=args.neighbour_pass,
+                                   say=None if args.quiet else print)
+    except ValueError as exc:
+        raise CliError(str(exc))
+    lf = _library_file()
+    from ..io.atomic import write_json_atomic, write_text_atomic
+
+    write_json_atomic(args.output, outcome["doc"], indent=None if args.compact else 2)
+    command = "walktune library build-default --mocap %s -o %s --budget %d --seed %d --consistency %s%s " \
+              "--max-cycles-per-clip %d --max-mpjpe %g" % (args.mocap, os.path.basename(args.output), budget,
+                                                           args.seed, args.consistency,
+                                                           " --neighbour-pass" if args.neighbour_pass else "",
+                                                           cap, max_mpjpe)
+    write_text_atomic(log_path, db.format_log(outcome, command))
+    library = lf.load_library(args.output)
+    s = outcome["stats"]
+    print("wrote %s: %d samples from %d clip(s), %s; %d cycles: %d screened out, %d over the per-clip cap, "
+          "%d tuned, %d poor fits; %.0f s" % (args.output, len(library.samples),
+                                               len({x["provenance"]["clip"] for x in library.samples}),
+                                               library.index.shape, s["cycles"], s["screened_out"], s["capped"],
+                                               s["tuned"], s["poor_fit"], s["seconds"]))
+    print("wrote %s" % log_path)
+    return 0
+
+
+def run_validate(args):
+    lf = _library_file()
+    from ..library_build import leave_one_out
+
+    library = lf.load_library(args.library)
+    for d in args.mocap:
+        if not os.path.isdir(d):
+            raise CliError("--mocap %s: not a folder" % d)
+    clips = None
+    if not args.no_motion:
+        clips = leave_one_out.make_clip_cache(args.mocap, os.path.dirname(os.path.abspath(args.library)),
+                                              args.frames_per_cycle)
+    report = leave_one_out.validate(library, args.method, clips)
+    report["library"] = args.library
+    if args.json:
+        print_json(report)
+        return 0
+    summary = report["summary"]
+    rows = []
+    for r in report["samples"]:
+        if "skipped" in r:
+            rows.append([r["id"], r["clip"], "%d-%d" % tuple(r["cycle"]), "-", "-", "-", "-", "-", r["skipped"]])
+            continue
+        blend = " ".join("%d:%.2f" % (i, w) for i, w in zip(r["blend"]["sample_ids"], r["blend"]["weights"]))
+        note = "outside hull (%.3f)" % r["blend"]["hull_distance_rel"] if r["outside_hull"] else ""
+        if "motion" in r:
+            note = (note + "; " if note else "") + "no motion error: " + r["motion"]
+        rows.append([r["id"], r["clip"], "%d-%d" % tuple(r["cycle"]), blend,
+                     "%.4f" % r["param_error_mean"], "%.3f %s" % (r["param_error_max"], r["param_error_worst"]),
+                     "%.2f" % (100 * r["own_mpjpe_m"]) if "own_mpjpe_m" in r else "-",
+                     "%.2f" % (100 * r["loo_mpjpe_m"]) if "loo_mpjpe_m" in r else "-", note])
+    print("leave-one-out on %s (%s): each sample interpolated from the other %d"
+          % (args.library, args.method, max(0, len(library.samples) - 1)))
+    print(format_table(["sample", "clip", "frames", "blend (id:weight)", "param err", "worst param",
+                        "own MPJPE cm", "LOO MPJPE cm", "note"], rows,
+                       align=[">", "<", ">", "<", ">", "<", ">", ">", "<"]))
+
+    def cm(v):
+        return "-" if v is None else "%.2f cm" % (100 * v)
+
+    print("median parameter error (mean over dependent parameters, fraction of range): %s"
+          % ("-" if summary["median_param_error"] is None else "%.4f" % summary["median_param_error"]))
+    print("samples outside the others' hull: %d of %d" % (summary["outside_hull"], summary["held_out"]))
+    if clips is not None:
+        print("motion error on %d of %d samples: median LOO MPJPE %s, median own MPJPE %s, ratio %s"
+              % (summary["with_motion"], summary["held_out"], cm(summary["median_loo_mpjpe_m"]),
+                 cm(summary["median_own_mpjpe_m"]),
+                 "-" if summary["mpjpe_ratio"] is None else "%.3f" % summary["mpjpe_ratio"]))
+        print("inside the hull only: median LOO MPJPE %s, median own MPJPE %s"
+              % (cm(summary["inside_hull_median_loo_mpjpe_m"]), cm(summary["inside_hull_median_own_mpjpe_m"])))
+        if summary["missing_clips"]:
+            print("clips not found (pass --mocap DIR): %s" % ", ".join(summary["missing_clips"]))
+    return 0
+
+
 def run_query(args):
     lf = _library_file()
     library = lf.load_library(args.library)
@@ -200,7 +348,7 @@ def triangulation_figure(library, leg_length_m, title):
 
     index = library.index
     sites = np.asarray(index.sites) * leg_length_m
-    fig, ax = plt.subplots(figsize=(7.0, 5.0), dpi=150)
+    fig, ax = plt.subplots(figsize=(8.0, 5.5), dpi=150)
     edges = np.asarray(index.edges())
     if len(edges):
         segs = sites[edges]  # (E, 2, 2)
@@ -228,8 +376,9 @@ def triangulation_figure(library, leg_length_m, title):
     top.set_xlabel("step length (leg lengths)")
     right = ax.secondary_yaxis("right", functions=(lambda y: y / leg_length_m, lambda r: r * leg_length_m))
     right.set_ylabel("step height (leg lengths)")
-    ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.2, 0.5), frameon=False,
-              ncol=1 if len(clips) <= 16 else 2)
+    # Right of the secondary axis and its label, so neither covers the other.
+    ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.3, 0.5), frameon=False,
+              ncol=1 if len(clips) <= 24 else 2)
     fig.tight_layout()
     return fig
 

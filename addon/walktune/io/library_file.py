@@ -46,6 +46,8 @@ __all__ = [
     "save_library",
     "interpolated_params",
     "write_interpolated_params",
+    "default_library_path",
+    "load_default_library",
 ]
 
 LIBRARY_FORMAT = "walktune.library"
@@ -332,6 +334,18 @@ def validate_library(doc, source=""):
 def load_library(path):
     """Reads and validates a library file; returns a GaitLibrary."""
     return validate_library(read_json(path), str(path))
+
+
+def default_library_path():
+    """Path of the library shipped with the add-on (walktune/data/default_library.json), built by
+    ``walktune library build-default`` from the CMU walks (see docs/library.md)."""
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data",
+                        "default_library.json")
+
+
+def load_default_library():
+    """The shipped default library, validated; a GaitLibrary."""
+    return load_library(default_library_path())
 
 
 def save_library(path, doc):

@@ -3,14 +3,22 @@
 A command module defines NAME, HELP, ``add_arguments(parser)`` and ``run(args) -> exit code``; add
 new ones (tune, library, bake) to COMMANDS. ``run`` parses the arguments, registers the add-on and
 dispatches; argument errors are one line on stderr and exit code 2.
+
+Several commands may be chained on one command line; each command name starts a new command:
+
+    -- import A.bvh import B.bvh import C.bvh tune --all library build -o lib.json --save out.blend
+
+Every command of a chain is parsed and checked before the first one runs (a typo in the last one
+costs nothing), then they run in order on the same scene and the chain stops at the first failure.
+An option value that equals a command name must be written ``--option=value``.
 """
 
 import argparse
 import sys
 
-from . import import_clip
+from . import import_clip, library, tune
 
-COMMANDS = (import_clip,)
+COMMANDS = (import_clip, tune, library)
 
 PROG = "walktune batch"
 
@@ -40,13 +48,61 @@ def build_parser():
     return parser
 
 
+def split_chain(argv):
+    """`argv` cut into one argument list per command: each command name starts a new one."""
+    names = {command.NAME for command in COMMANDS}
+    segments = []
+    for token in argv:
+        if token in names or not segments:
+            segments.append([token])
+        else:
+            segments[-1].append(token)
+    return segments or [[]]
+
+
+def check_save(command, path):
+    """Checks a --save OUT.blend option of `command`; raises ArgumentError."""
+    import os
+
+    if path is None:
+        return
+    if not path.endswith(".blend"):
+        raise ArgumentError("walktune batch %s: --save %r must end in .blend" % (command, path))
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ArgumentError("walktune batch %s: --save folder %r does not exist" % (command, folder))
+
+
+def save_if_asked(command, path):
+    """Saves the scene to `path` when given; returns the exit code (0)."""
+    if path:
+        import os
+
+        import bpy
+
+        out = os.path.abspath(path)
+        bpy.ops.wm.save_as_mainfile(filepath=out, check_existing=False)
+        print("walktune %s: saved %s" % (command, out), flush=True)
+    return 0
+
+
+def operator_message(exc, fallback):
+    """The one-line message of an operator's ERROR report, raised by bpy.ops as RuntimeError."""
+    text = str(exc).strip()
+    line = text.splitlines()[-1] if text else fallback
+    return line[len("Error: "):] if line.startswith("Error: ") else line
+
+
 def run(argv):
-    """Parses `argv` (the arguments after "--"), runs the command and returns its exit code."""
+    """Parses `argv` (the arguments after "--"), runs the command(s) and returns the exit code."""
+    chain = []
     try:
-        args = build_parser().parse_args(argv)
-        check = getattr(args._command, "check_arguments", None)
-        if check is not None:
-            check(args)
+        for segment in split_chain(argv):
+            args = build_parser().parse_args(segment)
+            check = getattr(args._command, "check_arguments", None)
+            if check is not None:
+                check(args)
+            chain.append(args)
     except ArgumentError as exc:
         print(str(exc).replace("\n", " "), file=sys.stderr, flush=True)
         return 2
@@ -55,4 +111,11 @@ def run(argv):
     import walktune
 
     walktune.register()
-    return int(args._command.run(args))
+    for args in chain:
+        status = int(args._command.run(args))
+        if status:
+            if len(chain) > 1:
+                print("walktune batch: %s failed (exit %d); the rest of the chain was not run"
+                      % (args._command.NAME, status), file=sys.stderr, flush=True)
+            return status
+    return 0

@@ -1,0 +1,11 @@
+"""Building and checking gait libraries from MoCap (bpy-free).
+
+- ``cycle_screen``: which gait cycles of a clip are plain walking (no stairs, step-overs or turns),
+  from the native gait analysis alone, before anything is tuned.
+- ``default_build``: ``walktune library build-default``: tune every usable cycle of every clip of a
+  folder, warm-started from one shared reference set so neighbouring samples are consistent, drop
+  poor fits, and make the library document and its log.
+- ``leave_one_out``: ``walktune library validate``: each sample interpolated from the others, the
+  parameter error and, when the clip is at hand, the motion error (MPJPE) against the sample's cycle.
+- ``clip_cache``: finds a sample's clip (as given or by name in MoCap folders) and prepares it once.
+"""

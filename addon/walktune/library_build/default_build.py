@@ -1,0 +1,330 @@
+"""``walktune library build-default``: a gait library from a folder of MoCap walks, one sample per
+usable gait cycle.
+
+Steps (every cycle of every clip gets a line in the log saying what became of it):
+
+1. Screen: the native gait analysis of each clip, and cycle_screen's checks (ground rise, step-over,
+   turning, too short a step) drop cycles that are not flat straight walking, with the measure.
+2. Cap: a clip with more usable cycles than ``max_cycles_per_clip`` keeps that many, evenly spread
+   over the take (the others are logged "not tuned: per-clip cap"), so one long take does not
+   outweigh the other clips nor dominate the build time.
+3. Reference: the usable cycle whose analysed (step length, step height) is nearest the median of
+   all usable cycles (per axis divided by the standard deviation, like the library's sites) is tuned
+   first from the procedure's defaults with ``REFERENCE_BUDGET_FACTOR`` times the budget.
+4. Tune: with ``consistency="reference"`` (the default) every other cycle starts from the reference
+   set at a lower initial temperature and smaller initial steps (``WARM_OPTIONS``), so the annealer
+   refines the reference instead of wandering to an unrelated optimum; samples of similar cycles
+   stay close in parameter space and a blend of them is still a walk. ``consistency="none"`` tunes
+   every cycle from the defaults at the annealer's usual temperature (what ``tune --all-cycles``
+   does), for the comparison in docs/library.md and bench/bench_library_loo.py. ``neighbour_pass``
+   (``--neighbour-pass``) then re-tunes every kept sample, warm, from the blend the other samples give
+   at its site (measured: a small further gain for twice the time, so not the default).
+5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"), as is one whose
+   tuned step length or height is not positive (a library site must be).
+
+All cycles use the same seed and a fixed chain count, so a build is reproducible whatever --threads.
+Parameters are rounded to ``SIGNIFICANT_DIGITS`` significant digits before the fit is measured (the
+reported fit is that of the stored values), which keeps the shipped file small.
+"""
+
+import os
+import statistics
+import time
+
+from ..io import library_file as lf
+from .cycle_screen import screen_cycles
+
+DEFAULT_BUDGET = 8000
+DEFAULT_MAX_CYCLES_PER_CLIP = 8
+# A tuned cycle fits "poorly" above this MPJPE. The flat CMU walks tune to 3 to 5 cm with the default
+# budget; 8 cm is a set whose feet or pelvis are visibly off the clip.
+DEFAULT_MAX_MPJPE_M = 0.08
+REFERENCE_BUDGET_FACTOR = 3
+# Warm starts: a third of the usual initial acceptance of uphill moves (0.3) and half the usual initial
+# step (0.1 of the range): enough to adapt the start to the cycle, not to wander off its basin. A
+# colder start (0.03 and 0.03) measured the same on the bench subset and leaves a cycle less room to
+# recover from a reference unlike it (docs/library.md, "Consistent samples").
+WARM_OPTIONS = {"initial_acceptance": 0.1, "initial_step": 0.05}
+CHAINS = 4
+SIGNIFICANT_DIGITS = 6
+CONSISTENCY_MODES = ("reference", "none")
+
+
+def list_clips(mocap_dir):
+    """Sorted BVH files of a folder; ValueError naming the folder when it holds none."""
+    mocap_dir = os.fspath(mocap_dir)
+    if not os.path.isdir(mocap_dir):
+        raise ValueError("--mocap %s: not a folder" % mocap_dir)
+    clips = sorted(os.path.join(mocap_dir, n) for n in os.listdir(mocap_dir)
+                   if n.lower().endswith(".bvh") and os.path.isfile(os.path.join(mocap_dir, n)))
+    if not clips:
+        raise ValueError("--mocap %s: the folder holds no .bvh files" % mocap_dir)
+    return clips
+
+
+def even_subsample(items, cap):
+    """At most ``cap`` items, evenly spread and including the first and the last."""
+    n = len(items)
+    if cap <= 0 or n <= cap:
+        return list(items)
+    if cap == 1:
+        return [items[n // 2]]
+    picks = sorted({int(round(i * (n - 1) / (cap - 1))) for i in range(cap)})
+    return [items[i] for i in picks]
+
+
+def _round(x, lower, upper):
+    import numpy as np
+
+    out = np.empty(len(x))
+    for i, (v, lo, hi) in enumerate(zip(x, lower, upper)):
+        out[i] = min(max(float("%.*g" % (SIGNIFICANT_DIGITS, v)), lo), hi)
+    return out
+
+
+def plan_cycles(clip_paths, max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, screen_options=None):
+    """Screens and caps the cycles of the clips; returns (clips, entries).
+
+    ``clips``: [{"path", "clip", "fit"}]; ``entries``: one log record per cycle with the screening
+    measures and "decision" = "candidate" | "dropped" | "not tuned", "reason".
+    """
+    from ..cli.common import load_clip
+    from ..native import _native
+
+    clips, entries = [], []
+    for path in clip_paths:
+        clip = load_clip(path)
+        fit = _native.prepare_clip_fit(clip, "auto")
+        gait = _native.analyze_gait(clip)
+        name = os.path.basename(path)
+        clips.append({"path": path, "clip": name, "fit": fit})
+        fit_cycles = {(c["start_frame"], c["end_frame"]): i for i, c in enumerate(fit.cycles)}
+        usable = []
+        for record in screen_cycles(gait, **(screen_options or {})):
+            entry = dict(record)
+            entry["clip"] = name
+            entry["leg_length_m"] = float(fit.leg_length_m)
+            entry["fit_cycle"] = fit_cycles.get((record["start_frame"], record["end_frame"]))
+            if entry["fit_cycle"] is None:
+                entry["reasons"] = entry["reasons"] + ["not a cycle of the fitting analysis"]
+            if entry["reasons"]:
+                entry["decision"], entry["reason"] = "dropped", "; ".join(entry["reasons"])
+            else:
+                entry["decision"], entry["reason"] = "candidate", ""
+                usable.append(entry)
+            entries.append(entry)
+        kept = {id(e) for e in even_subsample(usable, max_cycles_per_clip)}
+        for e in usable:
+            if id(e) not in kept:
+                e["decision"] = "not tuned"
+                e["reason"] = "per-clip cap: %d of the clip's %d usable cycles are tuned, evenly spread" % (
+                    len(kept), len(usable))
+    return clips, entries
+
+
+def choose_reference(candidates):
+    """The steady candidate nearest the median analysed site (leg lengths, per axis over the spread).
+
+    Steady: not the first or the last cycle of its clip, which hold gait initiation and termination
+    (they fit worst of all cycles and a warm start from one of them drags every other cycle toward an
+    atypical walk). Falls back to all candidates when no clip has three cycles.
+    """
+    last = {}
+    for c in candidates:
+        last[c["clip"]] = max(last.get(c["clip"], -1), c["cycle"])
+    steady = [c for c in candidates if 0 < c["cycle"] < last[c["clip"]]] or candidates
+    xs = [c["step_length_m"] / c["leg_length_m"] for c in steady]
+    ys = [c["step_height_m"] / c["leg_length_m"] for c in steady]
+    mx, my = statistics.median(xs), statistics.median(ys)
+    sx = statistics.pstdev(xs) or 1.0
+    sy = statistics.pstdev(ys) or 1.0
+    best = min(range(len(steady)), key=lambda i: ((xs[i] - mx) / sx) ** 2 + ((ys[i] - my) / sy) ** 2)
+    return steady[best]
+
+
+def tune_cycle(objective, start, budget, seed, threads, warm_options=None):
+    """One anneal with the build's fixed chain count; ``warm_options`` (AnnealOptions by name) for a
+    warm start, None for the annealer's usual schedule."""
+    from ..native import _native
+
+    return _native.anneal(objective, start, seed=seed, threads=threads, chains=CHAINS,
+                          max_evaluations=budget, options=dict(warm_options or {}))
+
+
+def _vector(objective, doc):
+    import numpy as np
+
+    return np.array([doc["parameters"][n] for n in objective.parameter_names], dtype=float)
+
+
+def _tune(objective, start, budget, seed, threads, warm_options, clip_path, start_label):
+    """Tunes one cycle; returns its walktune.params document (parameters rounded, fit of those)."""
+    from ..cli.cmd_tune import param_set_document
+
+    result = tune_cycle(objective, start, budget, seed, threads, warm_options)
+    x = _round(result["best_x"], objective.lower, objective.upper)
+    doc = param_set_document(objective, x, result, seed, threads, clip_path)
+    doc["fit"]["start"] = start_label
+    doc["fit"]["budget"] = int(budget)
+    return doc
+
+
+def _judge(entry, doc, max_mpjpe_m, stats):
+    """Sets the entry's decision from a tuned document; True when the cycle becomes a sample."""
+    entry["mpjpe_m"] = float(doc["fit"]["mpjpe_m"])
+    entry["seconds"] = float(doc["fit"]["seconds"])
+    coords = doc["coordinates"]
+    if entry["mpjpe_m"] > max_mpjpe_m:
+        entry["decision"], entry["reason"] = "dropped", "poor fit: MPJPE %.1f cm > %.1f cm" % (
+            100 * entry["mpjpe_m"], 100 * max_mpjpe_m)
+        stats["poor_fit"] += 1
+        return False
+    if not (coords["step_length_m"] > 0 and coords["step_height_m"] > 0):
+        entry["decision"], entry["reason"] = "dropped", "tuned step length or height is not positive"
+        return False
+    entry["decision"], entry["reason"] = "kept", ""
+    return True
+
+
+def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say):
+    """Second pass: each sample re-tuned (warm) from the blend the other samples give at its site.
+
+    All starts come from the first pass's samples (not from already re-tuned ones), so the pass does
+    not depend on the order of the cycles. A re-tuned set replaces the first one unless its fit got
+    worse than the poor-fit limit allows; it never drops a sample.
+    """
+    lib_samples = [lf.sample_from_params(doc, i) for i, (_, doc) in enumerate(samples)]
+    names = list(lib_samples[0]["parameters"].keys())
+    out = []
+    for i, (entry, doc) in enumerate(samples):
+        others = lib_samples[:i] + lib_samples[i + 1:]
+        held_out = lf.GaitLibrary({"parameter_names": names, "samples": others}, "<first pass>")
+        site = lib_samples[i]["coordinates"]
+        answer = held_out.query(site["step_length_rel"], site["step_height_rel"])
+        objective = objectives[id(entry)]
+        start = _vector(objective, {"parameters": answer["parameters"]})
+        second = _tune(objective, start, budget, seed, threads, warm_options, fits[entry["clip"]]["path"],
+                       "neighbours")
+        before = entry["mpjpe_m"]
+        if second["fit"]["mpjpe_m"] <= max_mpjpe_m:
+            doc = second
+            entry["mpjpe_m"] = float(second["fit"]["mpjpe_m"])
+            entry["seconds"] += float(second["fit"]["seconds"])
+            entry["start"] += ", re-tuned from its neighbours"
+        out.append((entry, doc))
+        say("%-40s cycle %2d  second pass: MPJPE %5.2f -> %5.2f cm" % (
+            entry["clip"], entry["cycle"], 100 * before, 100 * entry["mpjpe_m"]))
+    return out
+
+
+def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency="reference",
+                  max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=False, warm_options=None):
+    """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
+
+    ``clip_names`` restricts the build to those file names of the folder (benches, tests).
+    ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
+    ``warm_options`` replaces WARM_OPTIONS (benches).
+    """
+    from ..native import _native
+
+    warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
+    if consistency not in CONSISTENCY_MODES:
+        raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
+    say = say or (lambda text: None)
+    began = time.time()
+    paths = list_clips(mocap_dir)
+    if clip_names is not None:
+        wanted = set(clip_names)
+        paths = [p for p in paths if os.path.basename(p) in wanted]
+        missing = wanted - {os.path.basename(p) for p in paths}
+        if missing:
+            raise ValueError("--mocap %s: no clip(s) %s" % (mocap_dir, ", ".join(sorted(missing))))
+    clips, entries = plan_cycles(paths, max_cycles_per_clip)
+    fits = {c["clip"]: c for c in clips}
+    candidates = [e for e in entries if e["decision"] == "candidate"]
+    stats = {"clips": len(clips), "cycles": len(entries),
+             "screened_out": sum(e["decision"] == "dropped" for e in entries),
+             "capped": sum(e["decision"] == "not tuned" for e in entries), "tuned": 0, "kept": 0, "poor_fit": 0,
+             "neighbour_pass": bool(neighbour_pass), "warm_options": warm_options, "budget": budget, "seed": seed,
+             "threads": threads, "consistency": consistency, "max_mpjpe_m": max_mpjpe_m,
+             "max_cycles_per_clip": max_cycles_per_clip, "reference": None}
+    if not candidates:
+        raise ValueError("--mocap %s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
+                         % (mocap_dir, len(clips)))
+    reference = choose_reference(candidates)
+    order = [reference] + [e for e in candidates if e is not reference]
+    reference_x = None
+    samples = []
+    objectives = {}
+    for entry in order:
+        fit = fits[entry["clip"]]
+        objective = _native.make_cycle_objective(fit["fit"], entry["fit_cycle"], frames_per_cycle=frames_per_cycle)
+        if neighbour_pass:
+            objectives[id(entry)] = objective  # The second pass re-tunes on the same objective.
+        is_reference = entry is reference
+        warm = consistency == "reference" and not is_reference
+        start = reference_x.copy() if warm else objective.state.copy()
+        cycle_budget = budget * REFERENCE_BUDGET_FACTOR if (is_reference and consistency == "reference") else budget
+        doc = _tune(objective, start, cycle_budget, seed, threads, warm_options if warm else None, fit["path"],
+                    "reference" if warm else "defaults")
+        if is_reference:
+            reference_x = _vector(objective, doc)
+            stats["reference"] = "%s cycle %d (frames %d-%d)" % (entry["clip"], entry["cycle"],
+                                                                entry["start_frame"], entry["end_frame"])
+        stats["tuned"] += 1
+        entry["start"] = doc["fit"]["start"] + (" (reference)" if is_reference else "")
+        if _judge(entry, doc, max_mpjpe_m, stats):
+            samples.append((entry, doc))
+        say("%-40s cycle %2d  MPJPE %5.2f cm  %5.1f s  %s%s" % (
+            entry["clip"], entry["cycle"], 100 * entry["mpjpe_m"], entry["seconds"], entry["decision"],
+            (": " + entry["reason"]) if entry["reason"] else ""))
+    if not samples:
+        raise ValueError("--mocap %s: every tuned cycle was dropped (see the log)" % mocap_dir)
+    if neighbour_pass and len(samples) > 1:
+        samples = _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say)
+    # Ids follow the clips' sorted order and the cycles' order within a clip, not the tuning order.
+    clip_rank = {c["clip"]: i for i, c in enumerate(clips)}
+    samples.sort(key=lambda s: (clip_rank[s[0]["clip"]], s[0]["cycle"]))
+    lib_samples = []
+    for sid, (entry, doc) in enumerate(samples):
+        entry["sample_id"] = sid
+        lib_samples.append(lf.sample_from_params(doc, sid))
+    stats["kept"] = len(lib_samples)
+    stats["seconds"] = time.time() - began
+    return {"doc": lf.build_library(lib_samples), "entries": entries, "stats": stats}
+
+
+def format_log(outcome, command=None):
+    """The text of the build log: settings, totals, then one line per cycle."""
+    from ..cli.common import format_table
+
+    s = outcome["stats"]
+    lines = ["walktune library build-default log"]
+    if command:
+        lines.append("command: %s" % command)
+    lines.append("settings: budget %d evaluations per cycle (reference x%d), seed %d, %d chains, "
+                 "consistency %s%s (warm starts %s), at most %d cycles per clip, poor fit above %.1f cm MPJPE"
+                 % (s["budget"], REFERENCE_BUDGET_FACTOR if s["consistency"] == "reference" else 1,
+                    s["seed"], CHAINS, s["consistency"], " + neighbour pass" if s["neighbour_pass"] else "",
+                    ", ".join("%s %g" % kv for kv in sorted(s["warm_options"].items())),
+                    s["max_cycles_per_clip"], 100 * s["max_mpjpe_m"]))
+    lines.append("reference cycle: %s" % s["reference"])
+    lines.append("clips %d, cycles %d: %d dropped by the screen, %d not tuned (cap), %d tuned, %d dropped "
+                 "for a poor fit, %d kept as samples; %.0f s (%d threads)"
+                 % (s["clips"], s["cycles"], s["screened_out"], s["capped"], s["tuned"], s["poor_fit"],
+                    s["kept"], s["seconds"], s["threads"]))
+    lines.append("")
+    rows = []
+    for e in outcome["entries"]:
+        rows.append([e["clip"], e["cycle"], e["foot"], "%d-%d" % (e["start_frame"], e["end_frame"]),
+                     "-" if e["step_length_m"] is None else "%.3f" % e["step_length_m"],
+                     "-" if e["step_height_m"] is None else "%.3f" % e["step_height_m"],
+                     "-" if e["max_rise_m"] is None else "%.2f" % e["max_rise_m"],
+                     "-" if e["turn_deg"] is None else "%.0f" % e["turn_deg"],
+                     "%.2f" % (100 * e["mpjpe_m"]) if "mpjpe_m" in e else "-",
+                     e.get("sample_id", "-"), e["decision"], e["reason"]])
+    lines.append(format_table(["clip", "cycle", "foot", "frames", "step m", "lift m", "rise m", "turn deg",
+                               "MPJPE cm", "sample", "decision", "reason"], rows,
+                              align=["<", ">", "<", ">", ">", ">", ">", ">", ">", ">", "<", "<"]))
+    return "\n".join(lines) + "\n"
