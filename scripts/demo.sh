@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# The main job, headless: installs and builds as needed, imports a walking clip into a .blend with the
-# add-on and prints its gait analysis. Output goes to out/demo/ (or $WALKTUNE_DEMO_OUT).
+# The main job so far, headless: installs and builds as needed, then in one Blender batch run imports a
+# walking clip with the add-on (printing its gait analysis), tunes the procedural walk to its middle
+# gait cycle, adds the tuned set to the scene's gait library, and saves the .blend. Then it queries the
+# shipped default library for a longer, higher step and writes that walk as BVH on the clip's skeleton.
+# Output goes to out/demo/ (or $WALKTUNE_DEMO_OUT).
 # Uses ../shared/mocap/cmu_07_01_walk.bvh when that folder is beside the checkout; otherwise it first
 # synthesises a walk on the project's own fixture skeleton, so a plain clone runs it too.
 set -euo pipefail
@@ -21,7 +24,15 @@ if [ -z "$CLIP" ]; then
   fi
 fi
 
-echo "demo: importing $CLIP into $OUT/demo.blend"
+echo "demo: import, tune and library in Blender -> $OUT/demo.blend"
 blender -b --factory-startup --python-exit-code 1 --python addon/walktune/batch.py -- \
-  import "$CLIP" --save "$OUT/demo.blend"
-echo "demo: wrote $OUT/demo.blend"
+  import "$CLIP" tune library build -o "$OUT/demo_library.json" --save "$OUT/demo.blend"
+
+echo "demo: default library query (step 0.80 m, height 0.14 m) -> $OUT/query_walk.bvh"
+"$ROOT/scripts/walktune" library query addon/walktune/data/default_library.json \
+  --step-length 0.80 --step-height 0.14 -o "$OUT/query_params.json" > "$OUT/query.txt"
+sed -n '1,7p' "$OUT/query.txt"
+echo "(all 194 interpolated parameters: $OUT/query.txt)"
+"$ROOT/scripts/walktune" synth --params "$OUT/query_params.json" --skeleton "$CLIP" --cycles 3 \
+  -o "$OUT/query_walk.bvh"
+echo "demo: wrote $OUT/demo.blend, $OUT/demo_library.json, $OUT/query_walk.bvh"

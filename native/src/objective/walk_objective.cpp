@@ -2,10 +2,116 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "walktune/error.h"
 
 namespace walktune {
+namespace {
+
+// Fields of one joint in the FK buffers (each an array over the cycle's frames).
+enum FkField { kWx, kWy, kWz, kQw, kQx, kQy, kQz, kTerm, kFkFields };
+
+// Frames staged at a time: the local poses are frame-major (as the pose job writes them), so they are
+// first gathered into small contiguous arrays that the FK loop then reads with unit stride.
+constexpr int kStage = 32;
+
+// out[i] = weight * sqrt(d2[i]). Apart so the FK loop vectorises: std::sqrt keeps a scalar errno path
+// (the build does not use -fno-math-errno), while sqrtpd rounds exactly as sqrtsd does.
+inline void WeightedRoots(const double* d2, int n, double weight, double* out) {
+  int i = 0;
+#ifdef __SSE2__
+  const __m128d w = _mm_set1_pd(weight);
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(out + i, _mm_mul_pd(w, _mm_sqrt_pd(_mm_loadu_pd(d2 + i))));
+#endif
+  for (; i < n; ++i) out[i] = weight * std::sqrt(d2[i]);
+}
+
+// FK and weighted distance of joint j over frames [k0, k1), its parent's fields already computed.
+// Templated on the per-joint decisions so the frame loop has no branch and the compiler vectorises
+// it across frames. The arithmetic is Eigen's: q * v as v + w (2 u x v) + u x (2 u x v) and the
+// Hamilton product for rotations.
+template <bool kHasParent, bool kNeedRotation, bool kRestIdentity>
+void JointFrames(int j, int parent, int J, int K, int k0, int k1, const Eigen::Vector3d* t,
+                 const Eigen::Quaterniond* q, const Eigen::Quaterniond& rest, double weight,
+                 const double* target, const double* progression, double* fk) {
+  double* __restrict o = fk + size_t(j) * kFkFields * K;
+  const double* __restrict pf = fk + size_t(kHasParent ? parent : 0) * kFkFields * K;
+  const double* __restrict tx = target;
+  const double* __restrict ty = target + K;
+  const double* __restrict tz = target + 2 * K;
+  const double* __restrict prog = progression;
+  const double rw = rest.w(), rx = rest.x(), ry = rest.y(), rz = rest.z();
+  alignas(16) double sv[3][kStage], sq[4][kStage], d2[kStage];
+  for (int c0 = k0; c0 < k1; c0 += kStage) {
+    const int n = std::min(kStage, k1 - c0);
+    for (int i = 0; i < n; ++i) {
+      const double* tv = t[size_t(c0 + i) * J + j].data();
+      const double* qc = q[size_t(c0 + i) * J + j].coeffs().data();  // x, y, z, w.
+      sv[0][i] = tv[0], sv[1][i] = tv[1], sv[2][i] = tv[2];
+      sq[0][i] = qc[3], sq[1][i] = qc[0], sq[2][i] = qc[1], sq[3][i] = qc[2];
+    }
+    for (int i = 0; i < n; ++i) {
+      const int k = c0 + i;
+      double lw = sq[0][i], lx = sq[1][i], ly = sq[2][i], lz = sq[3][i];
+      if (!kRestIdentity) {
+        const double aw = rw * lw - rx * lx - ry * ly - rz * lz;
+        const double ax = rw * lx + rx * lw + ry * lz - rz * ly;
+        const double ay = rw * ly + ry * lw + rz * lx - rx * lz;
+        const double az = rw * lz + rz * lw + rx * ly - ry * lx;
+        lw = aw, lx = ax, ly = ay, lz = az;
+      }
+      const double vx = sv[0][i], vy = sv[1][i], vz = sv[2][i];
+      double px = vx, py = vy, pz = vz;
+      if (kHasParent) {
+        const double pw = pf[kQw * K + k], ux = pf[kQx * K + k], uy = pf[kQy * K + k], uz = pf[kQz * K + k];
+        const double cx = 2.0 * (uy * vz - uz * vy), cy = 2.0 * (uz * vx - ux * vz), cz = 2.0 * (ux * vy - uy * vx);
+        px = pf[kWx * K + k] + (vx + pw * cx + (uy * cz - uz * cy));
+        py = pf[kWy * K + k] + (vy + pw * cy + (uz * cx - ux * cz));
+        pz = pf[kWz * K + k] + (vz + pw * cz + (ux * cy - uy * cx));
+        if (kNeedRotation) {
+          o[kQw * K + k] = pw * lw - ux * lx - uy * ly - uz * lz;
+          o[kQx * K + k] = pw * lx + ux * lw + uy * lz - uz * ly;
+          o[kQy * K + k] = pw * ly + uy * lw + uz * lx - ux * lz;
+          o[kQz * K + k] = pw * lz + uz * lw + ux * ly - uy * lx;
+        }
+      } else if (kNeedRotation) {
+        o[kQw * K + k] = lw;
+        o[kQx * K + k] = lx;
+        o[kQy * K + k] = ly;
+        o[kQz * K + k] = lz;
+      }
+      o[kWx * K + k] = px;
+      o[kWy * K + k] = py;
+      o[kWz * K + k] = pz;
+      const double ex = px - tx[k], ey = (py - ty[k]) - prog[k], ez = pz - tz[k];
+      d2[i] = ex * ex + ey * ey + ez * ez;
+    }
+    WeightedRoots(d2, n, weight, o + kTerm * K + c0);
+  }
+}
+
+using JointFramesFn = void (*)(int, int, int, int, int, int, const Eigen::Vector3d*, const Eigen::Quaterniond*,
+                               const Eigen::Quaterniond&, double, const double*, const double*, double*);
+
+JointFramesFn SelectJointFrames(bool has_parent, bool need_rotation, bool rest_identity) {
+  static const JointFramesFn table[8] = {
+      JointFrames<false, false, false>, JointFrames<false, false, true>, JointFrames<false, true, false>,
+      JointFrames<false, true, true>,   JointFrames<true, false, false>, JointFrames<true, false, true>,
+      JointFrames<true, true, false>,   JointFrames<true, true, true>};
+  return table[(has_parent ? 4 : 0) + (need_rotation ? 2 : 0) + (rest_identity ? 1 : 0)];
+}
+
+Eigen::Vector3d WorldPosition(const std::vector<double>& fk, int j, int k, int K) {
+  const double* o = fk.data() + size_t(j) * kFkFields * K;
+  return Eigen::Vector3d(o[kWx * K + k], o[kWy * K + k], o[kWz * K + k]);
+}
+
+}  // namespace
 
 struct WalkObjective::Data {
   Skeleton skeleton;
@@ -17,6 +123,14 @@ struct WalkObjective::Data {
   int frames = 0, joints = 0;
   std::vector<int> all_frames;
   std::vector<int> interval_frames[1 << kIntervalCount];  // By phase-interval mask.
+  std::vector<FrameRange> interval_ranges[1 << kIntervalCount];  // The same frames as contiguous ranges.
+  std::vector<FrameRange> all_ranges;
+  std::vector<int> all_joints;
+  // Per joint, for the FK loop: whether any joint hangs below it (leaves need no world rotation),
+  // whether its rest rotation is the identity, and the target as structure-of-arrays over frames,
+  // target_soa[(j * 3 + axis) * K + k].
+  std::vector<uint8_t> has_children, rest_is_identity;
+  std::vector<double> target_soa;
   std::vector<int> fk_joints[kAllGroups + 1];            // By joint-group mask: groups + subtrees.
   uint32_t groups_of[kParamCount] = {};
   uint32_t intervals_of[kParamCount] = {};
@@ -54,8 +168,26 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
       IntervalFrames(i, K, &first, &end);
       for (int k = first; k < end; ++k) d->interval_frames[mask].push_back(k);
     }
-    std::sort(d->interval_frames[mask].begin(), d->interval_frames[mask].end());
+    std::vector<int>& frames = d->interval_frames[mask];
+    std::sort(frames.begin(), frames.end());
+    for (size_t i = 0; i < frames.size(); ++i) {
+      if (i == 0 || frames[i] != frames[i - 1] + 1) d->interval_ranges[mask].push_back({frames[i], frames[i]});
+      d->interval_ranges[mask].back().end = frames[i] + 1;
+    }
   }
+  d->all_ranges.push_back({0, K});
+  for (int j = 0; j < J; ++j) d->all_joints.push_back(j);
+  d->has_children.assign(J, 0);
+  d->rest_is_identity.assign(J, 1);
+  for (int j = 0; j < J; ++j) {
+    if (d->skeleton.parents[j] >= 0) d->has_children[d->skeleton.parents[j]] = 1;
+    const Eigen::Quaterniond& r = d->skeleton.rest_rotations[j];
+    d->rest_is_identity[j] = r.w() == 1.0 && r.x() == 0.0 && r.y() == 0.0 && r.z() == 0.0;
+  }
+  d->target_soa.resize(size_t(K) * J * 3);
+  for (int j = 0; j < J; ++j)
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < K; ++k) d->target_soa[(size_t(j) * 3 + a) * K + k] = d->target.positions[size_t(k) * J + j][a];
   // A group's joints and everything below them, in index order (parents before children).
   const std::vector<int>& parents = d->skeleton.parents;
   for (uint32_t mask = 0; mask <= kAllGroups; ++mask) {
@@ -83,10 +215,9 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
   for (Buffers* b : {&cur_, &prop_}) {
     b->t.assign(size_t(K) * J, Eigen::Vector3d::Zero());
     b->q.assign(size_t(K) * J, Eigen::Quaterniond::Identity());
-    b->wp.assign(size_t(K) * J, Eigen::Vector3d::Zero());
-    b->wq.assign(size_t(K) * J, Eigen::Quaterniond::Identity());
-    b->term.assign(size_t(K) * J, 0.0);
+    b->fk.assign(size_t(K) * J * kFkFields, 0.0);
     b->frame_sum.assign(K, 0.0);
+    b->progression.assign(K, 0.0);
   }
   pending_indices_.reserve(16);
   Reset(DefaultParams());
@@ -108,35 +239,32 @@ double WalkObjective::StepLengthMetres(const std::vector<double>& x) const {
   return x[kStepLength] * data_->rig.leg_length_m;
 }
 
-void WalkObjective::UpdateFrame(int frame, const std::vector<int>& joints, double step_length_m, Buffers* b) const {
+void WalkObjective::UpdateFrames(const std::vector<FrameRange>& ranges, const std::vector<int>& joints,
+                                 double step_length_m, Buffers* b) const {
   const Data& d = *data_;
-  const int J = d.joints;
-  const size_t base = size_t(frame) * J;
-  const double progression = 2.0 * step_length_m * double(frame) / double(d.frames);
+  const int J = d.joints, K = d.frames;
   const int* parents = d.skeleton.parents.data();
-  const Eigen::Vector3d* t = b->t.data() + base;
-  const Eigen::Quaterniond* q = b->q.data() + base;
-  Eigen::Vector3d* wp = b->wp.data() + base;
-  Eigen::Quaterniond* wq = b->wq.data() + base;
-  double* term = b->term.data() + base;
-  const Eigen::Vector3d* target = d.target.positions.data() + base;
+  double* progression = b->progression.data();
+  for (const FrameRange& r : ranges)
+    for (int k = r.first; k < r.end; ++k) progression[k] = 2.0 * step_length_m * double(k) / double(K);
+  // Joint-major: each joint's frames are independent of one another, its parent's are already done.
   for (int j : joints) {
     const int p = parents[j];
-    const Eigen::Quaterniond local = d.rest_identity ? q[j] : d.skeleton.rest_rotations[j] * q[j];
-    if (p < 0) {
-      wq[j] = local;
-      wp[j] = t[j];
-    } else {
-      wq[j] = wq[p] * local;
-      wp[j] = wp[p] + wq[p] * t[j];
-    }
-    Eigen::Vector3d e = wp[j] - target[j];
-    e.y() -= progression;
-    term[j] = d.weights[j] * e.norm();
+    const JointFramesFn fn = SelectJointFrames(p >= 0, d.has_children[j], d.rest_is_identity[j]);
+    const double* target = d.target_soa.data() + size_t(j) * 3 * K;
+    for (const FrameRange& r : ranges)
+      fn(j, p, J, K, r.first, r.end, b->t.data(), b->q.data(), d.skeleton.rest_rotations[j], d.weights[j], target,
+         progression, b->fk.data());
   }
-  double s = 0.0;
-  for (int j = 0; j < J; ++j) s += term[j];
-  b->frame_sum[frame] = s;
+  // Frame sums over every joint in index order, as a frame-by-frame loop would add them.
+  double* sum = b->frame_sum.data();
+  for (const FrameRange& r : ranges) {
+    for (int k = r.first; k < r.end; ++k) sum[k] = 0.0;
+    for (int j = 0; j < J; ++j) {
+      const double* term = b->fk.data() + (size_t(j) * kFkFields + kTerm) * K;
+      for (int k = r.first; k < r.end; ++k) sum[k] += term[k];
+    }
+  }
 }
 
 void WalkObjective::FullEvaluate(const std::vector<double>& x, Buffers* b) const {
@@ -151,7 +279,7 @@ void WalkObjective::FullEvaluate(const std::vector<double>& x, Buffers* b) const
   job.out_rotations = b->q.data();
   if (!job.Run()) throw Error("walk objective: the walk procedure rejected its input");
   const double L = StepLengthMetres(x);
-  for (int k = 0; k < d.frames; ++k) UpdateFrame(k, d.fk_joints[kAllGroups], L, b);
+  UpdateFrames(d.all_ranges, d.all_joints, L, b);
 }
 
 double WalkObjective::Reset(const std::vector<double>& x) {
@@ -175,21 +303,30 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
   return total;
 }
 
-void WalkObjective::RestorePending() {
-  if (!pending_) return;
-  const int J = data_->joints;
+// Copies the pending frames and joints of `from` into `to`.
+void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
+  const int J = data_->joints, K = data_->frames;
   for (int k : *pending_frames_) {
     const size_t base = size_t(k) * J;
     for (int j : *pending_joints_) {
-      const size_t i = base + j;
-      prop_.t[i] = cur_.t[i];
-      prop_.q[i] = cur_.q[i];
-      prop_.wp[i] = cur_.wp[i];
-      prop_.wq[i] = cur_.wq[i];
-      prop_.term[i] = cur_.term[i];
+      to->t[base + j] = from.t[base + j];
+      to->q[base + j] = from.q[base + j];
     }
-    prop_.frame_sum[k] = cur_.frame_sum[k];
   }
+  for (const FrameRange& r : *pending_ranges_) {
+    const size_t n = size_t(r.end - r.first) * sizeof(double);
+    for (int j : *pending_joints_)
+      for (int f = 0; f < kFkFields; ++f) {
+        const size_t at = (size_t(j) * kFkFields + f) * K + r.first;
+        std::memcpy(to->fk.data() + at, from.fk.data() + at, n);
+      }
+    std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n);
+  }
+}
+
+void WalkObjective::RestorePending() {
+  if (!pending_) return;
+  CopyPending(cur_, &prop_);
   for (int i : pending_indices_) xp_[i] = x_[i];
   pending_ = false;
 }
@@ -208,6 +345,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
   }
   pending_ = true;
   pending_frames_ = &d.interval_frames[groups ? intervals : 0];
+  pending_ranges_ = &d.interval_ranges[groups ? intervals : 0];
   pending_joints_ = &d.fk_joints[groups];
   if (!pending_frames_->empty() && !pending_joints_->empty()) {
     WalkPoseJob job;
@@ -222,7 +360,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     job.out_rotations = prop_.q.data();
     if (!job.Run()) throw Error("walk objective: the walk procedure rejected a proposal (a value out of bounds?)");
     const double L = StepLengthMetres(xp_);
-    for (int k : *pending_frames_) UpdateFrame(k, *pending_joints_, L, &prop_);
+    UpdateFrames(*pending_ranges_, *pending_joints_, L, &prop_);
   }
   prop_total_ = 0.0;
   for (double s : prop_.frame_sum) prop_total_ += s;
@@ -231,19 +369,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
 
 void WalkObjective::Accept() {
   if (!pending_) return;
-  const int J = data_->joints;
-  for (int k : *pending_frames_) {
-    const size_t base = size_t(k) * J;
-    for (int j : *pending_joints_) {
-      const size_t i = base + j;
-      cur_.t[i] = prop_.t[i];
-      cur_.q[i] = prop_.q[i];
-      cur_.wp[i] = prop_.wp[i];
-      cur_.wq[i] = prop_.wq[i];
-      cur_.term[i] = prop_.term[i];
-    }
-    cur_.frame_sum[k] = prop_.frame_sum[k];
-  }
+  CopyPending(prop_, &cur_);
   for (int i : pending_indices_) x_[i] = xp_[i];
   total_ = prop_total_;
   pending_ = false;
@@ -260,7 +386,7 @@ FitReport WalkObjective::Report() const {
   for (int k = 0; k < K; ++k) {
     const double progression = 2.0 * L * double(k) / double(K);
     for (int j = 0; j < J; ++j) {
-      Eigen::Vector3d e = cur_.wp[size_t(k) * J + j] - d.target.positions[size_t(k) * J + j];
+      Eigen::Vector3d e = WorldPosition(cur_.fk, j, k, K) - d.target.positions[size_t(k) * J + j];
       e.y() -= progression;
       const double dist = e.norm();
       sum += dist;
@@ -282,9 +408,12 @@ FitReport WalkObjective::Report() const {
 std::vector<Eigen::Vector3d> WalkObjective::ProcedurePositions() const {
   const Data& d = *data_;
   const double L = StepLengthMetres(x_);
-  std::vector<Eigen::Vector3d> out(cur_.wp);
+  std::vector<Eigen::Vector3d> out(size_t(d.frames) * d.joints);
   for (int k = 0; k < d.frames; ++k)
-    for (int j = 0; j < d.joints; ++j) out[size_t(k) * d.joints + j].y() -= 2.0 * L * double(k) / double(d.frames);
+    for (int j = 0; j < d.joints; ++j) {
+      out[size_t(k) * d.joints + j] = WorldPosition(cur_.fk, j, k, d.frames);
+      out[size_t(k) * d.joints + j].y() -= 2.0 * L * double(k) / double(d.frames);
+    }
   return out;
 }
 
@@ -292,31 +421,29 @@ double WalkObjective::FkDistance(const Eigen::Vector3d* local_translations, cons
                                  double step_length_m) const {
   const Data& d = *data_;
   const int J = d.joints, K = d.frames;
+  // The same loop as an evaluation, on the caller's poses. Scratch per thread, allocated once: this is
+  // const and may run on several threads at a time.
+  thread_local Buffers scratch;
+  scratch.fk.resize(size_t(K) * J * kFkFields);
+  scratch.frame_sum.resize(K);
+  scratch.progression.resize(K);
   const int* parents = d.skeleton.parents.data();
-  std::vector<Eigen::Vector3d> wp(J);
-  std::vector<Eigen::Quaterniond> wq(J);
-  double total = 0.0;
-  for (int k = 0; k < K; ++k) {
-    const size_t base = size_t(k) * J;
-    const double progression = 2.0 * step_length_m * double(k) / double(K);
-    double s = 0.0;
-    for (int j = 0; j < J; ++j) {
-      const int p = parents[j];
-      const Eigen::Quaterniond local =
-          d.rest_identity ? local_rotations[base + j] : d.skeleton.rest_rotations[j] * local_rotations[base + j];
-      if (p < 0) {
-        wq[j] = local;
-        wp[j] = local_translations[base + j];
-      } else {
-        wq[j] = wq[p] * local;
-        wp[j] = wp[p] + wq[p] * local_translations[base + j];
-      }
-      Eigen::Vector3d e = wp[j] - d.target.positions[base + j];
-      e.y() -= progression;
-      s += d.weights[j] * e.norm();
-    }
-    total += s;
+  double* progression = scratch.progression.data();
+  for (int k = 0; k < K; ++k) progression[k] = 2.0 * step_length_m * double(k) / double(K);
+  for (int j = 0; j < J; ++j) {
+    const int p = parents[j];
+    SelectJointFrames(p >= 0, d.has_children[j], d.rest_is_identity[j])(
+        j, p, J, K, 0, K, local_translations, local_rotations, d.skeleton.rest_rotations[j], d.weights[j],
+        d.target_soa.data() + size_t(j) * 3 * K, progression, scratch.fk.data());
   }
+  double* sum = scratch.frame_sum.data();
+  for (int k = 0; k < K; ++k) sum[k] = 0.0;
+  for (int j = 0; j < J; ++j) {
+    const double* term = scratch.fk.data() + (size_t(j) * kFkFields + kTerm) * K;
+    for (int k = 0; k < K; ++k) sum[k] += term[k];
+  }
+  double total = 0.0;
+  for (int k = 0; k < K; ++k) total += sum[k];
   return total;
 }
 

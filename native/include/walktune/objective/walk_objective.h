@@ -75,19 +75,27 @@ class WalkObjective final : public IncrementalObjective {
   struct Data;  // Immutable, shared between clones.
 
  private:
+  // Cached state of one evaluation. Local poses are frame-major as WalkPoseJob writes them; FK results
+  // are joint-major structure-of-arrays over frames, fk[(j * kFkFields + field) * K + k], so the FK loop
+  // runs over independent frames (no dependency chain, vectorisable) and a proposal touches contiguous
+  // frame ranges.
   struct Buffers {
     std::vector<Eigen::Vector3d> t;    // Local translations.
     std::vector<Eigen::Quaterniond> q; // Local pose rotations.
-    std::vector<Eigen::Vector3d> wp;   // World positions.
-    std::vector<Eigen::Quaterniond> wq;// World rotations.
-    std::vector<double> term;          // Weighted distance per frame and joint.
-    std::vector<double> frame_sum;     // Per frame.
+    std::vector<double> fk;            // World position, world rotation and weighted distance per joint.
+    std::vector<double> frame_sum;     // Per frame, summed over joints in index order.
+    std::vector<double> progression;   // Scratch: the walking frame's progression per frame.
+  };
+  struct FrameRange {
+    int first, end;
   };
 
   void FullEvaluate(const std::vector<double>& x, Buffers* b) const;
-  // FK, distances and frame sums of `joints` on `frame` of `b` (their parents already up to date).
-  void UpdateFrame(int frame, const std::vector<int>& joints, double step_length_m, Buffers* b) const;
+  // FK, distances and frame sums of `joints` on the frames of `ranges` (their parents up to date).
+  void UpdateFrames(const std::vector<FrameRange>& ranges, const std::vector<int>& joints, double step_length_m,
+                    Buffers* b) const;
   double StepLengthMetres(const std::vector<double>& x) const;
+  void CopyPending(const Buffers& from, Buffers* to) const;
   void RestorePending();
 
   std::shared_ptr<const Data> data_;
@@ -97,6 +105,7 @@ class WalkObjective final : public IncrementalObjective {
   // The proposal not yet accepted or discarded: the frames and joints where prop_ differs from cur_.
   bool pending_ = false;
   const std::vector<int>* pending_frames_ = nullptr;
+  const std::vector<FrameRange>* pending_ranges_ = nullptr;
   const std::vector<int>* pending_joints_ = nullptr;
   std::vector<int> pending_indices_;
 };
