@@ -38,7 +38,7 @@ def main():
                                    "--threads", str(args.threads)], env=env, capture_output=True, text=True)
             wall = time.perf_counter() - started
             if proc.returncode != 0:
-                print("%-40s failed: %s" % (os.path.basename(clip), proc.stderr.strip()))
+                print("%-40s failed (exit %d): %s" % (os.path.basename(clip), proc.returncode, (proc.stderr + proc.stdout).strip()[-300:]))
                 continue
             with open(out) as handle:
                 doc = json.load(handle)

@@ -36,14 +36,25 @@ def test_quaternion_mode_equals_the_bundled_importer():
                                    np.array(theirs.data.bones[name].matrix_local), atol=1e-5)
         np.testing.assert_allclose(ours.data.bones[name].tail_local, theirs.data.bones[name].tail_local, atol=1e-5)
 
-    def keys(obj):
-        return {(c.data_path, c.array_index): np.array([k.co for k in c.keyframe_points])
-                for c in fcurves.action_fcurves(obj)}
+    def curves(obj):
+        return {(c.data_path, c.array_index): c for c in fcurves.action_fcurves(obj)}
 
-    ours_keys, theirs_keys = keys(ours), keys(theirs)
-    assert set(ours_keys) == set(theirs_keys)
-    for curve, values in ours_keys.items():
-        np.testing.assert_allclose(values, theirs_keys[curve], atol=1e-5, err_msg=str(curve))
+    ours_curves, theirs_curves = curves(ours), curves(theirs)
+    assert set(ours_curves) == set(theirs_curves)
+    collapsed = 0
+    for key, curve in ours_curves.items():
+        theirs_keys = np.array([k.co for k in theirs_curves[key].keyframe_points])
+        if len(curve.keyframe_points) == 1:
+            # A still channel keyed once: the bundled importer's keys all hold that one value.
+            collapsed += 1
+            assert curve.keyframe_points[0].co[0] == theirs_keys[0, 0]
+            np.testing.assert_allclose(theirs_keys[:, 1], curve.keyframe_points[0].co[1], atol=1e-5,
+                                       err_msg=str(key))
+            continue
+        values = np.array([k.co for k in curve.keyframe_points])
+        np.testing.assert_allclose(values, theirs_keys, atol=1e-5, err_msg=str(key))
+    # The CMU clips hold some joints still (e.g. the zero-length hip joints): those are collapsed.
+    assert 0 < collapsed < len(ours_curves)
 
 
 def test_detected_unit_scale_and_gait_analysis_stored():
@@ -66,8 +77,22 @@ def test_detected_unit_scale_and_gait_analysis_stored():
 
 
 def test_every_joint_keyed_on_every_frame():
-    obj = support.walktune_import(support.shared_clip("cmu_02_01_walk.bvh"), scale=support.CMU_UNIT)
+    path = support.shared_clip("cmu_02_01_walk.bvh")
+    obj = support.walktune_import(path, scale=support.CMU_UNIT, still_channels_one_key=False)
     curves = fcurves.action_fcurves(obj)
     # Hips: location and rotation; every other joint: rotation (31 joints, Euler).
     assert len(curves) == 3 + 31 * 3
     assert {len(c.keyframe_points) for c in curves} == {344}
+
+    # By default a channel that never changes gets one key holding the same value on every frame.
+    still = support.walktune_import(path, scale=support.CMU_UNIT)
+    by_key = {(c.data_path, c.array_index): c for c in curves}
+    counts = set()
+    for curve in fcurves.action_fcurves(still):
+        full = by_key[(curve.data_path, curve.array_index)]
+        counts.add(len(curve.keyframe_points))
+        if len(curve.keyframe_points) == 1:
+            values = np.array([k.co[1] for k in full.keyframe_points])
+            assert np.all(values == curve.keyframe_points[0].co[1])
+            assert curve.evaluate(200.0) == values[199]
+    assert counts == {1, 344}

@@ -78,8 +78,12 @@ class ActionWriter:
                 fcurve.group = self._group(group_name)
             return fcurve
 
-    def add_curves(self, data_path, times, values, group_name="", interpolation="LINEAR"):
+    def add_curves(self, data_path, times, values, group_name="", interpolation="LINEAR",
+                   collapse_constant=False):
         """Adds one F-curve per column of `values` (n keys x k components) at frames `times` (n).
+
+        With `collapse_constant`, a column whose values are all equal (as stored, in single
+        precision) gets one key at the first time: it evaluates to the same value on every frame.
 
         Returns the created F-curves, in index order.
         """
@@ -98,8 +102,15 @@ class ActionWriter:
         for index in range(values.shape[1]):
             fcurve = self._new_fcurve(data_path, index, group_name)
             points = fcurve.keyframe_points
+            column = values[:, index]
+            if collapse_constant and key_count > 1 and np.all(column == column[0]):
+                points.add(1)
+                points.foreach_set("co", np.array([times[0], column[0]], dtype=np.float32))
+                points.foreach_set("interpolation", modes[:1])
+                curves.append(fcurve)
+                continue
             points.add(key_count)
-            coords[1::2] = values[:, index]
+            coords[1::2] = column
             points.foreach_set("co", coords)
             points.foreach_set("interpolation", modes)
             # Bezier keys need their handles computed from the new keys (they start at the origin

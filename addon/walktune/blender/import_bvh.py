@@ -76,7 +76,8 @@ def _remove_datablocks(created):
 
 
 def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up="Y", rotate_mode="NATIVE",
-                    frame_start=1, use_fps_scale=False, update_scene_fps=True, update_scene_duration=True):
+                    frame_start=1, use_fps_scale=False, update_scene_fps=True, update_scene_duration=True,
+                    still_channels_one_key=True):
     """Imports one BVH file into the active collection; returns (armature object, info, warnings).
 
     Raises ImportFailed with a one-line message, with the scene unchanged, when the clip cannot be
@@ -117,7 +118,7 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
     created = []
     try:
         built = armature_build.build_armature(context, name, clip, rotate_mode, created)
-        motion_keys.write_motion(built, clip, name, times, created)
+        motion_keys.write_motion(built, clip, name, times, created, still_channels_one_key=still_channels_one_key)
         info = {
             "source": filepath,
             "name": os.path.basename(filepath),
@@ -242,6 +243,12 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         description="Set the scene's frame range to the clip's frames",
         default=True,
     )
+    still_channels_one_key: BoolProperty(
+        name="One Key for Still Channels",
+        description=("A channel whose value never changes over the clip gets a single key instead of "
+                     "one per frame: the same motion, a lighter Action"),
+        default=True,
+    )
 
     def execute(self, context):
         try:
@@ -249,7 +256,8 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
                 context, self.filepath, scale=self.scale, axis_forward=self.axis_forward,
                 axis_up=self.axis_up, rotate_mode=self.rotate_mode, frame_start=self.frame_start,
                 use_fps_scale=self.use_fps_scale, update_scene_fps=self.update_scene_fps,
-                update_scene_duration=self.update_scene_duration)
+                update_scene_duration=self.update_scene_duration,
+                still_channels_one_key=self.still_channels_one_key)
         except ImportFailed as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}

@@ -15,12 +15,13 @@ def key_times(frame_count, frame_start, time_scale=1.0):
     return float(frame_start) + np.arange(frame_count, dtype=np.float64) * float(time_scale)
 
 
-def write_motion(built, clip, action_name, times, created):
+def write_motion(built, clip, action_name, times, created, still_channels_one_key=False):
     """Keys every joint of `clip` on `built.obj` at scene frames `times` in a new Action.
 
     Location is keyed only for joints the file animates the position of (as the bundled importer
     does); rotation for every joint, in the pose bone's rotation mode. The Action is appended to
-    `created` as soon as it exists.
+    `created` as soon as it exists. With `still_channels_one_key`, a channel whose keys would all be
+    the same value gets one key (an F-curve holds its only key's value on every frame).
     """
     translations = np.asarray(clip.translations, dtype=np.float64)
     frame_count = translations.shape[0]
@@ -51,7 +52,8 @@ def write_motion(built, clip, action_name, times, created):
         prefix = 'pose.bones["%s"].' % bpy.utils.escape_identifier(bone_name)
         group = bone_name
         if jnt in location_of:
-            writer.add_curves(prefix + "location", times, basis_loc[:, location_of[jnt]], group)
+            writer.add_curves(prefix + "location", times, basis_loc[:, location_of[jnt]], group,
+                              collapse_constant=still_channels_one_key)
         prop, values = rotation_of[jnt]
-        writer.add_curves(prefix + prop, times, values, group)
+        writer.add_curves(prefix + prop, times, values, group, collapse_constant=still_channels_one_key)
     return writer.action

@@ -31,7 +31,8 @@ EulerAxes AxesOf(BasisMode mode) {
 // as Blender's own matrix-to-Euler conversion does.
 void MatrixToEuler(const Eigen::Matrix3d& m, const EulerAxes& ax, double out[3]) {
   const double m_ii = m(ax.i, ax.i), m_ji = m(ax.j, ax.i);
-  const double cos_b = std::hypot(m_ii, m_ji);
+  // Entries of a rotation matrix are bounded by 1, so the plain formula cannot overflow (hypot is slower).
+  const double cos_b = std::sqrt(m_ii * m_ii + m_ji * m_ji);
   double a, c;
   const double b = std::atan2(-ax.e * m(ax.k, ax.i), cos_b);
   if (cos_b < 1e-9) {

@@ -16,83 +16,169 @@ namespace {
 // Fields of one joint in the FK buffers (each an array over the cycle's frames).
 enum FkField { kWx, kWy, kWz, kQw, kQx, kQy, kQz, kTerm, kFkFields };
 
-// Frames staged at a time: the local poses are frame-major (as the pose job writes them), so they are
-// first gathered into small contiguous arrays that the FK loop then reads with unit stride.
-constexpr int kStage = 32;
-
-// out[i] = weight * sqrt(d2[i]). Apart so the FK loop vectorises: std::sqrt keeps a scalar errno path
-// (the build does not use -fno-math-errno), while sqrtpd rounds exactly as sqrtsd does.
-inline void WeightedRoots(const double* d2, int n, double weight, double* out) {
-  int i = 0;
+// Two frames at a time in SSE2 registers (part of x86-64's baseline, so no machine-specific flags), or
+// one frame as a plain double: the FK loop below is written once over this type. The compiler does not
+// vectorise that loop by itself (std::sqrt keeps a scalar errno path without -fno-math-errno), and
+// packed operations round exactly as scalar ones do, so both widths give the same bits.
 #ifdef __SSE2__
-  const __m128d w = _mm_set1_pd(weight);
-  for (; i + 2 <= n; i += 2) _mm_storeu_pd(out + i, _mm_mul_pd(w, _mm_sqrt_pd(_mm_loadu_pd(d2 + i))));
+struct Pack2 {
+  __m128d v;
+  static constexpr int kWidth = 2;
+  static Pack2 Load(const double* p) { return {_mm_loadu_pd(p)}; }
+  static Pack2 Set(double x) { return {_mm_set1_pd(x)}; }
+  void Store(double* p) const { _mm_storeu_pd(p, v); }
+  friend Pack2 operator+(Pack2 a, Pack2 b) { return {_mm_add_pd(a.v, b.v)}; }
+  friend Pack2 operator-(Pack2 a, Pack2 b) { return {_mm_sub_pd(a.v, b.v)}; }
+  friend Pack2 operator*(Pack2 a, Pack2 b) { return {_mm_mul_pd(a.v, b.v)}; }
+  friend Pack2 Sqrt(Pack2 a) { return {_mm_sqrt_pd(a.v)}; }
+  // Frames k and k + 1 of frame-major poses (stride in doubles), transposed in registers.
+  static void LoadVector(const double* a, size_t stride, Pack2* x, Pack2* y, Pack2* z) {
+    const __m128d a01 = _mm_loadu_pd(a), b01 = _mm_loadu_pd(a + stride);
+    x->v = _mm_unpacklo_pd(a01, b01);
+    y->v = _mm_unpackhi_pd(a01, b01);
+    z->v = _mm_loadh_pd(_mm_load_sd(a + 2), a + stride + 2);
+  }
+  static void LoadQuaternion(const double* a, size_t stride, Pack2* w, Pack2* x, Pack2* y, Pack2* z) {
+    const __m128d axy = _mm_loadu_pd(a), bxy = _mm_loadu_pd(a + stride);
+    const __m128d azw = _mm_loadu_pd(a + 2), bzw = _mm_loadu_pd(a + stride + 2);
+    x->v = _mm_unpacklo_pd(axy, bxy);
+    y->v = _mm_unpackhi_pd(axy, bxy);
+    z->v = _mm_unpacklo_pd(azw, bzw);
+    w->v = _mm_unpackhi_pd(azw, bzw);
+  }
+};
 #endif
-  for (; i < n; ++i) out[i] = weight * std::sqrt(d2[i]);
+struct Pack1 {
+  double v;
+  static constexpr int kWidth = 1;
+  static Pack1 Load(const double* p) { return {*p}; }
+  static Pack1 Set(double x) { return {x}; }
+  void Store(double* p) const { *p = v; }
+  friend Pack1 operator+(Pack1 a, Pack1 b) { return {a.v + b.v}; }
+  friend Pack1 operator-(Pack1 a, Pack1 b) { return {a.v - b.v}; }
+  friend Pack1 operator*(Pack1 a, Pack1 b) { return {a.v * b.v}; }
+  friend Pack1 Sqrt(Pack1 a) { return {std::sqrt(a.v)}; }
+  static void LoadVector(const double* a, size_t, Pack1* x, Pack1* y, Pack1* z) {
+    x->v = a[0], y->v = a[1], z->v = a[2];
+  }
+  static void LoadQuaternion(const double* a, size_t, Pack1* w, Pack1* x, Pack1* y, Pack1* z) {
+    x->v = a[0], y->v = a[1], z->v = a[2], w->v = a[3];  // Eigen stores x, y, z, w.
+  }
+};
+
+// Per-joint constants of the FK loop.
+struct JointConstants {
+  double rw, rx, ry, rz;  // Rest rotation.
+  double weight;
+};
+
+// Hamilton product a * b, with Eigen's grouping of the terms for double quaternions on SSE2 and NEON
+// (Geometry_SIMD.h): the objective then gives the bits Eigen's own quaternion product gives, so values,
+// annealing paths and the shipped gait library do not depend on which FK computed them.
+template <typename P>
+inline void Multiply(P aw, P ax, P ay, P az, P bw, P bx, P by, P bz, P* w, P* x, P* y, P* z) {
+  *x = (aw * bx + ay * bz) - (az * by - ax * bw);
+  *y = (aw * by + ay * bw) + (az * bx - ax * bz);
+  *z = (aw * bz - ay * bx) + (az * bw + ax * by);
+  *w = (aw * bw - ay * by) - (az * bz + ax * bx);
+}
+
+// FK and weighted distance of frames [k, k + P::kWidth) of one joint. The local poses are frame-major
+// (as the pose job writes them): tv and qv point at frame k's, the next frame's are a row further.
+// Target and progression are indexed by the cycle frame k (field stride K); the FK fields by kf (field
+// stride Kf), the same frame in a buffer that may hold only a block of frames. The arithmetic is
+// Eigen's: q * v as v + w (2 u x v) + u x (2 u x v), and Multiply for rotations.
+template <typename P, bool kHasParent, bool kNeedRotation, bool kRestIdentity>
+inline void JointPack(int k, int K, int kf, int Kf, const double* tv, size_t t_row, const double* qv, size_t q_row,
+                      const JointConstants& c, const double* __restrict pf, const double* __restrict target,
+                      const double* __restrict prog, double* __restrict o) {
+  P lw, lx, ly, lz, vx, vy, vz;
+  P::LoadQuaternion(qv, q_row, &lw, &lx, &ly, &lz);
+  P::LoadVector(tv, t_row, &vx, &vy, &vz);
+  if (!kRestIdentity) {
+    const P rw = P::Set(c.rw), rx = P::Set(c.rx), ry = P::Set(c.ry), rz = P::Set(c.rz);
+    P aw, ax, ay, az;
+    Multiply(rw, rx, ry, rz, lw, lx, ly, lz, &aw, &ax, &ay, &az);
+    lw = aw, lx = ax, ly = ay, lz = az;
+  }
+  P px = vx, py = vy, pz = vz;
+  if (kHasParent) {
+    const P pw = P::Load(pf + kQw * Kf + kf), ux = P::Load(pf + kQx * Kf + kf), uy = P::Load(pf + kQy * Kf + kf),
+            uz = P::Load(pf + kQz * Kf + kf);
+    const P two = P::Set(2.0);
+    const P cx = two * (uy * vz - uz * vy), cy = two * (uz * vx - ux * vz), cz = two * (ux * vy - uy * vx);
+    px = P::Load(pf + kWx * Kf + kf) + (vx + pw * cx + (uy * cz - uz * cy));
+    py = P::Load(pf + kWy * Kf + kf) + (vy + pw * cy + (uz * cx - ux * cz));
+    pz = P::Load(pf + kWz * Kf + kf) + (vz + pw * cz + (ux * cy - uy * cx));
+    if (kNeedRotation) {
+      P qw, qx, qy, qz;
+      Multiply(pw, ux, uy, uz, lw, lx, ly, lz, &qw, &qx, &qy, &qz);
+      qw.Store(o + kQw * Kf + kf);
+      qx.Store(o + kQx * Kf + kf);
+      qy.Store(o + kQy * Kf + kf);
+      qz.Store(o + kQz * Kf + kf);
+    }
+  } else if (kNeedRotation) {
+    lw.Store(o + kQw * Kf + kf);
+    lx.Store(o + kQx * Kf + kf);
+    ly.Store(o + kQy * Kf + kf);
+    lz.Store(o + kQz * Kf + kf);
+  }
+  px.Store(o + kWx * Kf + kf);
+  py.Store(o + kWy * Kf + kf);
+  pz.Store(o + kWz * Kf + kf);
+  const P ex = px - P::Load(target + k), ey = (py - P::Load(target + K + k)) - P::Load(prog + k),
+          ez = pz - P::Load(target + 2 * K + k);
+  (P::Set(c.weight) * Sqrt(ex * ex + ey * ey + ez * ez)).Store(o + kTerm * Kf + kf);
 }
 
 // FK and weighted distance of joint j over frames [k0, k1), its parent's fields already computed.
-// Templated on the per-joint decisions so the frame loop has no branch and the compiler vectorises
-// it across frames. The arithmetic is Eigen's: q * v as v + w (2 u x v) + u x (2 u x v) and the
-// Hamilton product for rotations.
+// Templated on the per-joint decisions so the frame loop has no branch.
 template <bool kHasParent, bool kNeedRotation, bool kRestIdentity>
 void JointFrames(int j, int parent, int J, int K, int k0, int k1, const Eigen::Vector3d* t,
                  const Eigen::Quaterniond* q, const Eigen::Quaterniond& rest, double weight,
                  const double* target, const double* progression, double* fk) {
-  double* __restrict o = fk + size_t(j) * kFkFields * K;
-  const double* __restrict pf = fk + size_t(kHasParent ? parent : 0) * kFkFields * K;
-  const double* __restrict tx = target;
-  const double* __restrict ty = target + K;
-  const double* __restrict tz = target + 2 * K;
-  const double* __restrict prog = progression;
-  const double rw = rest.w(), rx = rest.x(), ry = rest.y(), rz = rest.z();
-  alignas(16) double sv[3][kStage], sq[4][kStage], d2[kStage];
-  for (int c0 = k0; c0 < k1; c0 += kStage) {
-    const int n = std::min(kStage, k1 - c0);
-    for (int i = 0; i < n; ++i) {
-      const double* tv = t[size_t(c0 + i) * J + j].data();
-      const double* qc = q[size_t(c0 + i) * J + j].coeffs().data();  // x, y, z, w.
-      sv[0][i] = tv[0], sv[1][i] = tv[1], sv[2][i] = tv[2];
-      sq[0][i] = qc[3], sq[1][i] = qc[0], sq[2][i] = qc[1], sq[3][i] = qc[2];
-    }
-    for (int i = 0; i < n; ++i) {
-      const int k = c0 + i;
-      double lw = sq[0][i], lx = sq[1][i], ly = sq[2][i], lz = sq[3][i];
-      if (!kRestIdentity) {
-        const double aw = rw * lw - rx * lx - ry * ly - rz * lz;
-        const double ax = rw * lx + rx * lw + ry * lz - rz * ly;
-        const double ay = rw * ly + ry * lw + rz * lx - rx * lz;
-        const double az = rw * lz + rz * lw + rx * ly - ry * lx;
-        lw = aw, lx = ax, ly = ay, lz = az;
-      }
-      const double vx = sv[0][i], vy = sv[1][i], vz = sv[2][i];
-      double px = vx, py = vy, pz = vz;
-      if (kHasParent) {
-        const double pw = pf[kQw * K + k], ux = pf[kQx * K + k], uy = pf[kQy * K + k], uz = pf[kQz * K + k];
-        const double cx = 2.0 * (uy * vz - uz * vy), cy = 2.0 * (uz * vx - ux * vz), cz = 2.0 * (ux * vy - uy * vx);
-        px = pf[kWx * K + k] + (vx + pw * cx + (uy * cz - uz * cy));
-        py = pf[kWy * K + k] + (vy + pw * cy + (uz * cx - ux * cz));
-        pz = pf[kWz * K + k] + (vz + pw * cz + (ux * cy - uy * cx));
-        if (kNeedRotation) {
-          o[kQw * K + k] = pw * lw - ux * lx - uy * ly - uz * lz;
-          o[kQx * K + k] = pw * lx + ux * lw + uy * lz - uz * ly;
-          o[kQy * K + k] = pw * ly + uy * lw + uz * lx - ux * lz;
-          o[kQz * K + k] = pw * lz + uz * lw + ux * ly - uy * lx;
-        }
-      } else if (kNeedRotation) {
-        o[kQw * K + k] = lw;
-        o[kQx * K + k] = lx;
-        o[kQy * K + k] = ly;
-        o[kQz * K + k] = lz;
-      }
-      o[kWx * K + k] = px;
-      o[kWy * K + k] = py;
-      o[kWz * K + k] = pz;
-      const double ex = px - tx[k], ey = (py - ty[k]) - prog[k], ez = pz - tz[k];
-      d2[i] = ex * ex + ey * ey + ez * ez;
-    }
-    WeightedRoots(d2, n, weight, o + kTerm * K + c0);
-  }
+  double* o = fk + size_t(j) * kFkFields * K;
+  const double* pf = fk + size_t(kHasParent ? parent : 0) * kFkFields * K;
+  const JointConstants c{rest.w(), rest.x(), rest.y(), rest.z(), weight};
+  const size_t t_row = size_t(J) * 3, q_row = size_t(J) * 4;
+  const double* tv = t[size_t(k0) * J + j].data();
+  const double* qv = q[size_t(k0) * J + j].coeffs().data();
+  int k = k0;
+#ifdef __SSE2__
+  for (; k + 2 <= k1; k += 2, tv += 2 * t_row, qv += 2 * q_row)
+    JointPack<Pack2, kHasParent, kNeedRotation, kRestIdentity>(k, K, k, K, tv, t_row, qv, q_row, c, pf, target,
+                                                               progression, o);
+#endif
+  for (; k < k1; ++k, tv += t_row, qv += q_row)
+    JointPack<Pack1, kHasParent, kNeedRotation, kRestIdentity>(k, K, k, K, tv, t_row, qv, q_row, c, pf, target,
+                                                               progression, o);
+}
+
+// Frames per block of the stand-alone FK (FkDistance), whose results are only summed: a block's FK
+// fields for every joint stay in L1 while the poses stream through once, frame-major.
+constexpr int kBlock = 8;
+
+// Like JointFrames, for frames [k0, k0 + n) (n <= kBlock) into a block buffer of kBlock frames a field.
+template <bool kHasParent, bool kNeedRotation, bool kRestIdentity>
+void JointBlock(int j, int parent, int J, int K, int k0, int n, const Eigen::Vector3d* t,
+                const Eigen::Quaterniond* q, const Eigen::Quaterniond& rest, double weight, const double* target,
+                const double* progression, double* block) {
+  double* o = block + size_t(j) * kFkFields * kBlock;
+  const double* pf = block + size_t(kHasParent ? parent : 0) * kFkFields * kBlock;
+  const JointConstants c{rest.w(), rest.x(), rest.y(), rest.z(), weight};
+  const size_t t_row = size_t(J) * 3, q_row = size_t(J) * 4;
+  const double* tv = t[size_t(k0) * J + j].data();
+  const double* qv = q[size_t(k0) * J + j].coeffs().data();
+  int i = 0;
+#ifdef __SSE2__
+  for (; i + 2 <= n; i += 2, tv += 2 * t_row, qv += 2 * q_row)
+    JointPack<Pack2, kHasParent, kNeedRotation, kRestIdentity>(k0 + i, K, i, kBlock, tv, t_row, qv, q_row, c, pf,
+                                                               target, progression, o);
+#endif
+  for (; i < n; ++i, tv += t_row, qv += q_row)
+    JointPack<Pack1, kHasParent, kNeedRotation, kRestIdentity>(k0 + i, K, i, kBlock, tv, t_row, qv, q_row, c, pf,
+                                                               target, progression, o);
 }
 
 using JointFramesFn = void (*)(int, int, int, int, int, int, const Eigen::Vector3d*, const Eigen::Quaterniond*,
@@ -103,6 +189,17 @@ JointFramesFn SelectJointFrames(bool has_parent, bool need_rotation, bool rest_i
       JointFrames<false, false, false>, JointFrames<false, false, true>, JointFrames<false, true, false>,
       JointFrames<false, true, true>,   JointFrames<true, false, false>, JointFrames<true, false, true>,
       JointFrames<true, true, false>,   JointFrames<true, true, true>};
+  return table[(has_parent ? 4 : 0) + (need_rotation ? 2 : 0) + (rest_identity ? 1 : 0)];
+}
+
+using JointBlockFn = void (*)(int, int, int, int, int, int, const Eigen::Vector3d*, const Eigen::Quaterniond*,
+                              const Eigen::Quaterniond&, double, const double*, const double*, double*);
+
+JointBlockFn SelectJointBlock(bool has_parent, bool need_rotation, bool rest_identity) {
+  static const JointBlockFn table[8] = {
+      JointBlock<false, false, false>, JointBlock<false, false, true>, JointBlock<false, true, false>,
+      JointBlock<false, true, true>,   JointBlock<true, false, false>, JointBlock<true, false, true>,
+      JointBlock<true, true, false>,   JointBlock<true, true, true>};
   return table[(has_parent ? 4 : 0) + (need_rotation ? 2 : 0) + (rest_identity ? 1 : 0)];
 }
 
@@ -119,9 +216,7 @@ struct WalkObjective::Data {
   CycleTarget target;
   std::vector<double> weights;
   std::vector<double> lower, upper;
-  bool rest_identity = true;
   int frames = 0, joints = 0;
-  std::vector<int> all_frames;
   std::vector<int> interval_frames[1 << kIntervalCount];  // By phase-interval mask.
   std::vector<FrameRange> interval_ranges[1 << kIntervalCount];  // The same frames as contiguous ranges.
   std::vector<FrameRange> all_ranges;
@@ -157,10 +252,7 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
     d->lower.push_back(p.lower);
     d->upper.push_back(p.upper);
   }
-  for (const Eigen::Quaterniond& r : d->skeleton.rest_rotations)
-    d->rest_identity &= r.w() == 1.0 && r.x() == 0.0 && r.y() == 0.0 && r.z() == 0.0;
 
-  for (int k = 0; k < K; ++k) d->all_frames.push_back(k);
   for (uint32_t mask = 0; mask < (1u << kIntervalCount); ++mask) {
     for (int i = 0; i < kIntervalCount; ++i) {
       if (!(mask & (1u << i))) continue;
@@ -315,11 +407,15 @@ void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
   }
   for (const FrameRange& r : *pending_ranges_) {
     const size_t n = size_t(r.end - r.first) * sizeof(double);
-    for (int j : *pending_joints_)
+    for (int j : *pending_joints_) {
+      // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
+      const bool rotation = data_->has_children[j] != 0;
       for (int f = 0; f < kFkFields; ++f) {
+        if (!rotation && f >= kQw && f <= kQz) continue;
         const size_t at = (size_t(j) * kFkFields + f) * K + r.first;
         std::memcpy(to->fk.data() + at, from.fk.data() + at, n);
       }
+    }
     std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n);
   }
 }
@@ -421,26 +517,28 @@ double WalkObjective::FkDistance(const Eigen::Vector3d* local_translations, cons
                                  double step_length_m) const {
   const Data& d = *data_;
   const int J = d.joints, K = d.frames;
-  // The same loop as an evaluation, on the caller's poses. Scratch per thread, allocated once: this is
-  // const and may run on several threads at a time.
-  thread_local Buffers scratch;
-  scratch.fk.resize(size_t(K) * J * kFkFields);
-  scratch.frame_sum.resize(K);
-  scratch.progression.resize(K);
+  // The same arithmetic as an evaluation, a block of frames at a time (nothing is cached). Scratch per
+  // thread, allocated once: this is const and may run on several threads at a time.
+  thread_local std::vector<double> block, progression, sum;
+  block.resize(size_t(J) * kFkFields * kBlock);
+  progression.resize(K);
+  sum.resize(K);
   const int* parents = d.skeleton.parents.data();
-  double* progression = scratch.progression.data();
   for (int k = 0; k < K; ++k) progression[k] = 2.0 * step_length_m * double(k) / double(K);
-  for (int j = 0; j < J; ++j) {
-    const int p = parents[j];
-    SelectJointFrames(p >= 0, d.has_children[j], d.rest_is_identity[j])(
-        j, p, J, K, 0, K, local_translations, local_rotations, d.skeleton.rest_rotations[j], d.weights[j],
-        d.target_soa.data() + size_t(j) * 3 * K, progression, scratch.fk.data());
-  }
-  double* sum = scratch.frame_sum.data();
-  for (int k = 0; k < K; ++k) sum[k] = 0.0;
-  for (int j = 0; j < J; ++j) {
-    const double* term = scratch.fk.data() + (size_t(j) * kFkFields + kTerm) * K;
-    for (int k = 0; k < K; ++k) sum[k] += term[k];
+  for (int k0 = 0; k0 < K; k0 += kBlock) {
+    const int n = std::min(kBlock, K - k0);
+    for (int j = 0; j < J; ++j) {
+      const int p = parents[j];
+      SelectJointBlock(p >= 0, d.has_children[j], d.rest_is_identity[j])(
+          j, p, J, K, k0, n, local_translations, local_rotations, d.skeleton.rest_rotations[j], d.weights[j],
+          d.target_soa.data() + size_t(j) * 3 * K, progression.data(), block.data());
+    }
+    // Frame sums in joint order, as UpdateFrames adds them.
+    for (int i = 0; i < n; ++i) sum[k0 + i] = 0.0;
+    for (int j = 0; j < J; ++j) {
+      const double* term = block.data() + (size_t(j) * kFkFields + kTerm) * kBlock;
+      for (int i = 0; i < n; ++i) sum[k0 + i] += term[i];
+    }
   }
   double total = 0.0;
   for (int k = 0; k < K; ++k) total += sum[k];

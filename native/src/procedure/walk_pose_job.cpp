@@ -70,6 +70,8 @@ struct FrameTargets {
   Eigen::Quaterniond toe[2];
   Eigen::Vector3d pole[2];
   double clavicle[2], swing[2], abduction[2], elbow[2], wrist[2];
+  // The hanging arm direction after the abduction, shared by the side's shoulder, elbow and wrist.
+  Eigen::Vector3d abducted_down[2];
 };
 
 // Plans one frame. Feet and pelvis are always needed (the pelvis height depends on the feet); the
@@ -98,13 +100,16 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
     f->clavicle[s] = sigma * c.Left(kChClavicleSwing, phase) * kDeg;
     f->swing[s] = c.Left(kChShoulderSwing, phase) * kDeg;
     f->abduction[s] = sigma * c.Left(kChShoulderAbduction, phase) * kDeg;
+    f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
     f->elbow[s] = c.Left(kChElbowFlex, phase) * kDeg;
     f->wrist[s] = c.Left(kChWristFlex, phase) * kDeg;
   }
 
   // Pelvis: steady progression (over the left ankle at left mid-stance) plus the channel offsets.
   const double yaw = c.Value(kChPelvisYaw, time) * kDeg;
-  f->pelvis_delta = AxisAngle(-yaw, Z) * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
+  // Computed once: the pelvis and the knee pole both turn by the yaw.
+  const Eigen::Quaterniond yaw_rotation = AxisAngle(-yaw, Z);
+  f->pelvis_delta = yaw_rotation * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
                     AxisAngle(-c.Value(kChPelvisTilt, time) * kDeg, X);
   Eigen::Vector3d pelvis(-c.Value(kChPelvisSway, time) * leg,
                          2.0 * L * time - 0.5 * L + c.Value(kChPelvisSurge, time) * leg,
@@ -125,7 +130,7 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
   const double k = kReachSoftness * leg;
   pelvis.z() = SoftMin(pelvis.z(), SoftMin(z_limit[0], z_limit[1], k), k);
   f->pelvis = pelvis;
-  const Eigen::Vector3d pole = AxisAngle(-yaw, Z) * Y;  // Knees point where the pelvis faces.
+  const Eigen::Vector3d pole = yaw_rotation * Y;  // Knees point where the pelvis faces.
   f->pole[0] = f->pole[1] = pole;
 
   // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
@@ -158,8 +163,7 @@ void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, E
   const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
   const Skeleton& sk = *rig.skeleton;
   const int n = rig.joint_count;
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d down = -Z;
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Z = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d knee_target[2];
   for (int j = 0; j < n; ++j) {
     const int parent = sk.parents[size_t(j)];
@@ -221,7 +225,7 @@ void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, E
         if (a != Action::kShoulder) flex += f.elbow[s];
         if (a == Action::kWrist) flex += f.wrist[s];
         const Eigen::Vector3d dir =
-            D[rig.arm_reference[s]] * (AxisAngle(flex, X) * (AxisAngle(f.abduction[s], Y) * down));
+            D[rig.arm_reference[s]] * (AxisAngle(flex, X) * f.abducted_down[s]);
         world = Aim(inherit, rig.aim_local[size_t(j)], dir);
         break;
       }
