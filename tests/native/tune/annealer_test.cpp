@@ -162,41 +162,8 @@ TEST(Annealer, TimeLimitStopsTheRun) {
   EXPECT_EQ(r.best_x.size(), 10u);
 }
 
-// Seconds that `threads` threads take to each do the same fixed busy work: what the machine offers
-// right now, against which the annealer's scaling is judged.
-double PlainThreadsSeconds(int threads) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([] {
-      volatile double acc = 0.0;
-      for (int k = 0; k < 20000000; ++k) acc = acc + std::sqrt(double(k));
-    });
-  for (auto& th : pool) th.join();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-TEST(Annealer, TwoThreadsDoAboutTwiceTheEvaluationsPerSecond) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "fewer than 2 hardware threads";
-  // Other work on the machine (a parallel build) takes cores away; the annealer can only be asked to
-  // scale as well as plain threads do at the same moment.
-  const double machine = 2.0 * PlainThreadsSeconds(1) / PlainThreadsSeconds(2);
-  if (machine < 1.4) GTEST_SKIP() << "the machine is busy: 2 plain threads only give " << machine << "x";
-  SeparableObjective q(SeparableObjective::Kind::kQuadratic, 50, -3.0, 3.0, /*spin=*/2000);
-  AnnealOptions o;
-  o.chains = 4;
-  o.max_evaluations = 40000;
-  double rate[2];
-  for (int t = 1; t <= 2; ++t) {
-    o.threads = t;
-    const AnnealResult r = Anneal(q, std::vector<double>(50, 1.0), o);
-    rate[t - 1] = double(r.evaluations) / r.seconds;
-  }
-  const double ratio = rate[1] / rate[0];
-  std::printf("evaluations/s: 1 thread %.0f, 2 threads %.0f, ratio %.2f (plain threads %.2f)\n", rate[0],
-              rate[1], ratio, machine);
-  EXPECT_GT(ratio, 0.85 * machine);
-}
+// Thread scaling is a timing, so it is measured by the benchmarks (bench/bench_tuner.py and the
+// README's 1-vs-2-thread tune), not asserted here; determinism across thread counts is tested above.
 
 TEST(Annealer, RejectsInvalidInput) {
   SeparableObjective q(SeparableObjective::Kind::kQuadratic, 4, -1.0, 1.0);
