@@ -1,7 +1,8 @@
 """Turns a clip's motion into pose-bone keys on a built armature: one Action, every frame keyed.
 
-All channels are computed for all frames at once with numpy from the core's local pose
-(pose_channels), then written curve by curve in bulk (fcurves); nothing here loops over frames.
+All channels are computed for all frames at once from the core's local pose (rotations by the
+native BoneBasisJob, locations with numpy in pose_channels), then written curve by curve in bulk
+(fcurves); nothing here loops over frames.
 """
 
 import bpy
