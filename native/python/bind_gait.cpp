@@ -16,9 +16,6 @@ namespace py = pybind11;
 
 namespace walktune::python {
 
-// Defined in bind_skeleton.cpp: the role dictionary of the Python API (one shape for both calls).
-py::dict RoleMapToDict(const RoleMap& roles);
-
 namespace {
 
 py::list Vec3(const Eigen::Vector3d& v) {

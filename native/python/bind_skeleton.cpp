@@ -130,18 +130,6 @@ py::tuple ModelTransforms(const ImportedClip& c) {
   return py::make_tuple(positions, rotations);
 }
 
-py::dict LimbDict(const LimbRoles& l) {
-  py::dict d;
-  d["hip"] = l.hip;
-  d["knee"] = l.knee;
-  d["ankle"] = l.ankle;
-  d["toe"] = l.toe;
-  d["clavicle"] = l.clavicle;
-  d["shoulder"] = l.shoulder;
-  d["elbow"] = l.elbow;
-  d["wrist"] = l.wrist;
-  return d;
-}
 
 void CheckHierarchy(const std::vector<std::string>& names, const std::vector<int>& parents) {
   if (names.size() != parents.size()) {
@@ -160,6 +148,19 @@ void CheckHierarchy(const std::vector<std::string>& names, const std::vector<int
 }  // namespace
 
 // Shared with bind_gait.cpp (declared there): the role dictionary of the Python API.
+py::dict LimbDict(const LimbRoles& l) {
+  py::dict d;
+  d["hip"] = l.hip;
+  d["knee"] = l.knee;
+  d["ankle"] = l.ankle;
+  d["toe"] = l.toe;
+  d["clavicle"] = l.clavicle;
+  d["shoulder"] = l.shoulder;
+  d["elbow"] = l.elbow;
+  d["wrist"] = l.wrist;
+  return d;
+}
+
 py::dict RoleMapToDict(const RoleMap& roles) {
   py::dict d;
   d["preset"] = roles.preset;

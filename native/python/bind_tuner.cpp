@@ -108,18 +108,7 @@ void BindTuner(py::module_& m) {
           "limb_joints",
           [](const ClipFit& f) {
             py::dict d;
-            for (int s = 0; s < 2; ++s) {
-              const LimbRoles& l = f.roles.side[s];
-              py::dict limb;
-              limb["hip"] = l.hip;
-              limb["knee"] = l.knee;
-              limb["ankle"] = l.ankle;
-              limb["toe"] = l.toe;
-              limb["shoulder"] = l.shoulder;
-              limb["elbow"] = l.elbow;
-              limb["wrist"] = l.wrist;
-              d[SideName(Side(s))] = limb;
-            }
+            for (int s = 0; s < 2; ++s) d[SideName(Side(s))] = LimbDict(f.roles.side[s]);
             d["pelvis"] = f.roles.pelvis;
             return d;
           },

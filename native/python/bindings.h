@@ -2,7 +2,13 @@
 
 #include <pybind11/pybind11.h>
 
+#include "walktune/skeleton/roles.h"
+
 namespace walktune::python {
+
+// The role dictionaries of the Python API, one shape wherever roles are returned (bind_skeleton.cpp).
+pybind11::dict LimbDict(const LimbRoles& limb);
+pybind11::dict RoleMapToDict(const RoleMap& roles);
 
 // One function per area, each in its own bind_<area>.cpp.
 void BindErrors(pybind11::module_& m);
