@@ -94,12 +94,8 @@ class WALKTUNE_OT_build_library(bpy.types.Operator):
         return {'FINISHED'}
 
 
-class WALKTUNE_OT_save_library(bpy.types.Operator, ExportHelper):
-    """Write the scene's gait library to a walktune.library JSON file"""
-
-    bl_idname = "walktune.save_library"
-    bl_label = "Save Library"
-    bl_description = "Write the scene's gait library to a JSON file (walktune.library), atomically"
+class _LibraryFileDialog:
+    """The file dialog of Save Library and Load Library: JSON files, opening at the preferences' path."""
 
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
@@ -109,6 +105,14 @@ class WALKTUNE_OT_save_library(bpy.types.Operator, ExportHelper):
         if default and not self.filepath:
             self.filepath = bpy.path.abspath(default)
         return super().invoke(context, event)
+
+
+class WALKTUNE_OT_save_library(_LibraryFileDialog, bpy.types.Operator, ExportHelper):
+    """Write the scene's gait library to a walktune.library JSON file"""
+
+    bl_idname = "walktune.save_library"
+    bl_label = "Save Library"
+    bl_description = "Write the scene's gait library to a JSON file (walktune.library), atomically"
 
     def execute(self, context):
         from ..io.library_file import save_library
@@ -126,22 +130,13 @@ class WALKTUNE_OT_save_library(bpy.types.Operator, ExportHelper):
         return {'FINISHED'}
 
 
-class WALKTUNE_OT_load_library(bpy.types.Operator, ImportHelper):
+class WALKTUNE_OT_load_library(_LibraryFileDialog, bpy.types.Operator, ImportHelper):
     """Load a walktune.library JSON file as the scene's gait library"""
 
     bl_idname = "walktune.load_library"
     bl_label = "Load Library"
     bl_description = "Read and validate a gait library file (walktune.library JSON) and make it the scene's library"
     bl_options = {'REGISTER', 'UNDO'}
-
-    filename_ext = ".json"
-    filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
-
-    def invoke(self, context, event):
-        default = preferences.get(context).library_path
-        if default and not self.filepath:
-            self.filepath = bpy.path.abspath(default)
-        return super().invoke(context, event)
 
     def execute(self, context):
         from ..io.library_file import load_library
