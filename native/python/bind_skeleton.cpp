@@ -278,6 +278,50 @@ void BindSkeleton(py::module_& m) {
       },
       py::arg("joint_names"), py::arg("parents"), py::arg("preset") = "auto",
       "Maps joint names to roles; indices are -1 where a role is unmapped.");
+
+  m.def(
+      "clip_from_rest",
+      [](const std::vector<std::string>& names, const std::vector<int>& parents,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& rest_translations,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& rest_rotations,
+         const std::string& source) {
+        CheckHierarchy(names, parents);
+        const py::ssize_t n = py::ssize_t(names.size());
+        if (n == 0) throw walktune::Error(source, 0, "a rig needs at least one joint");
+        if (rest_translations.ndim() != 2 || rest_translations.shape(0) != n || rest_translations.shape(1) != 3)
+          throw walktune::Error(source, 0, "rest_translations must be a (" + std::to_string(n) + ", 3) array");
+        if (rest_rotations.ndim() != 2 || rest_rotations.shape(0) != n || rest_rotations.shape(1) != 4)
+          throw walktune::Error(source, 0, "rest_rotations must be a (" + std::to_string(n) + ", 4) array (w, x, y, z)");
+        auto clip = std::make_shared<ImportedClip>();
+        clip->source = source;
+        Skeleton& sk = clip->skeleton;
+        sk.names = names;
+        sk.parents = parents;
+        const double* t = rest_translations.data();
+        const double* q = rest_rotations.data();
+        for (py::ssize_t j = 0; j < n; ++j) {
+          const Eigen::Vector3d tj(t[3 * j], t[3 * j + 1], t[3 * j + 2]);
+          Eigen::Quaterniond qj(q[4 * j], q[4 * j + 1], q[4 * j + 2], q[4 * j + 3]);
+          if (!tj.allFinite() || !qj.coeffs().allFinite() || qj.norm() < 1e-6)
+            throw walktune::Error(source, 0, "joint '" + names[size_t(j)] + "': rest transform is not finite or its rotation is zero");
+          qj.normalize();
+          sk.rest_translations.push_back(tj);
+          sk.rest_rotations.push_back(qj);
+          sk.rotation_orders.push_back(RotationOrder::kZXY);
+          sk.has_end_site.push_back(false);
+          sk.end_sites.push_back(Eigen::Vector3d::Zero());
+        }
+        clip->motion.frame_count = 1;
+        clip->motion.joint_count = int(n);
+        clip->motion.fps = 30.0;
+        clip->motion.translations = sk.rest_translations;
+        clip->motion.rotations.assign(size_t(n), Eigen::Quaterniond::Identity());
+        return clip;
+      },
+      py::arg("joint_names"), py::arg("parents"), py::arg("rest_translations"), py::arg("rest_rotations"),
+      py::arg("source") = "rig",
+      "A Clip of one rest frame from a rig's hierarchy: local rest offsets (J,3, metres, Z up) and local "
+      "rest orientations (J,4, w, x, y, z; a Blender bone's frame). Parents must come before children.");
 }
 
 }  // namespace walktune::python
