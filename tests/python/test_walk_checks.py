@@ -1,0 +1,192 @@
+"""walktune.walk_checks: the path-walk acceptance metrics, on hand-made joint tracks with known errors."""
+
+import numpy as np
+import pytest
+
+from walktune import walk_checks
+from walktune.walk_checks import WalkCheckError, failures, measure
+
+ANKLE_H, TOE_H, STEP, HEIGHT = 0.08, 0.02, 0.6, 0.1
+FRAMES_PER_STEP = 20
+
+
+def flat_ground(_result, _xyz):
+    return 0.0
+
+
+def synthetic_walk(steps=4, rise=0.0):
+    """A walk result and the ankle/toe tracks that follow it exactly.
+
+    Footstep k (feet alternating, L first) lands at y = k * STEP on ground z = k * rise; each foot is
+    planted for one and a half steps and swings in a sine arc HEIGHT above the higher footprint.
+    """
+    frame_count = (steps + 1) * FRAMES_PER_STEP
+    footsteps, swings = [], []
+    tracks = {foot: {joint: np.zeros((frame_count, 3)) for joint in ("ankle", "toe")} for foot in "LR"}
+    for k in range(steps):
+        foot = "LR"[k % 2]
+        side = -0.1 if foot == "L" else 0.1
+        ground = k * rise
+        first = k * FRAMES_PER_STEP
+        # Planted for 1.5 steps: half a step of double support, then a half-step swing.
+        last = first + 3 * FRAMES_PER_STEP // 2 - 1 if k < steps - 2 else frame_count - 1
+        footsteps.append({"foot": foot, "position": [side, k * STEP, ground],
+                          "toe_position": [side, k * STEP + 0.15, ground], "heading_rad": 0.0,
+                          "segment": 0, "contact_frame": first, "ankle_planted": [first, last],
+                          "toe_planted": [first, last], "ground_z": ground})
+    for k, step in enumerate(footsteps):
+        foot = step["foot"]
+        first, last = step["ankle_planted"]
+        for joint, height, key in (("ankle", ANKLE_H, "position"), ("toe", TOE_H, "toe_position")):
+            tracks[foot][joint][first:last + 1] = np.add(step[key], (0.0, 0.0, height))
+        if k + 2 < len(footsteps):
+            nxt = footsteps[k + 2]
+            start, end = last + 1, nxt["ankle_planted"][0] - 1
+            if end < start:
+                continue
+            top = max(step["ground_z"], nxt["ground_z"])
+            for frame in range(start, end + 1):
+                u = (frame - start + 1) / (end - start + 2)
+                for joint, height, key in (("ankle", ANKLE_H, "position"), ("toe", TOE_H, "toe_position")):
+                    a, b = np.array(step[key]), np.array(nxt[key])
+                    p = a + (b - a) * u
+                    base = a[2] + (b[2] - a[2]) * u
+                    lift = (top - base + HEIGHT) * np.sin(np.pi * u) ** 0.25
+                    p[2] = base + height + lift
+                    tracks[foot][joint][frame] = p
+            swings.append({"foot": foot, "from_step": k, "to_step": k + 2, "start_frame": start,
+                           "end_frame": end, "clearance_m": HEIGHT, "segment": 0})
+    # Before a foot's first footprint it stands where that footprint is.
+    for foot in "LR":
+        step = next(s for s in footsteps if s["foot"] == foot)
+        for joint, height, key in (("ankle", ANKLE_H, "position"), ("toe", TOE_H, "toe_position")):
+            tracks[foot][joint][:step["ankle_planted"][0]] = np.add(step[key], (0.0, 0.0, height))
+    result = {"footsteps": footsteps, "swings": swings, "frame_count": frame_count, "fps": 30.0}
+    return result, tracks
+
+
+def step_ground(result, xyz):
+    # The ground of synthetic_walk(rise=...): each footprint's height from halfway to the previous one.
+    heights = [s["ground_z"] for s in result["footsteps"]]
+    index = int(np.clip(np.floor(xyz[1] / STEP + 0.5), 0, len(heights) - 1))
+    return heights[index]
+
+
+def test_an_exact_walk_passes_with_the_planted_heights_recovered():
+    result, tracks = synthetic_walk()
+    metrics = measure(tracks, result, ground_height=flat_ground)
+    assert metrics["planted_heights_estimated"]
+    assert metrics["planted_heights_m"] == pytest.approx({"ankle": ANKLE_H, "toe": TOE_H})
+    assert metrics["planted_distance_m"] == pytest.approx(0.0, abs=1e-12)
+    assert metrics["stance_slide_m"] == pytest.approx(0.0, abs=1e-12)
+    assert metrics["swings"] and all(s["achieved_m"] == pytest.approx(HEIGHT, abs=2e-3) for s in metrics["swings"])
+    assert metrics["ground_penetration_m"] == pytest.approx(0.0, abs=1e-12)
+    assert failures(metrics) == []
+
+
+def test_a_sliding_stance_foot_is_measured_and_named():
+    result, tracks = synthetic_walk()
+    step = result["footsteps"][1]
+    first, last = step["toe_planted"]
+    drift = np.linspace(0.0, 0.007, last - first + 1)
+    tracks["R"]["toe"][first:last + 1, 0] += drift
+    metrics = measure(tracks, result, ground_height=flat_ground)
+    assert metrics["stance_slide_m"] == pytest.approx(0.007)
+    assert metrics["slide_worst"] == {"value": pytest.approx(0.007), "footstep": 1, "foot": "R",
+                                      "joint": "toe", "frame": last}
+    assert metrics["planted_distance_m"] == pytest.approx(0.007)
+    (line,) = failures(metrics)
+    assert "stance slide 0.0070 m" in line and "footstep 1" in line and "joint toe" in line
+
+
+def test_a_footprint_off_by_more_than_a_centimetre_fails_even_without_sliding():
+    result, tracks = synthetic_walk()
+    first, last = result["footsteps"][2]["ankle_planted"]
+    tracks["L"]["ankle"][first:last + 1, 1] += 0.015
+    metrics = measure(tracks, result, ground_height=flat_ground)
+    assert metrics["stance_slide_m"] == pytest.approx(0.0, abs=1e-12)
+    assert metrics["planted_distance_m"] == pytest.approx(0.015)
+    assert metrics["planted_worst"]["footstep"] == 2
+    assert any("from its footprint" in line for line in failures(metrics))
+
+
+def test_a_low_swing_is_a_clearance_shortfall():
+    result, tracks = synthetic_walk()
+    swing = result["swings"][0]
+    start, end = swing["start_frame"], swing["end_frame"]
+    ankle = tracks[swing["foot"]]["ankle"]
+    ankle[start:end + 1, 2] = ANKLE_H + 0.5 * (ankle[start:end + 1, 2] - ANKLE_H)
+    metrics = measure(tracks, result, ground_height=flat_ground)
+    low = metrics["swings"][0]
+    assert low["achieved_m"] == pytest.approx(HEIGHT / 2, abs=1e-3)
+    assert metrics["swing_clearance_shortfall_m"] == pytest.approx(HEIGHT / 2, abs=1e-3)
+    assert metrics["swing_clearance_error_m"] == pytest.approx(HEIGHT / 2, abs=1e-3)
+    (line,) = failures(metrics)
+    assert line.startswith("swing 0 (%s, segment 0)" % swing["foot"])
+    # Within the tolerance given, it passes.
+    assert failures(metrics, {"clearance_m": 0.06}) == []
+
+
+def test_clearance_counts_from_the_higher_footprint_on_stairs():
+    result, tracks = synthetic_walk(steps=6, rise=0.17)
+    metrics = measure(tracks, result, ground_height=step_ground)
+    assert all(s["achieved_m"] == pytest.approx(HEIGHT, abs=2e-3) for s in metrics["swings"])
+    assert failures(metrics) == []
+
+
+def test_a_toe_through_a_stair_tread_is_penetration():
+    result, tracks = synthetic_walk(steps=6, rise=0.17)
+    swing = result["swings"][2]
+    frame = (swing["start_frame"] + swing["end_frame"]) // 2
+    toe = tracks[swing["foot"]]["toe"]
+    ground = step_ground(result, toe[frame])
+    toe[frame, 2] = ground + TOE_H - 0.03
+    metrics = measure(tracks, result, ground_height=step_ground)
+    assert metrics["ground_penetration_m"] == pytest.approx(0.03)
+    assert metrics["penetration_worst"] == {"value": pytest.approx(0.03), "foot": swing["foot"],
+                                            "joint": "toe", "frame": frame}
+    assert any("through the ground" in line for line in failures(metrics))
+
+
+def test_given_planted_heights_expose_a_common_offset():
+    result, tracks = synthetic_walk()
+    for foot in "LR":
+        tracks[foot]["ankle"][:, 2] += 0.02
+    estimated = measure(tracks, result, ground_height=flat_ground)
+    assert estimated["planted_distance_m"] == pytest.approx(0.0, abs=1e-12)
+    given = measure(tracks, result, planted_heights={"ankle": ANKLE_H, "toe": TOE_H}, ground_height=flat_ground)
+    assert not given["planted_heights_estimated"]
+    assert given["planted_distance_m"] == pytest.approx(0.02)
+
+
+def test_scale_turns_armature_units_into_metres():
+    result, tracks = synthetic_walk()
+    first, last = result["footsteps"][0]["ankle_planted"]
+    tracks["L"]["ankle"][last, 0] += 0.004
+    metrics = measure(tracks, result, scale=2.0, ground_height=flat_ground)
+    assert metrics["stance_slide_m"] == pytest.approx(0.008)
+    assert metrics["planted_heights_m"]["ankle"] == pytest.approx(2 * ANKLE_H)
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda r, t: t["L"].pop("toe"), r"joints\['L'\]\['toe'\]: missing"),
+    (lambda r, t: t["R"].__setitem__("ankle", np.zeros((5, 3))), r"joints\['R'\]\['ankle'\]: 5 frames"),
+    (lambda r, t: t["R"].__setitem__("ankle", np.zeros((r["frame_count"], 2))), r"expected shape \(frames, 3\)"),
+    (lambda r, t: t["L"]["ankle"].__setitem__((3, 0), np.nan), r"NaN"),
+    (lambda r, t: r["footsteps"][1].__setitem__("ankle_planted", [0, 10 ** 6]), r"\['ankle_planted'\].*outside"),
+    (lambda r, t: r["footsteps"][0].__setitem__("toe_position", [0, 1]), r"\['toe_position'\]: expected"),
+    (lambda r, t: r["footsteps"][0].__setitem__("foot", "X"), r"\['foot'\]: expected 'L' or 'R'"),
+    (lambda r, t: r["swings"][0].__setitem__("to_step", 99), r"\['to_step'\]: 99 is not a footstep"),
+    (lambda r, t: r.__setitem__("frame_count", 0), r"frame_count"),
+    (lambda r, t: r.__setitem__("footsteps", []), r"footsteps'\]: missing or empty"),
+])
+def test_bad_inputs_name_the_field(mutate, message):
+    result, tracks = synthetic_walk()
+    mutate(result, tracks)
+    with pytest.raises(WalkCheckError, match=message):
+        measure(tracks, result, ground_height=flat_ground)
+
+
+def test_tolerances_are_the_acceptance_limits():
+    assert walk_checks.TOLERANCES == {"planted_m": 0.01, "slide_m": 0.005, "clearance_m": 0.01,
+                                      "penetration_m": 0.01}
