@@ -2,6 +2,7 @@
 
 #include "channel_curves.h"
 #include "walk_actions.h"
+#include "walk_frame.h"
 #include "walktune/error.h"
 #include "walktune/procedure/walk_procedure.h"
 
@@ -10,21 +11,9 @@ namespace {
 
 using procedure_internal::Action;
 using procedure_internal::ChannelCurves;
-
-constexpr double kDeg = M_PI / 180.0;
-// Planned feet are kept within this fraction of the leg's full reach: a knee that is never quite
-// straight keeps the IK's knee angle smooth (its derivative is infinite at full extension).
-constexpr double kReachFraction = 0.99;
-// Width of the smooth minimum that lowers the pelvis to keep feet in reach, in leg lengths.
-constexpr double kReachSoftness = 0.02;
-
-Eigen::Quaterniond AxisAngle(double angle, const Eigen::Vector3d& axis) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
-}
-
-// Smooth minimum: never above min(a, b), within k/2 of it, infinitely differentiable. A hard min would
-// put a velocity jump where the reach limit starts to bind.
-double SoftMin(double a, double b, double k) { return 0.5 * (a + b - std::sqrt((a - b) * (a - b) + k * k)); }
+using procedure_internal::AxisAngle;
+using procedure_internal::FrameTargets;
+using procedure_internal::kDeg;
 
 // Rotation of least angle taking `from` to `to` times `base` (both unit-free directions).
 Eigen::Quaterniond Aim(const Eigen::Quaterniond& base, const Eigen::Vector3d& from_local,
@@ -58,22 +47,6 @@ Eigen::Vector3d SolveKnee(const Eigen::Vector3d& hip, const Eigen::Vector3d& tar
   return hip + x * axis + h * n;
 }
 
-// Everything of one frame that does not depend on the joint being written.
-struct FrameTargets {
-  Eigen::Vector3d pelvis;
-  Eigen::Quaterniond pelvis_delta;   // World rotation applied to the faced rest pelvis.
-  Eigen::Quaterniond spine_step;     // Per spine joint share of the chest rotation.
-  Eigen::Quaterniond spine_total;
-  Eigen::Quaterniond neck_step;      // Per neck/head joint share of the head rotation.
-  Eigen::Vector3d ankle[2];
-  Eigen::Quaterniond foot[2];        // World delta of the foot.
-  Eigen::Quaterniond toe[2];
-  Eigen::Vector3d pole[2];
-  double clavicle[2], swing[2], abduction[2], elbow[2], wrist[2];
-  // The hanging arm direction after the abduction, shared by the side's shoulder, elbow and wrist.
-  Eigen::Vector3d abducted_down[2];
-};
-
 // Plans one frame. Feet and pelvis are always needed (the pelvis height depends on the feet); the
 // trunk and arm targets only when those groups are evaluated.
 void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, double time, uint32_t groups,
@@ -97,38 +70,16 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
     f->foot[s] = AxisAngle(c.Left(kChFootPitch, phase) * kDeg, X);
     f->toe[s] = f->foot[s] * AxisAngle(c.Left(kChToePitch, phase) * kDeg, X);
     if (!(groups & (s == 0 ? kGroupLeftArm : kGroupRightArm))) continue;
-    f->clavicle[s] = sigma * c.Left(kChClavicleSwing, phase) * kDeg;
-    f->swing[s] = c.Left(kChShoulderSwing, phase) * kDeg;
-    f->abduction[s] = sigma * c.Left(kChShoulderAbduction, phase) * kDeg;
-    f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
-    f->elbow[s] = c.Left(kChElbowFlex, phase) * kDeg;
-    f->wrist[s] = c.Left(kChWristFlex, phase) * kDeg;
+    procedure_internal::SetArmTargets(c, s, phase, f);
   }
 
   // Pelvis: steady progression (over the left ankle at left mid-stance) plus the channel offsets.
-  const double yaw = c.Value(kChPelvisYaw, time) * kDeg;
-  // Computed once: the pelvis and the knee pole both turn by the yaw.
-  const Eigen::Quaterniond yaw_rotation = AxisAngle(-yaw, Z);
-  f->pelvis_delta = yaw_rotation * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
-                    AxisAngle(-c.Value(kChPelvisTilt, time) * kDeg, X);
+  Eigen::Quaterniond yaw_rotation;
+  f->pelvis_delta = procedure_internal::PelvisRotation(c, time, &yaw_rotation);
   Eigen::Vector3d pelvis(-c.Value(kChPelvisSway, time) * leg,
                          2.0 * L * time - 0.5 * L + c.Value(kChPelvisSurge, time) * leg,
                          rig.rest_pelvis_height_m + c.Value(kChPelvisHeight, time) * leg);
-  const Eigen::Vector3d pelvis_rest = rig.faced_rest_positions[size_t(rig.roles.pelvis)];
-  double z_limit[2];
-  Eigen::Vector3d hip_offset[2];
-  for (int s = 0; s < 2; ++s) {
-    hip_offset[s] = f->pelvis_delta * (rig.faced_rest_positions[size_t(rig.roles.side[s].hip)] - pelvis_rest);
-    const Eigen::Vector3d hip = pelvis + hip_offset[s];
-    const double reach = kReachFraction * (rig.thigh_m[s] + rig.shin_m[s]);
-    const double dx = f->ankle[s].x() - hip.x(), dy = f->ankle[s].y() - hip.y();
-    const double horizontal2 = dx * dx + dy * dy;
-    const double rise = horizontal2 < reach * reach ? std::sqrt(reach * reach - horizontal2) : 0.0;
-    z_limit[s] = f->ankle[s].z() + rise - hip_offset[s].z();
-  }
-  // Symmetric in the two legs, so the mirrored frame half a cycle later gets the same height.
-  const double k = kReachSoftness * leg;
-  pelvis.z() = SoftMin(pelvis.z(), SoftMin(z_limit[0], z_limit[1], k), k);
+  procedure_internal::LimitPelvisReach(rig, f->pelvis_delta, f->ankle, &pelvis);
   f->pelvis = pelvis;
   const Eigen::Vector3d pole = yaw_rotation * Y;  // Knees point where the pelvis faces.
   f->pole[0] = f->pole[1] = pole;
@@ -136,25 +87,22 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
   // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
   // shared by the neck joints and the head.
   if (!trunk) return;
-  const Eigen::Quaterniond chest = AxisAngle(-c.Value(kChSpineTwist, time) * kDeg, Z) *
-                                   AxisAngle(-c.Value(kChSpineSideBend, time) * kDeg, Y) *
-                                   AxisAngle(-c.Value(kChSpinePitch, time) * kDeg, X);
-  const Eigen::Quaterniond head = AxisAngle(-c.Value(kChHeadYaw, time) * kDeg, Z) *
-                                  AxisAngle(-c.Value(kChHeadPitch, time) * kDeg, X);
-  f->spine_total = chest;
-  const Eigen::AngleAxisd chest_aa(chest), head_aa(head);
-  const double spine_n = rig.roles.spine.empty() ? 1.0 : double(rig.roles.spine.size());
-  const double neck_n = double(rig.roles.neck.size() + 1);
-  f->spine_step = AxisAngle(chest_aa.angle() / spine_n, chest_aa.axis());
-  f->neck_step = AxisAngle(head_aa.angle() / neck_n, head_aa.axis());
+  procedure_internal::SetTrunkTargets(rig, c, time, f);
 }
+
+}  // namespace
+
+namespace procedure_internal {
+namespace {
 
 bool ShouldWrite(uint32_t joint_group, uint32_t groups) {
   return joint_group ? (joint_group & groups) != 0 : groups == kAllGroups;
 }
 
-// One pass over the joints in parent-first order. Joints of groups that are not evaluated, and
-// that no evaluated group depends on, just follow their parent (their result is not written).
+}  // namespace
+
+// Joints of groups that are not evaluated, and that no evaluated group depends on, just follow
+// their parent (their result is not written).
 void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
                    Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t,
                    Eigen::Quaterniond* out_r) {
@@ -239,7 +187,60 @@ void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, E
   }
 }
 
-}  // namespace
+
+void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
+                      Eigen::Vector3d* pelvis) {
+  const Eigen::Vector3d pelvis_rest = rig.faced_rest_positions[size_t(rig.roles.pelvis)];
+  double z_limit[2];
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d hip_offset =
+        pelvis_delta * (rig.faced_rest_positions[size_t(rig.roles.side[s].hip)] - pelvis_rest);
+    const Eigen::Vector3d hip = *pelvis + hip_offset;
+    const double reach = kReachFraction * (rig.thigh_m[s] + rig.shin_m[s]);
+    const double dx = ankle[s].x() - hip.x(), dy = ankle[s].y() - hip.y();
+    const double horizontal2 = dx * dx + dy * dy;
+    const double rise = horizontal2 < reach * reach ? std::sqrt(reach * reach - horizontal2) : 0.0;
+    z_limit[s] = ankle[s].z() + rise - hip_offset.z();
+  }
+  const double k = kReachSoftness * rig.leg_length_m;
+  pelvis->z() = SoftMin(pelvis->z(), SoftMin(z_limit[0], z_limit[1], k), k);
+}
+
+void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f) {
+  const Eigen::Vector3d Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const double sigma = s == 0 ? 1.0 : -1.0;
+  f->clavicle[s] = sigma * c.Left(kChClavicleSwing, phase) * kDeg;
+  f->swing[s] = c.Left(kChShoulderSwing, phase) * kDeg;
+  f->abduction[s] = sigma * c.Left(kChShoulderAbduction, phase) * kDeg;
+  f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
+  f->elbow[s] = c.Left(kChElbowFlex, phase) * kDeg;
+  f->wrist[s] = c.Left(kChWristFlex, phase) * kDeg;
+}
+
+Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation) {
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  // Computed once: the pelvis and the knee pole both turn by the yaw.
+  *yaw_rotation = AxisAngle(-c.Value(kChPelvisYaw, time) * kDeg, Z);
+  return *yaw_rotation * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
+         AxisAngle(-c.Value(kChPelvisTilt, time) * kDeg, X);
+}
+
+void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f) {
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const Eigen::Quaterniond chest = AxisAngle(-c.Value(kChSpineTwist, time) * kDeg, Z) *
+                                   AxisAngle(-c.Value(kChSpineSideBend, time) * kDeg, Y) *
+                                   AxisAngle(-c.Value(kChSpinePitch, time) * kDeg, X);
+  const Eigen::Quaterniond head = AxisAngle(-c.Value(kChHeadYaw, time) * kDeg, Z) *
+                                  AxisAngle(-c.Value(kChHeadPitch, time) * kDeg, X);
+  f->spine_total = chest;
+  const Eigen::AngleAxisd chest_aa(chest), head_aa(head);
+  const double spine_n = rig.roles.spine.empty() ? 1.0 : double(rig.roles.spine.size());
+  const double neck_n = double(rig.roles.neck.size() + 1);
+  f->spine_step = AxisAngle(chest_aa.angle() / spine_n, chest_aa.axis());
+  f->neck_step = AxisAngle(head_aa.angle() / neck_n, head_aa.axis());
+}
+
+}  // namespace procedure_internal
 
 bool WalkPoseJob::Validate() const {
   if (rig == nullptr || rig->skeleton == nullptr || params == nullptr) return false;
@@ -272,7 +273,7 @@ bool WalkPoseJob::Run() const {
     const double time = double(frame) / double(frames_per_cycle);
     PlanFrame(*rig, curves, params, time, groups, &targets);
     const size_t row = size_t(frame) * size_t(n);
-    EvaluateFrame(*rig, targets, groups, W, pos, D, out_translations + row, out_rotations + row);
+    procedure_internal::EvaluateFrame(*rig, targets, groups, W, pos, D, out_translations + row, out_rotations + row);
   }
   return true;
 }

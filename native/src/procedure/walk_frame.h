@@ -1,0 +1,67 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+
+#include "channel_curves.h"
+#include "walktune/procedure/walk_procedure.h"
+
+// The two halves of the pose job, shared by the straight walk (WalkPoseJob) and the walk along a path
+// (PathWalkJob): a frame is first planned as world-space targets, then one pass over the joints turns
+// the targets into local poses.
+namespace walktune::procedure_internal {
+
+constexpr double kDeg = M_PI / 180.0;
+// Planned feet are kept within this fraction of the leg's full reach: a knee that is never quite
+// straight keeps the IK's knee angle smooth (its derivative is infinite at full extension).
+constexpr double kReachFraction = 0.99;
+// Width of the smooth minimum that lowers the pelvis to keep feet in reach, in leg lengths.
+constexpr double kReachSoftness = 0.02;
+
+inline Eigen::Quaterniond AxisAngle(double angle, const Eigen::Vector3d& axis) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+}
+
+// Smooth minimum: never above min(a, b), within k/2 of it, infinitely differentiable. A hard min would
+// put a velocity jump where the reach limit starts to bind.
+inline double SoftMin(double a, double b, double k) {
+  return 0.5 * (a + b - std::sqrt((a - b) * (a - b) + k * k));
+}
+
+// Everything of one frame that does not depend on the joint being written, in world space.
+struct FrameTargets {
+  Eigen::Vector3d pelvis;
+  Eigen::Quaterniond pelvis_delta;   // World rotation applied to the faced rest pelvis.
+  Eigen::Quaterniond spine_step;     // Per spine joint share of the chest rotation.
+  Eigen::Quaterniond spine_total;
+  Eigen::Quaterniond neck_step;      // Per neck/head joint share of the head rotation.
+  Eigen::Vector3d ankle[2];
+  Eigen::Quaterniond foot[2];        // World delta of the foot.
+  Eigen::Quaterniond toe[2];
+  Eigen::Vector3d pole[2];
+  double clavicle[2], swing[2], abduction[2], elbow[2], wrist[2];
+  // The hanging arm direction after the abduction, shared by the side's shoulder, elbow and wrist.
+  Eigen::Vector3d abducted_down[2];
+};
+
+// Lowers `pelvis.z()` smoothly where a planned ankle would be out of reach of its hip. Symmetric in the
+// two legs, so a mirrored frame half a cycle later gets the same height.
+void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
+                      Eigen::Vector3d* pelvis);
+
+// Arm targets of side s (0 left, 1 right) at that side's own phase (the left curves, mirrored).
+void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f);
+// Pelvis rotation in the walking frame at cycle time `time`; *yaw_rotation gets its yaw part, which
+// the knee poles follow.
+Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation);
+// Trunk targets (spine and neck shares of the chest and head rotations) at cycle time `time`.
+void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f);
+
+// One pass over the joints in parent-first order; writes the joints of `groups`. W, pos and D are
+// per-joint scratch (world rotation, world position, world delta from the faced rest pose).
+void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
+                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t, Eigen::Quaterniond* out_r);
+
+}  // namespace walktune::procedure_internal
