@@ -40,12 +40,6 @@ std::vector<double> ParamVector(const py::object& values, const char* what) {
   return std::vector<double>(a.data(), a.data() + kParamCount);
 }
 
-const ImportedClip& ClipOf(const py::object& clip, const char* what) {
-  if (!py::isinstance<ImportedClip>(clip))
-    throw py::type_error(std::string(what) + ": clip must be a walktune._native.Clip (from import_clip), got " +
-                         std::string(py::str(py::type::of(clip).attr("__name__"))));
-  return clip.cast<const ImportedClip&>();
-}
 
 py::dict ParamDict(int i) {
   const ParamSpec& p = Param(i);

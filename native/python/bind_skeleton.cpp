@@ -147,6 +147,13 @@ void CheckHierarchy(const std::vector<std::string>& names, const std::vector<int
 
 }  // namespace
 
+const ImportedClip& ClipOf(const py::object& clip, const char* what) {
+  if (!py::isinstance<ImportedClip>(clip))
+    throw py::type_error(std::string(what) + ": clip must be a walktune._native.Clip (from import_clip), got " +
+                         std::string(py::str(py::type::of(clip).attr("__name__"))));
+  return clip.cast<const ImportedClip&>();
+}
+
 // Shared with bind_gait.cpp (declared there): the role dictionary of the Python API.
 py::dict LimbDict(const LimbRoles& l) {
   py::dict d;

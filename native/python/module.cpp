@@ -7,7 +7,7 @@
 namespace py = pybind11;
 
 PYBIND11_MODULE(_native, m) {
-  m.doc() = "walktune native core (C++): BVH, skeleton, gait, procedure, tuner, library";
+  m.doc() = "walktune native core (C++): BVH, skeleton, gait, procedure, tuner, library, path walk";
   m.attr("PYTHON_VERSION") = WALKTUNE_MODULE_PYTHON;
   m.attr("__version__") = WALKTUNE_VERSION;
   walktune::python::BindErrors(m);
@@ -18,4 +18,5 @@ PYBIND11_MODULE(_native, m) {
   walktune::python::BindTuner(m);
   walktune::python::BindLibrary(m);
   walktune::python::BindBoneBasis(m);
+  walktune::python::BindPath(m);
 }

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "walktune/path/path_polyline.h"
+
+// Footstep planning along a path (the paper's Fig. 3): segments by arc length ask for a step length,
+// a step height and a ground rise; the planner fits a whole number of steps into each segment and lays
+// alternating left/right footprints beside the path.
+namespace walktune {
+
+// One segment of the request. It runs from start_m to the next segment's start (the last one to the
+// end of the path).
+struct StepSegment {
+  double start_m = 0.0;
+  double step_length_m = 0.7;
+  double step_height_m = 0.08;  // Swing ankle apex above its planted height over the higher footprint.
+  double rise_m = 0.0;          // Ground of the segment above the path's own height (a stair, a block).
+};
+
+// Limits of what a walk can do, in leg lengths (hip-knee + knee-ankle), so they scale with the rig.
+struct StepLimits {
+  double min_step_length = 0.25;   // The procedure's step_length bounds.
+  double max_step_length = 1.2;    // Beyond this the stance leg cannot reach the next footprint.
+  double max_step_height = 0.5;    // The procedure's step_height upper bound.
+  double max_rise_per_step = 0.3;  // Ground height change between successive footprints.
+};
+
+struct FootstepRequest {
+  std::vector<StepSegment> segments;
+  double leg_length_m = 0.0;
+  // Lateral distance between the left and right footprints, per segment (empty: one value for all,
+  // step_width_m).
+  double step_width_m = 0.0;
+  std::vector<double> segment_step_widths_m;
+  StepLimits limits;
+  // false: an infeasible segment is an error naming it. true: its values are clamped into the limits
+  // and a warning says so.
+  bool clamp = false;
+  std::string source = "segments";  // Names the input in messages.
+};
+
+struct Footprint {
+  int foot = 0;               // 0 left, 1 right.
+  int segment = 0;            // Segment the footprint lies in (the first one for the step before the path).
+  double arc_m = 0.0;         // Arc length of its projection on the path (negative before the start).
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // Ground point under the ankle.
+  double heading_rad = 0.0;
+  double ground_z = 0.0;      // position.z(): the path's height plus the segment's rise.
+};
+
+struct SegmentPlan {
+  int index = 0;
+  double start_m = 0.0, end_m = 0.0;
+  double requested_step_length_m = 0.0;
+  double step_length_m = 0.0;  // What fits a whole number of steps.
+  int step_count = 0;
+  double stretch = 1.0;        // step_length_m / requested_step_length_m.
+  double step_height_m = 0.0;
+  double rise_m = 0.0;
+  double step_width_m = 0.0;
+  bool clamped = false;
+};
+
+struct FootstepPlan {
+  // Footprint 0 is the trailing (right) foot before the path's start; footprint 1 (left) is the first
+  // one on the path; they alternate from there. The walk runs from the contact of footprint 1 to the
+  // contact of the last one.
+  std::vector<Footprint> footprints;
+  std::vector<SegmentPlan> segments;
+  std::vector<std::string> warnings;
+  // Requested swing clearance of the swing that lands on footprint k (k >= 2): the larger step height
+  // of the segments of the footprint it passes and the one it lands on.
+  std::vector<double> landing_step_height_m;
+};
+
+// Ground height under arc length s: the path's height there plus the rise of the segment holding s
+// (segment 0 before the start, the last one after the end).
+double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& segments, double s);
+// Index of the segment holding arc length s.
+int SegmentAt(const std::vector<SegmentPlan>& segments, double s);
+
+// Plans the footprints. Throws walktune::Error naming the segment (source, index, field) when the
+// request is invalid (no segments, first start not 0, starts not increasing or past the path's end,
+// values not finite) or infeasible without clamping.
+FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& request);
+
+}  // namespace walktune

@@ -1,0 +1,86 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "walktune/path/footstep_planner.h"
+#include "walktune/path/path_polyline.h"
+#include "walktune/procedure/walk_procedure.h"
+#include "walktune/skeleton/skeleton.h"
+
+// The walk along a path (DESIGN.md §7): footsteps from the planner, parameters per step from the gait
+// library, the procedure run step by step with the parameters blended across step boundaries, the body
+// carried along the path and every stance foot exactly on its footprint.
+namespace walktune {
+
+class GaitLibraryIndex;
+
+struct PathWalkOptions {
+  double fps = 30.0;
+  // Duration of one step (contact to the next opposite contact), seconds; 0 = the cadence model
+  // (StepSeconds).
+  double step_seconds = 0.0;
+  bool clamp = false;  // Clamp infeasible segments with a warning instead of failing.
+  StepLimits limits;
+  std::string source = "path walk";
+};
+
+// Cadence model: a step of a leg-length-0.85 m walker takes 0.55 s (about 110 steps a minute), scaled
+// by sqrt(leg length) for other sizes (dynamic similarity: equal Froude number), and slowed down for
+// high steps and for climbing or descending.
+double StepSeconds(double leg_length_m, double step_height_m, double rise_m);
+
+// Inclusive range of walk frames; empty when first > last.
+struct FrameRange {
+  int first = 0;
+  int last = -1;
+  bool empty() const { return first > last; }
+};
+
+struct PathWalkFootprint {
+  Footprint footprint;
+  Eigen::Vector3d toe_position = Eigen::Vector3d::Zero();  // Ground point under the planted toe joint.
+  double contact_seconds = 0.0;  // Heel strike time (negative for the foot standing before the start).
+  int contact_frame = 0;         // First frame at or after the contact (clamped to the walk).
+  FrameRange ankle_planted;      // Frames with the ankle exactly on the footprint.
+  FrameRange toe_planted;        // Frames with the toe joint exactly on its planted point.
+};
+
+struct PathWalkSwing {
+  int foot = 0;
+  int from_footprint = 0, to_footprint = 0;
+  int start_frame = 0, end_frame = 0;  // Lift-off and landing frames.
+  double clearance_m = 0.0;            // Asked-for apex of the ankle above the higher footprint.
+  int segment = 0;                     // Segment of the landing footprint.
+};
+
+struct PathWalkStep {
+  int from_footprint = 0;            // Step from this contact to the next one.
+  double step_length_m = 0.0, step_height_m = 0.0, rise_m = 0.0, seconds = 0.0;
+  bool outside_library = false;      // The library answered at the nearest point of its hull.
+};
+
+struct PathWalk {
+  Motion motion;                     // On the rig's skeleton, in the path's space.
+  FootstepPlan plan;
+  std::vector<PathWalkFootprint> footprints;  // Same order as plan.footprints.
+  std::vector<PathWalkSwing> swings;
+  std::vector<PathWalkStep> steps;
+  std::vector<std::string> warnings;  // The planner's, then the synthesis'.
+  double ankle_height_m[2] = {0, 0};  // Planted ankle joint above the ground, per side.
+  double toe_height_m[2] = {0, 0};    // Planted toe joint above the ground, per side.
+};
+
+// Step widths per segment from the library (or the defaults), then the plan. Used alone to preview
+// footprints before baking.
+FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
+                               const GaitLibraryIndex* library, const PathWalkOptions& options);
+
+// The whole walk. `library` may be null: every step then uses the default parameters (with its own
+// step length and height). Throws walktune::Error for invalid requests (see PlanFootsteps), a library
+// whose dimension is not the parameter count, or a walk too long to hold.
+PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
+                            const GaitLibraryIndex* library, const PathWalkOptions& options);
+
+}  // namespace walktune

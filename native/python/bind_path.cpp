@@ -1,0 +1,240 @@
+// The walk along a path: plan_footsteps and walk_path. Inputs arrive validated by the Python layer
+// (walktune.path_walk) and are checked again here where the core needs it; results are plain dicts.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "walktune/error.h"
+#include "walktune/library/gait_library_index.h"
+#include "walktune/path/footstep_planner.h"
+#include "walktune/path/path_polyline.h"
+#include "walktune/path/path_walk.h"
+#include "walktune/procedure/walk_procedure.h"
+#include "walktune/skeleton/roles.h"
+
+namespace py = pybind11;
+
+namespace walktune::python {
+namespace {
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::vector<Eigen::Vector3d> Points(const DoubleArray& a, const std::string& source) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw Error(source + ": points must be an (N, 3) array of [x, y, z] in metres");
+  std::vector<Eigen::Vector3d> out;
+  const double* d = a.data();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  return out;
+}
+
+std::vector<StepSegment> Segments(const DoubleArray& a, const std::string& source) {
+  if (a.ndim() != 2 || a.shape(1) != 4)
+    throw Error(source + ": segments must be a (K, 4) array of start_m, step_length_m, step_height_m, rise_m");
+  std::vector<StepSegment> out;
+  const double* d = a.data();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    StepSegment s;
+    s.start_m = d[4 * i];
+    s.step_length_m = d[4 * i + 1];
+    s.step_height_m = d[4 * i + 2];
+    s.rise_m = d[4 * i + 3];
+    out.push_back(s);
+  }
+  return out;
+}
+
+const GaitLibraryIndex* LibraryOf(const py::object& library) {
+  if (library.is_none()) return nullptr;
+  if (!py::isinstance<GaitLibraryIndex>(library))
+    throw py::type_error("library must be a walktune._native.GaitLibraryIndex or None, got " +
+                         std::string(py::str(py::type::of(library).attr("__name__"))));
+  return &library.cast<const GaitLibraryIndex&>();
+}
+
+py::list Vec(const Eigen::Vector3d& v) {
+  py::list l;
+  for (int k = 0; k < 3; ++k) l.append(v[k]);
+  return l;
+}
+
+py::list Range(const FrameRange& r) {
+  py::list l;
+  if (!r.empty()) {
+    l.append(r.first);
+    l.append(r.last);
+  }
+  return l;
+}
+
+py::dict FootprintDict(const Footprint& f) {
+  py::dict d;
+  d["foot"] = f.foot == 0 ? "L" : "R";
+  d["position"] = Vec(f.position);
+  d["heading_rad"] = f.heading_rad;
+  d["segment"] = f.segment;
+  d["arc_m"] = f.arc_m;
+  d["ground_z"] = f.ground_z;
+  return d;
+}
+
+py::dict PlanDict(const FootstepPlan& plan) {
+  py::dict d;
+  py::list footsteps, segments, ground;
+  for (const Footprint& f : plan.footprints) footsteps.append(FootprintDict(f));
+  for (const SegmentPlan& s : plan.segments) {
+    py::dict e;
+    e["index"] = s.index;
+    e["start_m"] = s.start_m;
+    e["end_m"] = s.end_m;
+    e["requested_step_length_m"] = s.requested_step_length_m;
+    e["step_length_m"] = s.step_length_m;
+    e["step_count"] = s.step_count;
+    e["stretch"] = s.stretch;
+    e["step_height_m"] = s.step_height_m;
+    e["rise_m"] = s.rise_m;
+    e["step_width_m"] = s.step_width_m;
+    e["clamped"] = s.clamped;
+    segments.append(e);
+    py::dict g;
+    g["start_m"] = s.start_m;
+    g["end_m"] = s.end_m;
+    g["height_m"] = s.rise_m;
+    ground.append(g);
+  }
+  d["footsteps"] = footsteps;
+  d["segments"] = segments;
+  d["ground"] = ground;
+  d["warnings"] = plan.warnings;
+  return d;
+}
+
+struct Prepared {
+  std::shared_ptr<WalkRig> rig;
+  PathPolyline path;
+  std::vector<StepSegment> segments;
+  PathWalkOptions options;
+};
+
+Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const DoubleArray& segments,
+                 const std::string& preset, bool clamp, const std::string& source) {
+  Prepared p;
+  p.options.source = source;
+  p.options.clamp = clamp;
+  p.path = PathPolyline::Build(Points(points, source), source);
+  p.segments = Segments(segments, source);
+  const RoleMap roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
+  p.rig = std::make_shared<WalkRig>(BuildWalkRig(clip.skeleton, roles));
+  return p;
+}
+
+}  // namespace
+
+void BindPath(py::module_& m) {
+  m.def(
+      "plan_footsteps",
+      [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
+         bool clamp, const std::string& preset, const std::string& source) {
+        const ImportedClip& c = ClipOf(clip, "plan_footsteps");
+        const GaitLibraryIndex* lib = LibraryOf(library);
+        FootstepPlan plan;
+        double leg = 0.0;
+        {
+          py::gil_scoped_release release;
+          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
+          leg = p.rig->leg_length_m;
+        }
+        py::dict d = PlanDict(plan);
+        d["leg_length_m"] = leg;
+        return d;
+      },
+      py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
+      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
+      "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
+      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps, segments, ground, warnings, "
+      "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
+
+  m.def(
+      "walk_path",
+      [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
+         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source) {
+        const ImportedClip& c = ClipOf(clip, "walk_path");
+        const GaitLibraryIndex* lib = LibraryOf(library);
+        auto out = std::make_shared<ImportedClip>();
+        PathWalk walk;
+        double leg = 0.0;
+        {
+          py::gil_scoped_release release;
+          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          p.options.fps = fps;
+          p.options.step_seconds = step_seconds;
+          walk = SynthesizePathWalk(*p.rig, p.path, p.segments, lib, p.options);
+          leg = p.rig->leg_length_m;
+          out->skeleton = c.skeleton;
+          out->unit_scale = c.unit_scale;
+          out->unit_detected = c.unit_detected;
+          out->axis_conversion = c.axis_conversion;
+          out->source = c.source;
+          out->motion = std::move(walk.motion);
+        }
+        py::dict d = PlanDict(walk.plan);
+        py::list footsteps;
+        for (const PathWalkFootprint& f : walk.footprints) {
+          py::dict e = FootprintDict(f.footprint);
+          e["toe_position"] = Vec(f.toe_position);
+          e["contact_frame"] = f.contact_frame;
+          e["contact_seconds"] = f.contact_seconds;
+          e["ankle_planted"] = Range(f.ankle_planted);
+          e["toe_planted"] = Range(f.toe_planted);
+          footsteps.append(e);
+        }
+        py::list swings;
+        for (const PathWalkSwing& s : walk.swings) {
+          py::dict e;
+          e["foot"] = s.foot == 0 ? "L" : "R";
+          e["from_step"] = s.from_footprint;
+          e["to_step"] = s.to_footprint;
+          e["start_frame"] = s.start_frame;
+          e["end_frame"] = s.end_frame;
+          e["clearance_m"] = s.clearance_m;
+          e["segment"] = s.segment;
+          swings.append(e);
+        }
+        py::list steps;
+        for (const PathWalkStep& s : walk.steps) {
+          py::dict e;
+          e["from_step"] = s.from_footprint;
+          e["step_length_m"] = s.step_length_m;
+          e["step_height_m"] = s.step_height_m;
+          e["rise_m"] = s.rise_m;
+          e["seconds"] = s.seconds;
+          e["outside_library"] = s.outside_library;
+          steps.append(e);
+        }
+        d["footsteps"] = footsteps;
+        d["swings"] = swings;
+        d["steps"] = steps;
+        d["warnings"] = walk.warnings;
+        d["clip"] = py::cast(out);
+        d["frame_count"] = out->motion.frame_count;
+        d["fps"] = fps;
+        d["leg_length_m"] = leg;
+        d["ankle_height_m"] = py::make_tuple(walk.ankle_height_m[0], walk.ankle_height_m[1]);
+        d["toe_height_m"] = py::make_tuple(walk.toe_height_m[0], walk.toe_height_m[1]);
+        return d;
+      },
+      py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(), py::arg("fps") = 30.0,
+      py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
+      py::arg("source") = "path",
+      "The walk along a path on the clip's skeleton (see plan_footsteps for points and segments). Returns the "
+      "plan's dict plus clip (the walk as a Clip), footsteps with toe_position, contact_frame and the planted "
+      "frame ranges, swings, steps, frame_count, fps, ankle_height_m and toe_height_m per side (L, R).");
+}
+
+}  // namespace walktune::python

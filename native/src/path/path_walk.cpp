@@ -1,0 +1,405 @@
+#include "walktune/path/path_walk.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "../procedure/walk_frame.h"
+#include "walktune/error.h"
+#include "walktune/library/gait_library_index.h"
+#include "walktune/library/library_query_job.h"
+
+namespace walktune {
+namespace {
+
+using procedure_internal::AxisAngle;
+using procedure_internal::ChannelCurves;
+using procedure_internal::FrameTargets;
+using procedure_internal::kDeg;
+
+// Samples of a swing's clearance envelope along its chord.
+constexpr int kEnvelopeSamples = 64;
+// Steepest rise of the envelope, metres up per metre forward: the swing foot may lift almost straight
+// up in front of a riser, but its height stays a continuous function of its progress.
+constexpr double kEnvelopeSlope = 10.0;
+// Part of the swing at each end over which the envelope blends into the footprints' own heights, so a
+// riser right in front of a planted toe cannot make the foot jump at lift-off.
+constexpr double kEnvelopeEndBlend = 0.04;
+// Clearance kept between the swing foot's sole and the ground it passes over, metres.
+constexpr double kGroundMargin = 0.01;
+constexpr double kExact = 1e-7;  // "Exactly on the footprint", metres (rounding only).
+
+double Smoothstep(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
+// Where a rig's foot touches the ground: the planted ankle and toe (ball) heights and the toe's offset
+// from the ankle in the walking frame (the rig faced along +Y).
+struct FootGeometry {
+  bool has_toe = false;
+  Eigen::Vector3d toe_offset = Eigen::Vector3d::Zero();
+  double ankle_height = 0.0, toe_height = 0.0;
+  double heel_length = 0.0, toe_length = 0.0;  // Sole span behind and ahead of the ankle.
+};
+
+FootGeometry FootOf(const WalkRig& rig, int s) {
+  FootGeometry g;
+  const LimbRoles& limb = rig.roles.side[s];
+  g.ankle_height = rig.ankle_height_m[s];
+  g.toe_height = g.ankle_height;
+  if (limb.toe >= 0) {
+    g.has_toe = true;
+    g.toe_offset = rig.faced_rest_positions[size_t(limb.toe)] - rig.faced_rest_positions[size_t(limb.ankle)];
+    g.toe_height = g.ankle_height + g.toe_offset.z();
+    g.toe_length = g.toe_offset.head<2>().norm();
+  } else {
+    g.toe_length = 0.15 * rig.leg_length_m;
+  }
+  // A heel is not a joint; about a third of the ankle-to-ball length sits behind the ankle.
+  g.heel_length = 0.35 * g.toe_length;
+  return g;
+}
+
+// The ground a swing passes over, as the lowest ankle height that keeps the sole clear at each
+// progress along the chord from its start to its end footprint.
+struct SwingEnvelope {
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
+  double za = 0.0, zb = 0.0;       // Ground of the two footprints.
+  double ha = 0.0, dh = 0.0;       // Heading at the start and its change.
+  double top = 0.0;                // Highest ground under the swing (footprints included).
+  double height = 0.0;             // Asked-for apex above `top`.
+  Eigen::Vector2d outward = Eigen::Vector2d::Zero();  // Away from the body, for the lateral swing.
+  std::array<double, kEnvelopeSamples + 1> ankle_min{};
+
+  double Min(double p) const {
+    const double x = std::clamp(p, 0.0, 1.0) * kEnvelopeSamples;
+    const int i = std::min(int(x), kEnvelopeSamples - 1);
+    const double u = x - i;
+    return ankle_min[size_t(i)] * (1.0 - u) + ankle_min[size_t(i + 1)] * u;
+  }
+};
+
+SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const Footprint& from,
+                            const Footprint& to, int side, double height, const FootGeometry& foot) {
+  SwingEnvelope e;
+  e.a = from.position.head<2>();
+  e.b = to.position.head<2>();
+  e.za = from.ground_z;
+  e.zb = to.ground_z;
+  e.ha = from.heading_rad;
+  e.dh = AngleDifference(to.heading_rad, from.heading_rad);
+  e.height = height;
+  const Eigen::Vector2d chord = e.b - e.a;
+  const double length = chord.norm();
+  const double chord_heading = length > 1e-9 ? HeadingOf(chord) : e.ha;
+  e.outward = LeftOf(chord_heading) * (side == 0 ? 1.0 : -1.0);
+
+  std::array<double, kEnvelopeSamples + 1> ground{};
+  e.top = std::max(e.za, e.zb);
+  for (int i = 0; i <= kEnvelopeSamples; ++i) {
+    const double p = double(i) / kEnvelopeSamples;
+    const Eigen::Vector2d centre = e.a + p * chord;
+    const Eigen::Vector2d dir = DirectionOf(e.ha + p * e.dh);
+    double g = -1e300;
+    constexpr int kSpanSamples = 7;
+    for (int k = 0; k < kSpanSamples; ++k) {
+      const double d = -foot.heel_length + (foot.heel_length + foot.toe_length + kGroundMargin) * k / (kSpanSamples - 1);
+      g = std::max(g, GroundHeight(path, plan.segments, path.Project(centre + d * dir)));
+    }
+    ground[size_t(i)] = g;
+    e.top = std::max(e.top, g);
+  }
+  for (int i = 0; i <= kEnvelopeSamples; ++i) {
+    const double p = double(i) / kEnvelopeSamples;
+    double need = -1e300;
+    for (int k = 0; k <= kEnvelopeSamples; ++k) {
+      const double q = double(k) / kEnvelopeSamples;
+      need = std::max(need, ground[size_t(k)] - kEnvelopeSlope * std::abs(p - q) * length);
+    }
+    const double w = Smoothstep(p / kEnvelopeEndBlend) * Smoothstep((1.0 - p) / kEnvelopeEndBlend);
+    const double ends = e.za + p * (e.zb - e.za);
+    e.ankle_min[size_t(i)] = foot.ankle_height + w * need + (1.0 - w) * ends;
+  }
+  return e;
+}
+
+// Library (or default) parameters for one step, with the step's own length and height written in.
+std::vector<double> StepParams(const GaitLibraryIndex* library, double length_rel, double height_rel, bool* outside) {
+  std::vector<double> v = DefaultParams();
+  *outside = false;
+  if (library != nullptr) {
+    LibraryQueryResult result;
+    LibraryQueryJob job;
+    job.index = library;
+    job.step_length = length_rel;
+    job.step_height = height_rel;
+    job.values = v.data();
+    job.values_size = kParamCount;
+    job.result = &result;
+    job.Run();
+    *outside = result.has(kQueryOutsideHull);
+  }
+  v[kStepLength] = length_rel;
+  v[kStepHeight] = height_rel;
+  for (int i = 0; i < kParamCount; ++i) v[size_t(i)] = std::clamp(v[size_t(i)], Param(i).lower, Param(i).upper);
+  return v;
+}
+
+void CheckLibrary(const GaitLibraryIndex* library, const std::string& source) {
+  if (library != nullptr && library->dimension() != kParamCount)
+    throw Error(source + ": the gait library holds " + std::to_string(library->dimension()) +
+                " values per sample, not the " + std::to_string(kParamCount) + " walk parameters");
+  if (library != nullptr && library->site_count() == 0) throw Error(source + ": the gait library is empty");
+}
+
+void Extend(FrameRange* r, int frame, char* closed) {
+  if (*closed) return;
+  if (r->empty()) {
+    r->first = r->last = frame;
+  } else if (r->last == frame - 1) {
+    r->last = frame;
+  } else {
+    *closed = 1;
+  }
+}
+
+}  // namespace
+
+double StepSeconds(double leg_length_m, double step_height_m, double rise_m) {
+  const double leg = std::max(leg_length_m, 1e-3);
+  const double high = std::max(0.0, step_height_m / leg - 0.15);
+  return 0.55 * std::sqrt(leg / 0.85) * (1.0 + 1.5 * high) * (1.0 + 0.8 * std::abs(rise_m) / leg);
+}
+
+FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
+                               const GaitLibraryIndex* library, const PathWalkOptions& options) {
+  CheckLibrary(library, options.source);
+  const double leg = rig.leg_length_m;
+  FootstepRequest request;
+  request.segments = segments;
+  request.leg_length_m = leg;
+  request.limits = options.limits;
+  request.clamp = options.clamp;
+  request.source = options.source;
+  for (const StepSegment& s : segments) {
+    bool outside = false;
+    // Only the width is needed here; out-of-range requests are reported by the planner itself.
+    const double length_rel = std::clamp(s.step_length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
+    const double height_rel = std::clamp(s.step_height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
+    const bool finite = std::isfinite(length_rel) && std::isfinite(height_rel);
+    const std::vector<double> p = StepParams(library, finite ? length_rel : 0.8, finite ? height_rel : 0.1, &outside);
+    request.segment_step_widths_m.push_back(p[kStepWidth] * leg);
+  }
+  return PlanFootsteps(path, request);
+}
+
+PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
+                            const GaitLibraryIndex* library, const PathWalkOptions& options) {
+  if (!(options.fps > 0.0) || !std::isfinite(options.fps) || options.fps > 1000.0)
+    throw Error(options.source + ": fps must be in (0, 1000] (got " + std::to_string(options.fps) + ")");
+  if (!(options.step_seconds >= 0.0) || !std::isfinite(options.step_seconds))
+    throw Error(options.source + ": step_seconds must be 0 (cadence model) or positive");
+  PathWalk walk;
+  walk.plan = PlanPathFootsteps(rig, path, segments, library, options);
+  walk.warnings = walk.plan.warnings;
+  const std::vector<Footprint>& F = walk.plan.footprints;
+  const int M = int(F.size());  // Footprint 0 stands before the path; the walk runs from 1 to M - 1.
+  const double leg = rig.leg_length_m;
+  const FootGeometry foot[2] = {FootOf(rig, 0), FootOf(rig, 1)};
+  for (int s = 0; s < 2; ++s) {
+    walk.ankle_height_m[s] = foot[s].ankle_height;
+    walk.toe_height_m[s] = foot[s].toe_height;
+  }
+
+  // Steps i = 1 .. M - 2 go from the contact of footprint i to that of i + 1; the foot landing on
+  // i + 1 swings during step i, from footprint i - 1.
+  const int step_count = M - 2;
+  std::vector<std::vector<double>> step_params(size_t(std::max(step_count, 1)));
+  std::vector<double> contact_time(static_cast<size_t>(M), 0.0);
+  int outside_count = 0;
+  for (int i = 1; i <= step_count; ++i) {
+    PathWalkStep st;
+    st.from_footprint = i;
+    st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i)].arc_m);
+    st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
+    st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
+    st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
+    const double length_rel = std::clamp(st.step_length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
+    const double height_rel = std::clamp(st.step_height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
+    step_params[size_t(i - 1)] = StepParams(library, length_rel, height_rel, &st.outside_library);
+    if (st.outside_library) ++outside_count;
+    contact_time[size_t(i + 1)] = contact_time[size_t(i)] + st.seconds;
+    walk.steps.push_back(st);
+  }
+  if (step_count < 1) throw Error(options.source + ": the path holds a single footprint; make it longer");
+  contact_time[0] = -walk.steps.front().seconds;
+  if (outside_count > 0)
+    walk.warnings.push_back(std::to_string(outside_count) + " of " + std::to_string(step_count) +
+                            " steps lie outside the gait library's samples; they use its nearest hull point");
+
+  const double total = contact_time[size_t(M - 1)];
+  const int frame_count = int(std::floor(total * options.fps + 1e-9)) + 1;
+  if (double(frame_count) * rig.joint_count > 2e8) throw Error(options.source + ": the walk is too long to hold");
+
+  // Parameters at each contact: the mean of the two steps it joins; they blend smoothly across a step.
+  std::vector<std::vector<double>> contact_params(static_cast<size_t>(M));
+  for (int j = 1; j <= M - 1; ++j) {
+    const int before = std::clamp(j - 2, 0, step_count - 1), after = std::clamp(j - 1, 0, step_count - 1);
+    contact_params[size_t(j)].resize(kParamCount);
+    for (int k = 0; k < kParamCount; ++k)
+      contact_params[size_t(j)][size_t(k)] =
+          0.5 * (step_params[size_t(before)][size_t(k)] + step_params[size_t(after)][size_t(k)]);
+  }
+
+  // Swings, one per footprint it lands on (k >= 2), with their clearance envelopes.
+  std::map<int, SwingEnvelope> envelopes;  // Keyed by the footprint the swing leaves.
+  for (int k = 2; k < M; ++k) {
+    const int s = F[size_t(k)].foot;
+    envelopes[k - 2] = BuildEnvelope(path, walk.plan, F[size_t(k - 2)], F[size_t(k)], s,
+                                     walk.plan.landing_step_height_m[size_t(k)], foot[s]);
+  }
+
+  walk.footprints.resize(size_t(M));
+  std::vector<Eigen::Vector3d> planted_toe(static_cast<size_t>(M));
+  for (int j = 0; j < M; ++j) {
+    PathWalkFootprint& out = walk.footprints[size_t(j)];
+    out.footprint = F[size_t(j)];
+    const FootGeometry& g = foot[F[size_t(j)].foot];
+    const Eigen::Vector3d offset = AxisAngle(F[size_t(j)].heading_rad, Eigen::Vector3d::UnitZ()) * g.toe_offset;
+    out.toe_position = F[size_t(j)].position + Eigen::Vector3d(offset.x(), offset.y(), 0.0);
+    planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, g.toe_height);
+    out.contact_seconds = contact_time[size_t(j)];
+    out.contact_frame = std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, frame_count - 1);
+  }
+  std::vector<char> ankle_closed(static_cast<size_t>(M), 0), toe_closed(static_cast<size_t>(M), 0);
+
+  Motion& m = walk.motion;
+  m.frame_count = frame_count;
+  m.joint_count = rig.joint_count;
+  m.fps = options.fps;
+  m.translations.assign(size_t(frame_count) * size_t(rig.joint_count), Eigen::Vector3d::Zero());
+  m.rotations.assign(size_t(frame_count) * size_t(rig.joint_count), Eigen::Quaterniond::Identity());
+  std::vector<Eigen::Quaterniond> W(size_t(rig.joint_count)), D(size_t(rig.joint_count));
+  std::vector<Eigen::Vector3d> pos(size_t(rig.joint_count));
+  std::vector<double> params(kParamCount);
+  ChannelCurves curves;
+  FrameTargets f;
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  std::vector<std::array<int, 2>> swing_frames(size_t(M), {frame_count, -1});
+
+  int step = 1;
+  for (int frame = 0; frame < frame_count; ++frame) {
+    const double t = double(frame) / options.fps;
+    while (step < step_count && t >= contact_time[size_t(step + 1)]) ++step;
+    const double T = contact_time[size_t(step + 1)] - contact_time[size_t(step)];
+    const double u = std::clamp((t - contact_time[size_t(step)]) / T, 0.0, 1.0);
+    const double phase = 0.5 * (step - 1) + 0.5 * u;
+    const double blend = Smoothstep(u);
+    const std::vector<double>& qa = contact_params[size_t(step)];
+    const std::vector<double>& qb = contact_params[size_t(step + 1)];
+    for (int k = 0; k < kParamCount; ++k) params[size_t(k)] = qa[size_t(k)] + (qb[size_t(k)] - qa[size_t(k)]) * blend;
+    curves.Build(params.data());
+
+    for (int s = 0; s < 2; ++s) {
+      const FootGeometry& g = foot[s];
+      const double own = s == 0 ? phase : phase - 0.5;
+      const double cycle = std::floor(own + 1e-9);
+      const double frac = own - cycle;
+      const int from = s == 0 ? int(2 * cycle + 1) : int(2 * cycle + 2);
+      const bool swinging = frac >= 0.5 - 1e-12 && from + 2 < M;
+      const double progress = swinging ? std::clamp(curves.Left(kChFootProgress, own) - cycle, 0.0, 1.0) : 0.0;
+      const double lift_rel = curves.Left(kChFootLift, own);
+      const double lift = swinging ? std::clamp(lift_rel / params[kStepHeight], 0.0, 1.0) : 0.0;
+      const double pitch = curves.Left(kChFootPitch, own) * kDeg;
+      const Footprint& base = F[size_t(from)];
+      Eigen::Vector3d ankle;
+      double heading = base.heading_rad;
+      if (!swinging) {
+        ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
+      } else {
+        const SwingEnvelope& e = envelopes.at(from);
+        const Eigen::Vector2d xy = e.a + progress * (e.b - e.a) +
+                                   e.outward * (swinging ? curves.Left(kChFootLateral, own) * leg : 0.0);
+        const double nominal = g.ankle_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
+                               lift * (e.top + e.height);
+        ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
+        heading = e.ha + progress * e.dh;
+        std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
+        sf[0] = std::min(sf[0], frame);
+        sf[1] = std::max(sf[1], frame);
+      }
+      const Eigen::Quaterniond turn = AxisAngle(heading, Z);
+      f.foot[s] = turn * AxisAngle(pitch, X);
+      f.toe[s] = f.foot[s] * AxisAngle(curves.Left(kChToePitch, own) * kDeg, X);
+      if (g.has_toe) {
+        // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
+        // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor.
+        if (pitch < 0.0) {
+          Eigen::Vector3d shift = turn * (g.toe_offset - AxisAngle(pitch, X) * g.toe_offset);
+          shift.z() = 0.0;
+          ankle += (1.0 - lift) * shift;
+        }
+        const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
+        const double floor = GroundHeight(path, walk.plan.segments, path.Project(ball.head<2>())) + g.toe_height;
+        if (ball.z() < floor) ankle.z() += floor - ball.z();
+      }
+      f.ankle[s] = ankle;
+      procedure_internal::SetArmTargets(curves, s, own, &f);
+
+      // Which joints sit exactly where this footprint planted them.
+      const Eigen::Vector3d planted_ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
+      if ((ankle - planted_ankle).norm() < kExact)
+        Extend(&walk.footprints[size_t(from)].ankle_planted, frame, &ankle_closed[size_t(from)]);
+      else if (!walk.footprints[size_t(from)].ankle_planted.empty())
+        ankle_closed[size_t(from)] = 1;
+      if (g.has_toe) {
+        const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
+        if ((ball - planted_toe[size_t(from)]).norm() < kExact)
+          Extend(&walk.footprints[size_t(from)].toe_planted, frame, &toe_closed[size_t(from)]);
+        else if (!walk.footprints[size_t(from)].toe_planted.empty())
+          toe_closed[size_t(from)] = 1;
+      }
+    }
+
+    // Body: carried along the path between the two footprints of the step, at their mean ground height.
+    const double mid_a = 0.5 * (F[size_t(step - 1)].arc_m + F[size_t(step)].arc_m);
+    const double mid_b = 0.5 * (F[size_t(step)].arc_m + F[size_t(step + 1)].arc_m);
+    const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
+    const double ground_b = 0.5 * (F[size_t(step)].ground_z + F[size_t(step + 1)].ground_z);
+    const double arc = mid_a + (mid_b - mid_a) * u;
+    const double heading = path.SmoothHeading(arc, 0.3 * leg);
+    const Eigen::Quaterniond turn = AxisAngle(heading, Z);
+    Eigen::Quaterniond yaw_rotation;
+    f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
+    const Eigen::Vector2d centre = path.At(arc).position.head<2>() +
+                                   LeftOf(heading) * (curves.Value(kChPelvisSway, phase) * leg) +
+                                   DirectionOf(heading) * (curves.Value(kChPelvisSurge, phase) * leg);
+    Eigen::Vector3d pelvis(centre.x(), centre.y(),
+                           ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +
+                               curves.Value(kChPelvisHeight, phase) * leg);
+    procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis);
+    f.pelvis = pelvis;
+    f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
+    procedure_internal::SetTrunkTargets(rig, curves, phase, &f);
+    const size_t row = size_t(frame) * size_t(rig.joint_count);
+    procedure_internal::EvaluateFrame(rig, f, kAllGroups, W.data(), pos.data(), D.data(), m.translations.data() + row,
+                                      m.rotations.data() + row);
+  }
+
+  for (int k = 2; k < M; ++k) {
+    PathWalkSwing sw;
+    sw.foot = F[size_t(k)].foot;
+    sw.from_footprint = k - 2;
+    sw.to_footprint = k;
+    sw.start_frame = std::min(swing_frames[size_t(k)][0], frame_count - 1);
+    sw.end_frame = walk.footprints[size_t(k)].contact_frame;
+    sw.clearance_m = walk.plan.landing_step_height_m[size_t(k)];
+    sw.segment = F[size_t(k)].segment;
+    walk.swings.push_back(sw);
+  }
+  return walk;
+}
+
+}  // namespace walktune
