@@ -149,12 +149,14 @@ def _animated_paths(action, slot=None):
     return {c.data_path for c in fcurves.action_curves(action, slot)}
 
 
-def armature_channels(obj, walk_clip, rig, previous_action=None):
+def armature_channels(obj, walk_clip, rig, previous_action=None, animated_elsewhere=(), warnings=None):
     """The channel list (see fcurves.check_channels) that keys `walk_clip` on every bone of `rig`.
 
     Rotation in each pose bone's rotation mode (quaternions continuous over frames, Euler angles
     unwrapped); location for bones the walk moves, plus a reset key where the bone currently has an
-    offset or `previous_action` animates its location; likewise a scale reset key where needed.
+    offset or `previous_action` animates its location; likewise a scale reset key where needed. No
+    reset key is made for a data path in `animated_elsewhere` (curves the user added to walktune's
+    own action, which animate that channel already). Problems are appended to `warnings`.
     """
     rotations = np.array(walk_clip.rotations, dtype=np.float64)          # (F, J, 4)
     translations = np.asarray(walk_clip.translations, dtype=np.float64)  # (F, J, 3)
@@ -170,6 +172,14 @@ def armature_channels(obj, walk_clip, rig, previous_action=None):
     local_location = [bones[n].use_local_location for n in rig.bone_names]
     delta = translations - rest_t[None]
     moves = np.abs(delta).max(axis=(0, 2)) > _STILL_M
+    # Blender ignores the location of a bone connected to its parent: its head stays on the parent's
+    # tail. A walk moving one cannot be baked exactly; say so instead of writing keys that do nothing.
+    connected = np.array([bones[n].use_connect for n in rig.bone_names], dtype=bool)
+    stuck = [rig.bone_names[j] for j in np.flatnonzero(moves & connected)]
+    if stuck and warnings is not None:
+        warnings.append("the walk moves the heads of connected bones, which Blender keeps on their parent's "
+                        "tail: %s" % ", ".join(stuck))
+    moves &= ~connected
 
     # A bone that does not inherit rotation is posed from its rest in armature space, so its basis
     # is B^T * W (W its world rotation) instead of the local pose rotation.
@@ -203,10 +213,12 @@ def armature_channels(obj, walk_clip, rig, previous_action=None):
         location_path = prefix + ".location"
         if moves[j]:
             channels.append((location_path, 3, name, _basis_location(j, delta[:, j], rest_local, local_location[j])))
-        elif any(abs(v) > 0.0 for v in pose_bone.location) or location_path in previous_paths:
+        elif not connected[j] and location_path not in animated_elsewhere and (
+                any(abs(v) > 0.0 for v in pose_bone.location) or location_path in previous_paths):
             channels.append((location_path, 3, name, np.zeros((1, 3))))
         scale_path = prefix + ".scale"
-        if any(abs(v - 1.0) > 0.0 for v in pose_bone.scale) or scale_path in previous_paths:
+        if scale_path not in animated_elsewhere and (
+                any(abs(v - 1.0) > 0.0 for v in pose_bone.scale) or scale_path in previous_paths):
             channels.append((scale_path, 3, name, np.ones((1, 3))))
     return channels
 
@@ -231,6 +243,14 @@ def _slot_of(obj, action):
         return anim.action_slot
     identifier = _mark_of(action).get("slot") if _is_marked(action) else None
     return fcurves.find_slot(action, identifier) if identifier else None
+
+
+def _user_paths(obj, action):
+    """Data paths of curves in walktune's `action` that the last bake did not write (the user's)."""
+    if action is None:
+        return set()
+    written = {path for path, _ in _mark_of(action).get("paths", [])}
+    return {c.data_path for c in fcurves.action_curves(action, _slot_of(obj, action))} - written
 
 
 def _walk_track(anim):
@@ -374,7 +394,8 @@ def bake_walk(obj, walk_clip, rig, frame_start=1, action_name=None, push_to_nla=
 
     anim = obj.animation_data
     current = anim.action if anim is not None else None
-    previous = current if current is not None and current != walk_action(obj) else None
+    ours = walk_action(obj)
+    previous = current if current is not None and current != ours else None
     if rig.kind == KIND_RIGIFY_GENERATED:
         rigify_rig = _rigify_module()
         if rigify_rig is None:
@@ -382,7 +403,7 @@ def bake_walk(obj, walk_clip, rig, frame_start=1, action_name=None, push_to_nla=
                             "(rigify_rig) is not installed" % obj.name)
         channels = rigify_rig.control_channels(obj, walk_clip, rig)
     else:
-        channels = armature_channels(obj, walk_clip, rig, previous)
+        channels = armature_channels(obj, walk_clip, rig, previous, _user_paths(obj, ours), warnings)
     if progress is not None:
         progress(0.3)
 
