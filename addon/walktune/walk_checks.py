@@ -13,8 +13,12 @@ returns how far the feet stray from what was planned:
   ground under it (``walktune.path_walk.ground_height``: the path's z plus the segments' rise).
 
 A joint's planted height is its height above the ground while planted (the ankle stands higher than
-the toe). Pass the rig's own heights when known; otherwise each is estimated as the median over all
-planted frames, which leaves out only an offset common to every footprint.
+the toe). They are taken, per side, from the walk result (``ankle_height_m``, ``toe_height_m``: [L, R])
+or from ``planted_heights``; without either, each is estimated as the median over all planted frames,
+which leaves out only an offset common to every footprint.
+
+A footprint's ``ankle_planted`` or ``toe_planted`` range may be empty ([]): that joint is not planted
+on it within the walk (the trailing foot before the first step, the last footprint).
 
 Positions must be in the space of the walk result (the armature space of the rig the walk was made
 for); ``scale`` converts lengths of that space to metres (the rig's uniform world scale). Frame i of
@@ -65,9 +69,11 @@ def _tracks(joints, frame_count):
 
 def _frame_range(step, key, index, frame_count):
     value = step.get(key)
+    if isinstance(value, (list, tuple)) and len(value) == 0:
+        return None
     if (not isinstance(value, (list, tuple)) or len(value) != 2
             or not all(isinstance(v, (int, np.integer)) for v in value)):
-        raise WalkCheckError("result['footsteps'][%d][%r]: expected [first, last] frames, got %r"
+        raise WalkCheckError("result['footsteps'][%d][%r]: expected [first, last] frames or [], got %r"
                              % (index, key, value))
     first, last = int(value[0]), int(value[1])
     if not 0 <= first <= last < frame_count:
@@ -104,10 +110,44 @@ def _footsteps(result, frame_count):
 def _estimate_heights(tracks, steps):
     heights = {}
     for joint in JOINTS:
-        lifts = [tracks[step["foot"], joint][first:last + 1, 2] - step[joint][2]
-                 for step in steps for first, last in [step["ranges"][joint]]]
-        heights[joint] = float(np.median(np.concatenate(lifts)))
+        lifts = [tracks[step["foot"], joint][r[0]:r[1] + 1, 2] - step[joint][2]
+                 for step in steps for r in [step["ranges"][joint]] if r is not None]
+        if not lifts:
+            raise WalkCheckError("result['footsteps']: no footprint plants the %s" % joint)
+        value = float(np.median(np.concatenate(lifts)))
+        for foot in FEET:
+            heights[foot, joint] = value
     return heights
+
+
+def _per_side(value, where):
+    """{"L": h, "R": h} from a number, an [L, R] pair or a {"L", "R"} dict."""
+    if isinstance(value, dict):
+        pair = [value.get(foot) for foot in FEET]
+    elif isinstance(value, (list, tuple)):
+        pair = list(value)
+    else:
+        pair = [value, value]
+    if len(pair) != 2 or not all(isinstance(v, (int, float, np.floating)) and np.isfinite(v) for v in pair):
+        raise WalkCheckError("%s: expected a height, [left, right] or {'L', 'R'} in metres, got %r" % (where, value))
+    return dict(zip(FEET, (float(v) for v in pair)))
+
+
+def _heights(planted_heights, result, tracks, steps):
+    """(heights {(foot, joint): h}, where they came from)."""
+    if planted_heights is not None:
+        source, where = planted_heights, "planted_heights[%r]"
+    elif all("%s_height_m" % joint in result for joint in JOINTS):
+        source, where = {joint: result["%s_height_m" % joint] for joint in JOINTS}, "result['%s_height_m']"
+    else:
+        return _estimate_heights(tracks, steps), "estimated"
+    heights = {}
+    for joint in JOINTS:
+        if joint not in source:
+            raise WalkCheckError("planted_heights: missing %r" % joint)
+        for foot, value in _per_side(source[joint], where % joint).items():
+            heights[foot, joint] = value
+    return heights, "given" if planted_heights is not None else "result"
 
 
 def _worst(current, value, **where):
@@ -120,7 +160,8 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
     """The acceptance metrics (metres) of the joint tracks `joints` against the walk `result`.
 
     joints: {"L": {"ankle": (F, 3), "toe": (F, 3)}, "R": {...}}, F >= result["frame_count"].
-    planted_heights: {"ankle": h, "toe": h} in the result's space, or None to estimate them.
+    planted_heights: {"ankle": h, "toe": h} in the result's space (each h a number, [L, R] or
+        {"L", "R"}), or None for the result's ankle_height_m / toe_height_m (estimated without them).
     ground_height: f(result, xyz) -> ground z under xyz; defaults to walktune.path_walk.ground_height.
     Returns a dict of maxima, each with where it happened, plus the per-swing clearances.
     """
@@ -136,17 +177,16 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
         from .path_walk import ground_height
     tracks = _tracks(joints, frame_count)
     steps = _footsteps(result, frame_count)
-    if planted_heights is None:
-        heights = _estimate_heights(tracks, steps)
-    else:
-        heights = {joint: float(planted_heights[joint]) for joint in JOINTS}
+    heights, heights_source = _heights(planted_heights, result, tracks, steps)
 
     planted = slide = None
     for index, step in enumerate(steps):
         for joint in JOINTS:
+            if step["ranges"][joint] is None:
+                continue
             first, last = step["ranges"][joint]
             track = tracks[step["foot"], joint][first:last + 1]
-            target = step[joint] + (0.0, 0.0, heights[joint])
+            target = step[joint] + (0.0, 0.0, heights[step["foot"], joint])
             distances = np.linalg.norm(track - target, axis=1) * scale
             at = int(np.argmax(distances))
             planted = _worst(planted, distances[at], footstep=index, foot=step["foot"], joint=joint,
@@ -154,6 +194,9 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
             moves = np.linalg.norm(track - track[0], axis=1) * scale
             at = int(np.argmax(moves))
             slide = _worst(slide, moves[at], footstep=index, foot=step["foot"], joint=joint, frame=first + at)
+
+    if planted is None:
+        raise WalkCheckError("result['footsteps']: no footprint has a planted frame range")
 
     swings = []
     for index, swing in enumerate(result.get("swings") or []):
@@ -180,7 +223,7 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
             raise WalkCheckError("result['swings'][%d]['clearance_m']: expected a number" % index)
         ankle_z = tracks[foot, "ankle"][int(start):int(end) + 1, 2]
         apex = int(np.argmax(ankle_z))
-        achieved = (ankle_z[apex] - heights["ankle"] - max(grounds)) * scale
+        achieved = (ankle_z[apex] - heights[foot, "ankle"] - max(grounds)) * scale
         swings.append({"swing": index, "foot": foot, "segment": swing.get("segment"),
                        "requested_m": float(requested) * scale, "achieved_m": float(achieved),
                        "apex_frame": int(start) + apex})
@@ -191,15 +234,15 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
             track = tracks[foot, joint]
             for frame in range(frame_count):
                 ground = float(ground_height(result, track[frame]))
-                depth = (ground + heights[joint] - track[frame, 2]) * scale
+                depth = (ground + heights[foot, joint] - track[frame, 2]) * scale
                 penetration = _worst(penetration, depth, foot=foot, joint=joint, frame=frame)
 
     shortfall = max((s["requested_m"] - s["achieved_m"] for s in swings), default=0.0)
     error = max((abs(s["requested_m"] - s["achieved_m"]) for s in swings), default=0.0)
     return {
         "frame_count": frame_count,
-        "planted_heights_m": {joint: heights[joint] * scale for joint in JOINTS},
-        "planted_heights_estimated": planted_heights is None,
+        "planted_heights_m": {foot: {joint: heights[foot, joint] * scale for joint in JOINTS} for foot in FEET},
+        "planted_heights_source": heights_source,
         "planted_distance_m": planted["value"], "planted_worst": planted,
         "stance_slide_m": slide["value"], "slide_worst": slide,
         "swing_clearance_shortfall_m": float(max(shortfall, 0.0)),

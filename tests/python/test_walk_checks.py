@@ -75,8 +75,9 @@ def step_ground(result, xyz):
 def test_an_exact_walk_passes_with_the_planted_heights_recovered():
     result, tracks = synthetic_walk()
     metrics = measure(tracks, result, ground_height=flat_ground)
-    assert metrics["planted_heights_estimated"]
-    assert metrics["planted_heights_m"] == pytest.approx({"ankle": ANKLE_H, "toe": TOE_H})
+    assert metrics["planted_heights_source"] == "estimated"
+    for foot in "LR":
+        assert metrics["planted_heights_m"][foot] == pytest.approx({"ankle": ANKLE_H, "toe": TOE_H})
     assert metrics["planted_distance_m"] == pytest.approx(0.0, abs=1e-12)
     assert metrics["stance_slide_m"] == pytest.approx(0.0, abs=1e-12)
     assert metrics["swings"] and all(s["achieved_m"] == pytest.approx(HEIGHT, abs=2e-3) for s in metrics["swings"])
@@ -155,8 +156,27 @@ def test_given_planted_heights_expose_a_common_offset():
     estimated = measure(tracks, result, ground_height=flat_ground)
     assert estimated["planted_distance_m"] == pytest.approx(0.0, abs=1e-12)
     given = measure(tracks, result, planted_heights={"ankle": ANKLE_H, "toe": TOE_H}, ground_height=flat_ground)
-    assert not given["planted_heights_estimated"]
+    assert given["planted_heights_source"] == "given"
     assert given["planted_distance_m"] == pytest.approx(0.02)
+    # The walk result's own per-side heights are used when it has them.
+    result["ankle_height_m"], result["toe_height_m"] = [ANKLE_H, ANKLE_H + 0.02], [TOE_H, TOE_H]
+    from_result = measure(tracks, result, ground_height=flat_ground)
+    assert from_result["planted_heights_source"] == "result"
+    assert from_result["planted_distance_m"] == pytest.approx(0.02)
+    assert from_result["planted_worst"]["foot"] == "L"
+    assert from_result["planted_heights_m"]["R"]["ankle"] == pytest.approx(ANKLE_H + 0.02)
+
+
+def test_empty_planted_ranges_are_not_measured():
+    result, tracks = synthetic_walk()
+    step = result["footsteps"][0]
+    first, last = step["toe_planted"]
+    tracks["L"]["toe"][first:last + 1, 2] += 0.05
+    assert failures(measure(tracks, result, ground_height=flat_ground))
+    step["toe_planted"] = []
+    metrics = measure(tracks, result, ground_height=flat_ground)
+    assert metrics["planted_distance_m"] == pytest.approx(0.0, abs=1e-12)
+    assert metrics["stance_slide_m"] == pytest.approx(0.0, abs=1e-12)
 
 
 def test_scale_turns_armature_units_into_metres():
@@ -165,7 +185,7 @@ def test_scale_turns_armature_units_into_metres():
     tracks["L"]["ankle"][last, 0] += 0.004
     metrics = measure(tracks, result, scale=2.0, ground_height=flat_ground)
     assert metrics["stance_slide_m"] == pytest.approx(0.008)
-    assert metrics["planted_heights_m"]["ankle"] == pytest.approx(2 * ANKLE_H)
+    assert metrics["planted_heights_m"]["R"]["ankle"] == pytest.approx(2 * ANKLE_H)
 
 
 @pytest.mark.parametrize("mutate, message", [
@@ -174,6 +194,8 @@ def test_scale_turns_armature_units_into_metres():
     (lambda r, t: t["R"].__setitem__("ankle", np.zeros((r["frame_count"], 2))), r"expected shape \(frames, 3\)"),
     (lambda r, t: t["L"]["ankle"].__setitem__((3, 0), np.nan), r"NaN"),
     (lambda r, t: r["footsteps"][1].__setitem__("ankle_planted", [0, 10 ** 6]), r"\['ankle_planted'\].*outside"),
+    (lambda r, t: r["footsteps"][1].__setitem__("ankle_planted", [3]), r"expected \[first, last\] frames or \[\]"),
+    (lambda r, t: r.update(ankle_height_m=[0.1], toe_height_m=[0.0, 0.0]), r"result\['ankle_height_m'\]: expected a height"),
     (lambda r, t: r["footsteps"][0].__setitem__("toe_position", [0, 1]), r"\['toe_position'\]: expected"),
     (lambda r, t: r["footsteps"][0].__setitem__("foot", "X"), r"\['foot'\]: expected 'L' or 'R'"),
     (lambda r, t: r["swings"][0].__setitem__("to_step", 99), r"\['to_step'\]: 99 is not a footstep"),
