@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "walktune/bvh/raw_clip.h"
 #include "walktune/error.h"
 #include "walktune/library/gait_library_index.h"
 #include "walktune/path/footstep_planner.h"
@@ -167,6 +168,10 @@ void BindPath(py::module_& m) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
         auto out = std::make_shared<ImportedClip>();
+        std::shared_ptr<bvh::RawClip> exported;
+        py::object raw = py::none();
+        if (py::hasattr(clip, "_raw")) raw = clip.attr("_raw");
+        const bvh::RawClip* layout = raw.is_none() ? nullptr : &raw.cast<const bvh::RawClip&>();
         PathWalk walk;
         double leg = 0.0;
         {
@@ -182,7 +187,13 @@ void BindPath(py::module_& m) {
           out->axis_conversion = c.axis_conversion;
           out->source = c.source;
           out->motion = std::move(walk.motion);
+          // Written back in the skeleton file's own units, axes and channel layout.
+          if (layout)
+            exported = std::make_shared<bvh::RawClip>(
+                ExportClip(out->skeleton, out->motion, *layout, out->unit_scale, out->axis_conversion));
         }
+        py::object result_clip = py::cast(out);
+        if (exported) result_clip.attr("_raw") = py::cast(exported);
         py::dict d = PlanDict(walk.plan);
         py::list footsteps;
         for (const PathWalkFootprint& f : walk.footprints) {
@@ -221,7 +232,7 @@ void BindPath(py::module_& m) {
         d["swings"] = swings;
         d["steps"] = steps;
         d["warnings"] = walk.warnings;
-        d["clip"] = py::cast(out);
+        d["clip"] = result_clip;
         d["frame_count"] = out->motion.frame_count;
         d["fps"] = fps;
         d["leg_length_m"] = leg;
@@ -233,7 +244,8 @@ void BindPath(py::module_& m) {
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
       py::arg("source") = "path",
       "The walk along a path on the clip's skeleton (see plan_footsteps for points and segments). Returns the "
-      "plan's dict plus clip (the walk as a Clip), footsteps with toe_position, contact_frame and the planted "
+      "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
+      "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "
       "frame ranges, swings, steps, frame_count, fps, ankle_height_m and toe_height_m per side (L, R).");
 }
 

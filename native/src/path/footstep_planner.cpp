@@ -62,12 +62,10 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
   const double total = path.length();
   FootstepPlan plan;
 
+  // Starts first: a segment's length depends on where the next one starts.
   for (size_t k = 0; k < r.segments.size(); ++k) {
     const StepSegment& in = r.segments[k];
     CheckFinite(r, k, "start_m", in.start_m);
-    CheckFinite(r, k, "step_length_m", in.step_length_m);
-    CheckFinite(r, k, "step_height_m", in.step_height_m);
-    CheckFinite(r, k, "rise_m", in.rise_m);
     if (k == 0 && std::abs(in.start_m) > 1e-9)
       throw Error(Where(r, k, "start_m") + " must be 0 (the first segment starts where the path does)");
     if (k > 0 && !(in.start_m > r.segments[k - 1].start_m))
@@ -76,6 +74,12 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     if (!(in.start_m < total))
       throw Error(Where(r, k, "start_m") + " = " + Metres(in.start_m) + " is not before the end of the path (" +
                   Metres(total) + " long)");
+  }
+  for (size_t k = 0; k < r.segments.size(); ++k) {
+    const StepSegment& in = r.segments[k];
+    CheckFinite(r, k, "step_length_m", in.step_length_m);
+    CheckFinite(r, k, "step_height_m", in.step_height_m);
+    CheckFinite(r, k, "rise_m", in.rise_m);
     if (!(in.step_length_m > 0.0)) throw Error(Where(r, k, "step_length_m") + " must be positive");
     if (in.step_height_m < 0.0) throw Error(Where(r, k, "step_height_m") + " must not be negative");
 
@@ -120,7 +124,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     plan.segments.push_back(seg);
   }
 
-  auto add = [&](double s, int foot, int segment) {
+  auto add = [&](double centre_s, int foot, int segment) {
+    const double s = centre_s - r.sole_center_offset_m;
     Footprint f;
     f.foot = foot;
     f.segment = segment;
@@ -129,7 +134,7 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     const SegmentPlan& seg = plan.segments[size_t(segment)];
     const Eigen::Vector2d centre = path.At(s).position.head<2>();
     const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
-    f.ground_z = GroundHeight(path, plan.segments, s);
+    f.ground_z = path.At(s).position.z() + seg.rise_m;
     f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
     plan.footprints.push_back(f);
   };

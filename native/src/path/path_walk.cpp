@@ -20,12 +20,12 @@ using procedure_internal::kDeg;
 
 // Samples of a swing's clearance envelope along its chord.
 constexpr int kEnvelopeSamples = 64;
-// Steepest rise of the envelope, metres up per metre forward: the swing foot may lift almost straight
-// up in front of a riser, but its height stays a continuous function of its progress.
-constexpr double kEnvelopeSlope = 10.0;
+// Steepest rise of the envelope, metres up per metre forward. The foot starts lifting well before a
+// riser: a steeper envelope would lift it at the speed it moves forward in mid-swing, a visible pop.
+constexpr double kEnvelopeSlope = 1.2;
 // Part of the swing at each end over which the envelope blends into the footprints' own heights, so a
 // riser right in front of a planted toe cannot make the foot jump at lift-off.
-constexpr double kEnvelopeEndBlend = 0.04;
+constexpr double kEnvelopeEndBlend = 0.08;
 // Clearance kept between the swing foot's sole and the ground it passes over, metres.
 constexpr double kGroundMargin = 0.01;
 constexpr double kExact = 1e-7;  // "Exactly on the footprint", metres (rounding only).
@@ -183,6 +183,9 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   request.limits = options.limits;
   request.clamp = options.clamp;
   request.source = options.source;
+  const FootGeometry left = FootOf(rig, 0), right = FootOf(rig, 1);
+  request.sole_center_offset_m =
+      0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
@@ -320,8 +323,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
       } else {
         const SwingEnvelope& e = envelopes.at(from);
-        const Eigen::Vector2d xy = e.a + progress * (e.b - e.a) +
-                                   e.outward * (swinging ? curves.Left(kChFootLateral, own) * leg : 0.0);
+        const Eigen::Vector2d xy =
+            e.a + progress * (e.b - e.a) + e.outward * (curves.Left(kChFootLateral, own) * leg);
         const double nominal = g.ankle_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
                                lift * (e.top + e.height);
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));

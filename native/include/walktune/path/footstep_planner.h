@@ -36,6 +36,9 @@ struct FootstepRequest {
   double step_width_m = 0.0;
   std::vector<double> segment_step_widths_m;
   StepLimits limits;
+  // How far the middle of the sole is ahead of the ankle. Footprints are laid out so that the sole,
+  // not the ankle, is centred where the steps fall (a stair tread holds the whole foot).
+  double sole_center_offset_m = 0.0;
   // false: an infeasible segment is an error naming it. true: its values are clamped into the limits
   // and a warning says so.
   bool clamp = false;

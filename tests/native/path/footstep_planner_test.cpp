@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "walktune/error.h"
+#include "walktune/path/footstep_planner.h"
+#include "walktune/path/path_polyline.h"
+
+namespace walktune {
+namespace {
+
+constexpr double kLeg = 0.9;
+
+PathPolyline Straight(double length) { return PathPolyline::Build({{0, 0, 0}, {0, length, 0}}); }
+
+FootstepRequest Request(std::vector<StepSegment> segments, bool clamp = false) {
+  FootstepRequest r;
+  r.segments = std::move(segments);
+  r.leg_length_m = kLeg;
+  r.step_width_m = 0.14;
+  r.clamp = clamp;
+  r.source = "SEG.json";
+  return r;
+}
+
+std::string ErrorOf(const PathPolyline& path, const FootstepRequest& r) {
+  try {
+    PlanFootsteps(path, r);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PathPolyline, ArcLengthHeadingAndProjection) {
+  const PathPolyline p = PathPolyline::Build({{0, 0, 0}, {0, 2, 0}, {0, 2, 0}, {-2, 2, 1}});
+  EXPECT_EQ(p.points().size(), 3u);  // The repeated point is merged.
+  EXPECT_NEAR(p.length(), 4.0, 1e-12);
+  EXPECT_NEAR(p.At(1.0).heading_rad, 0.0, 1e-12);
+  EXPECT_NEAR(p.At(3.0).heading_rad, M_PI / 2, 1e-12);  // Along -X.
+  EXPECT_NEAR(p.At(3.0).position.z(), 0.5, 1e-12);
+  EXPECT_NEAR(p.At(-1.0).position.y(), -1.0, 1e-12);    // Extended before the start.
+  EXPECT_NEAR(p.Project({0.3, 1.5}), 1.5, 1e-12);
+  EXPECT_NEAR(p.Project({-1.0, 2.4}), 3.0, 1e-12);
+  EXPECT_NEAR(p.SmoothHeading(2.0, 0.5), M_PI / 4, 1e-12);  // Turns through the corner.
+  EXPECT_THROW(PathPolyline::Build({{0, 0, 0}}), Error);
+  EXPECT_THROW(PathPolyline::Build({{0, 0, 0}, {0, 0, 5}}), Error);  // No length in the ground plane.
+  EXPECT_THROW(PathPolyline::Build({{0, 0, 0}, {0, NAN, 0}}), Error);
+}
+
+TEST(FootstepPlanner, WholeStepsPerSegmentAlternatingFeet) {
+  const PathPolyline path = Straight(5.0);
+  const FootstepPlan plan = PlanFootsteps(path, Request({{0.0, 0.7, 0.1, 0.0}, {3.0, 0.45, 0.25, 0.0}}));
+  ASSERT_EQ(plan.segments.size(), 2u);
+  EXPECT_EQ(plan.segments[0].step_count, 4);  // 3 m / 0.7 -> 4.29 -> 4 steps of 0.75 m.
+  EXPECT_NEAR(plan.segments[0].step_length_m, 0.75, 1e-12);
+  EXPECT_NEAR(plan.segments[0].stretch, 0.75 / 0.7, 1e-12);
+  EXPECT_EQ(plan.segments[1].step_count, 4);  // 2 m / 0.45 -> 4.44 -> 4 steps of 0.5 m.
+  ASSERT_EQ(plan.footprints.size(), 1u + 8u);
+  EXPECT_EQ(plan.footprints[0].foot, 1);      // The trailing right foot before the start.
+  EXPECT_NEAR(plan.footprints[0].arc_m, -0.375, 1e-12);
+  for (size_t k = 1; k < plan.footprints.size(); ++k) {
+    const Footprint& f = plan.footprints[k];
+    EXPECT_EQ(f.foot, int(k + 1) % 2) << k;  // 1: left, 2: right, ...
+    EXPECT_GT(f.arc_m, plan.footprints[k - 1].arc_m);
+    // Left is -X when walking along +Y, half the step width to each side.
+    EXPECT_NEAR(f.position.x(), f.foot == 0 ? -0.07 : 0.07, 1e-12);
+    EXPECT_NEAR(f.position.y(), f.arc_m, 1e-12);
+  }
+  // Footprints sit inside their segment, half a step from its ends.
+  EXPECT_NEAR(plan.footprints[1].arc_m, 0.375, 1e-12);
+  EXPECT_NEAR(plan.footprints[4].arc_m, 2.625, 1e-12);
+  EXPECT_NEAR(plan.footprints[5].arc_m, 3.25, 1e-12);
+  EXPECT_EQ(plan.footprints[5].segment, 1);
+  // The swing landing on the first footprint of the high segment uses the higher step height.
+  EXPECT_NEAR(plan.landing_step_height_m[4], 0.1, 1e-12);
+  EXPECT_NEAR(plan.landing_step_height_m[5], 0.25, 1e-12);
+}
+
+TEST(FootstepPlanner, RiseRaisesTheGroundOfItsSegment) {
+  const PathPolyline path = Straight(3.0);
+  const FootstepPlan plan =
+      PlanFootsteps(path, Request({{0.0, 0.6, 0.08, 0.0}, {1.2, 0.3, 0.08, 0.15}, {1.5, 0.3, 0.08, 0.3}, {1.8, 0.6, 0.08, 0.3}}));
+  for (const Footprint& f : plan.footprints) {
+    EXPECT_NEAR(f.ground_z, plan.segments[size_t(f.segment)].rise_m, 1e-12);
+    EXPECT_NEAR(f.position.z(), f.ground_z, 1e-12);
+  }
+  EXPECT_NEAR(GroundHeight(path, plan.segments, 1.3), 0.15, 1e-12);
+  EXPECT_NEAR(GroundHeight(path, plan.segments, -0.5), 0.0, 1e-12);
+  EXPECT_NEAR(GroundHeight(path, plan.segments, 9.0), 0.3, 1e-12);
+}
+
+TEST(FootstepPlanner, CurvesTurnTheFeetAndSeparateInnerFromOuter) {
+  // A half circle of radius 3 turning left (counter-clockwise seen from above).
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 180; ++i) {
+    const double a = M_PI * i / 180.0;
+    pts.emplace_back(3.0 * std::cos(a) - 3.0, 3.0 * std::sin(a), 0.0);
+  }
+  const PathPolyline path = PathPolyline::Build(pts);
+  const FootstepPlan plan = PlanFootsteps(path, Request({{0.0, 0.7, 0.1, 0.0}}));
+  double inner = 0.0, outer = 0.0;
+  int inner_n = 0, outer_n = 0;
+  for (size_t k = 1; k + 2 < plan.footprints.size(); ++k) {
+    const Footprint& a = plan.footprints[k];
+    const Footprint& b = plan.footprints[k + 2];  // Same foot, one stride later.
+    const double expected = a.arc_m / 3.0;       // Tangent heading of the circle at that arc.
+    EXPECT_NEAR(AngleDifference(a.heading_rad, expected), 0.0, 1e-3) << k;
+    (a.foot == 0 ? inner : outer) += (b.position - a.position).head<2>().norm();
+    ++(a.foot == 0 ? inner_n : outer_n);
+  }
+  // Turning left, the left foot is the inner one and covers less ground per stride.
+  ASSERT_GT(inner_n, 0);
+  ASSERT_GT(outer_n, 0);
+  EXPECT_LT(inner / inner_n, outer / outer_n);
+}
+
+TEST(FootstepPlanner, InvalidAndInfeasibleRequestsNameTheSegment) {
+  const PathPolyline path = Straight(4.0);
+  EXPECT_NE(ErrorOf(path, Request({})).find("no segments"), std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0.5, 0.7, 0.1, 0}})).find("SEG.json: segments[0].start_m"), std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, 0.7, 0.1, 0}, {2, 0.7, 0.1, 0}, {1.5, 0.7, 0.1, 0}}))
+                .find("segments[2].start_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, 0.7, 0.1, 0}, {5, 0.7, 0.1, 0}})).find("not before the end"), std::string::npos);
+  const std::string too_long = ErrorOf(path, Request({{0, 0.7, 0.1, 0}, {2, 1.5, 0.1, 0}}));
+  EXPECT_NE(too_long.find("segments[1].step_length_m"), std::string::npos) << too_long;
+  EXPECT_NE(too_long.find("above what the walk allows"), std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, 0.7, 0.1, 0}, {2, 0.7, 0.1, 0.4}})).find("segments[1].rise_m"), std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, 0.7, 0.6, 0}})).find("segments[0].step_height_m"), std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, 0.7, 0.1, 0}, {3.9, 0.7, 0.1, 0}})).find("shorter than the shortest step"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(path, Request({{0, NAN, 0.1, 0}})).find("not a finite number"), std::string::npos);
+}
+
+TEST(FootstepPlanner, ClampingWarnsAndStaysWithinTheLimits) {
+  const PathPolyline path = Straight(4.0);
+  const FootstepPlan plan = PlanFootsteps(path, Request({{0, 0.7, 0.1, 0}, {2, 1.5, 0.1, 0.5}}, true));
+  EXPECT_LE(plan.segments[1].step_length_m, 1.2 * kLeg + 1e-12);
+  EXPECT_NEAR(plan.segments[1].rise_m, 0.3 * kLeg, 1e-12);
+  EXPECT_TRUE(plan.segments[1].clamped);
+  ASSERT_GE(plan.warnings.size(), 2u);
+  EXPECT_NE(plan.warnings[0].find("clamped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace walktune
