@@ -285,6 +285,25 @@ def test_a_name_taken_by_a_user_action_is_not_overwritten():
     assert any(theirs.name in n for n in report.notes)
 
 
+def test_a_duplicated_rig_bakes_into_its_own_action():
+    obj = support.walktune_import(CMU_LIKE)
+    rig = rig_skeleton.rig_clip(obj)
+    walk_bake.bake_walk(obj, _walk(rig, 2), rig)
+    original = walk_bake.walk_action(obj)
+    before = _curve_snapshot(original)
+    twin = obj.copy()   # carries the custom properties, walktune's pointer to its action included
+    bpy.context.scene.collection.objects.link(twin)
+    assert walk_bake.walk_action(twin) is None
+    walk = _walk(rig_skeleton.rig_clip(twin), 3)
+    report = walk_bake.bake_walk(twin, walk, rig_skeleton.rig_clip(twin))
+    assert report.action_name != original.name and walk_bake.walk_action(obj) == original
+    assert _curve_snapshot(original) == before
+    _assert_follows(twin, walk, rig)
+    # A renamed rig still owns its walk.
+    obj.name = "renamed"
+    assert walk_bake.walk_action(obj) == original
+
+
 def test_walks_on_another_skeleton_and_bad_frames_are_refused():
     obj = support.walktune_import(CMU_LIKE)
     rig = rig_skeleton.rig_clip(obj)

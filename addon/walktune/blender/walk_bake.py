@@ -95,9 +95,16 @@ def _mark_of(action):
 def walk_action(obj):
     """walktune's walk Action of rig `obj`, or None when it has none (or it was deleted)."""
     action = obj.get(RIG_ACTION)
-    if isinstance(action, bpy.types.Action) and _is_marked(action):
-        return action
-    return None
+    if not (isinstance(action, bpy.types.Action) and _is_marked(action)):
+        return None
+    owner = _mark_of(action).get("rig")
+    if owner and owner != obj.name:
+        # A duplicate of a rig copies its properties, this pointer included; the walk stays the
+        # original's while that rig still claims it (a renamed rig claims it under its new name).
+        other = bpy.data.objects.get(owner)
+        if other is not None and other.get(RIG_ACTION) == action:
+            return None
+    return action
 
 
 def bone_of_path(data_path):
@@ -401,13 +408,17 @@ def bake_walk(obj, walk_clip, rig, frame_start=1, action_name=None, push_to_nla=
         if rigify_rig is None:
             raise BakeError("armature '%s' is a generated Rigify rig, but walktune's Rigify support "
                             "(rigify_rig) is not installed" % obj.name)
-        channels = rigify_rig.control_channels(obj, walk_clip, rig)
+        # Solving the controls frame by frame is most of a Rigify bake; writing is most of the other.
+        split = 0.8
+        solve_progress = None if progress is None else (lambda done, total: progress(split * done / max(total, 1)))
+        channels = rigify_rig.control_channels(obj, walk_clip, rig, progress=solve_progress)
     else:
+        split = 0.3
         channels = armature_channels(obj, walk_clip, rig, previous, _user_paths(obj, ours), warnings)
     if progress is not None:
-        progress(0.3)
+        progress(split)
 
-    write_progress = None if progress is None else (lambda fraction: progress(0.3 + 0.7 * fraction))
+    write_progress = None if progress is None else (lambda fraction: progress(split + (1.0 - split) * fraction))
     action, kept, replaced, curves, notes, track = apply_channels(
         obj, channels, frame_start, action_name, push_to_nla, write_progress, kind=rig.kind)
 
