@@ -1,0 +1,110 @@
+"""``walktune walk``: a walk along a path with per-segment step constraints, written as BVH.
+
+    walktune walk [--library LIB.json] --path PATH.json --skeleton CLIP.bvh -o OUT.bvh
+                  [--footsteps-json F.json] [--fps F] [--clamp]
+
+PATH.json is ``{"points": [[x, y, z], ...], "segments": [{"start_m", "step_length_m", "step_height_m",
+"rise_m"}, ...]}`` in metres, Z up. The walk is generated on the skeleton of CLIP.bvh, with parameters
+per step interpolated from the gait library (default: the shipped one), and written in that file's
+units, axes and channel layout. F.json lists the footprints (the ground point under the ankle during
+each stance) with the frame of each contact.
+"""
+
+import math
+import os
+import sys
+
+from .common import CliError, add_clip_options, load_clip
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "walk",
+        prog="walktune walk",
+        help="walk along a path with per-segment step length/height/rise and write it as BVH",
+        description="Plan footsteps along a path (PATH.json), synthesise the walk on a BVH skeleton with "
+                    "parameters from the gait library, and write it as BVH.",
+    )
+    parser.add_argument("--path", required=True, metavar="PATH.json", help="path points and segments")
+    parser.add_argument("--skeleton", required=True, metavar="CLIP.bvh", help="BVH file whose skeleton walks")
+    parser.add_argument("--library", metavar="LIB.json", help="gait library (default: the shipped one)")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT.bvh", help="BVH file to write")
+    parser.add_argument("--footsteps-json", metavar="F.json", help="also write the planned footprints")
+    parser.add_argument("--fps", type=float, default=30.0, metavar="F", help="frames per second (default 30)")
+    parser.add_argument("--step-seconds", type=float, default=0.0, metavar="S",
+                        help="duration of every step (default: the cadence model, about 0.55 s)")
+    parser.add_argument("--clamp", action="store_true",
+                        help="clamp infeasible segments (too long a step, too high a rise) with a warning "
+                             "instead of failing")
+    parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default: auto)")
+    add_clip_options(parser)
+    parser.set_defaults(func=run)
+    return parser
+
+
+def _check_output(option, path):
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise CliError("%s: folder %s does not exist" % (option, folder))
+
+
+def footsteps_document(result):
+    """The F.json document of a walk() result."""
+    keys = ("foot", "position", "toe_position", "heading_rad", "segment", "contact_frame", "ankle_planted",
+            "toe_planted", "ground_z")
+    return {
+        "format": "walktune.footsteps",
+        "version": 1,
+        "fps": result["fps"],
+        "frame_count": result["frame_count"],
+        "ankle_height_m": list(result["ankle_height_m"]),
+        "toe_height_m": list(result["toe_height_m"]),
+        "footsteps": [{k: f[k] for k in keys} for f in result["footsteps"]],
+        "segments": result["segments"],
+        "warnings": result["warnings"],
+    }
+
+
+def run(args):
+    from .. import path_walk
+    from ..io.atomic import write_json_atomic
+    from ..io.json_util import read_json
+    from ..native import _native
+
+    if not (math.isfinite(args.fps) and 0 < args.fps <= 1000):
+        raise CliError("--fps: must be a number in (0, 1000] (got %r)" % args.fps)
+    if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
+        raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
+    _check_output("-o", args.output)
+    if args.footsteps_json:
+        _check_output("--footsteps-json", args.footsteps_json)
+    try:
+        points, segments = path_walk.path_from_json(read_json(args.path), args.path)
+        clip = load_clip(args.skeleton, args.unit_scale, args.axis_forward, args.axis_up)
+        roles = _native.map_roles(clip.joint_names, clip.parents, args.preset)
+        if not roles["complete"]:
+            raise CliError("%s: the skeleton's joints do not map to every role the walk needs (preset %s); "
+                           "missing: %s" % (args.skeleton, roles["preset"], ", ".join(roles["missing"])))
+        result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
+                                preset=args.preset, step_seconds=args.step_seconds, source=args.path)
+    except path_walk.PathWalkError as exc:
+        raise CliError(str(exc)) from None
+    walk = result["clip"]
+    if walk.raw is None:
+        raise CliError("%s: the skeleton has no BVH layout to write the walk in" % args.skeleton)
+    _native.write_bvh(walk.raw, args.output)
+    if args.footsteps_json:
+        write_json_atomic(args.footsteps_json, footsteps_document(result))
+    for warning in result["warnings"]:
+        print("warning: %s" % warning, file=sys.stderr)
+    on_path = len(result["footsteps"]) - 1
+    print("wrote %s: %d frames at %g fps (%.2f s), %d footsteps on the path, leg %.3f m"
+          % (args.output, result["frame_count"], result["fps"], (result["frame_count"] - 1) / result["fps"],
+             on_path, result["leg_length_m"]))
+    for s in result["segments"]:
+        print("  segment %d: %.2f-%.2f m, %d steps of %.3f m (asked %.3f m, stretch %.3f), height %.3f m, rise %.3f m"
+              % (s["index"], s["start_m"], s["end_m"], s["step_count"], s["step_length_m"],
+                 s["requested_step_length_m"], s["stretch"], s["step_height_m"], s["rise_m"]))
+    if args.footsteps_json:
+        print("wrote %s: %d footprints" % (args.footsteps_json, len(result["footsteps"])))
+    return 0

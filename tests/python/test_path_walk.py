@@ -1,0 +1,158 @@
+"""The walk along a path from Python: segment/path validation, the default library, the `walk` CLI."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from conftest import REPO_ROOT, TEST_DATA_DIR, run_cli, shared_clip_path
+
+CMU_LIKE = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
+SEGMENTS = [{"start_m": 0.0, "step_length_m": 0.7, "step_height_m": 0.1},
+            {"start_m": 2.5, "step_length_m": 0.45, "step_height_m": 0.3, "rise_m": 0.0}]
+
+
+@pytest.fixture(scope="module")
+def clip(native):
+    return native.import_clip(native.read_bvh(CMU_LIKE))
+
+
+def _error(func, *args):
+    from walktune.path_walk import PathWalkError
+
+    with pytest.raises(PathWalkError) as info:
+        func(*args)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("doc, expected", [
+    ({"segments": []}, "SEG.json: segments: expected a non-empty list"),
+    ({"segments": [{"start_m": 0.0, "step_length_m": 0.7}]}, "SEG.json: segments[0].step_height_m: missing"),
+    ({"segments": [{"start_m": 0.2, "step_length_m": 0.7, "step_height_m": 0.1}]},
+     "segments[0].start_m: the first segment must start at 0"),
+    ({"segments": [SEGMENTS[0], dict(SEGMENTS[1], start_m=0.0)]}, "segments[1].start_m: 0 must be greater"),
+    ({"segments": [dict(SEGMENTS[0], step_length_m=-1)]}, "segments[0].step_length_m: must be positive"),
+    ({"segments": [dict(SEGMENTS[0], step_height_m=-0.1)]}, "segments[0].step_height_m: must not be negative"),
+    ({"segments": [dict(SEGMENTS[0], rise_m="high")]}, "segments[0].rise_m: expected a number, found a string"),
+    ({"segments": [dict(SEGMENTS[0], step_lenght_m=0.7)]}, "segments[0]: unknown field 'step_lenght_m'"),
+    ({"segments": [dict(SEGMENTS[0], step_height_m=True)]}, "segments[0].step_height_m: expected a number"),
+    ([1, 2], "SEG.json: expected an object"),
+])
+def test_segments_are_validated_with_file_and_field(doc, expected):
+    from walktune.path_walk import segments_from_json
+
+    assert expected in _error(segments_from_json, doc, "SEG.json")
+
+
+def test_path_documents_are_validated():
+    from walktune.path_walk import path_from_json
+
+    assert "points: expected a list of at least two" in _error(path_from_json, {"points": [[0, 0, 0]],
+                                                                                 "segments": SEGMENTS}, "P.json")
+    assert "points[1]: expected [x, y, z]" in _error(path_from_json, {"points": [[0, 0, 0], [0, 1]],
+                                                                       "segments": SEGMENTS}, "P.json")
+    assert "unknown field 'pionts'" in _error(path_from_json, {"points": [[0, 0, 0], [0, 1, 0]], "pionts": [],
+                                                               "segments": SEGMENTS}, "P.json")
+    points, segments = path_from_json({"points": [[0, 0, 0], [0, 5, 0]], "segments": SEGMENTS}, "P.json")
+    assert points == [[0.0, 0.0, 0.0], [0.0, 5.0, 0.0]] and segments[1]["rise_m"] == 0.0
+
+
+def test_walk_with_the_default_library(native, clip):
+    from walktune import path_walk
+
+    result = path_walk.walk(clip, [[0, 0, 0], [0, 5, 0]], SEGMENTS, fps=30.0)
+    walk = result["clip"]
+    assert walk.joint_count == clip.joint_count and walk.frame_count == result["frame_count"]
+    feet = [f["foot"] for f in result["footsteps"]]
+    assert feet[:3] == ["R", "L", "R"] and all(a != b for a, b in zip(feet, feet[1:]))
+    contacts = [f["contact_frame"] for f in result["footsteps"][1:]]
+    assert contacts == sorted(contacts) and contacts[0] == 0 and contacts[-1] == result["frame_count"] - 1
+    assert [s["step_count"] for s in result["segments"]] == [4, 6]
+    # Planted joints are where the footprints say, measured through the clip's own FK.
+    positions = walk.model_positions()
+    roles = native.map_roles(walk.joint_names, walk.parents)
+    for f in result["footsteps"][1:-1]:
+        side = 0 if f["foot"] == "L" else 1
+        limb = roles["left" if side == 0 else "right"]
+        first, last = f["ankle_planted"]
+        ankle = np.asarray(f["position"]) + [0, 0, result["ankle_height_m"][side]]
+        assert np.abs(positions[first:last + 1, limb["ankle"]] - ankle).max() < 1e-6
+        first, last = f["toe_planted"]
+        toe = np.asarray(f["toe_position"]) + [0, 0, result["toe_height_m"][side]]
+        assert np.abs(positions[first:last + 1, limb["toe"]] - toe).max() < 1e-6
+    assert path_walk.ground_height(result, [0.3, 1.0, 2.0]) == 0.0
+
+
+def test_a_library_changes_the_body_not_the_footprints(native, clip, tmp_path):
+    from walktune import path_walk
+    from walktune.io import library_file
+
+    default = library_file.load_default_library()
+    # The sample farthest from the median arm swing, alone in a library of its own.
+    swing = [s["parameters"]["arm_swing"] for s in default.samples]
+    odd = max(range(len(swing)), key=lambda i: abs(swing[i] - float(np.median(swing))))
+    single = tmp_path / "one.json"
+    library_file.save_library(str(single), library_file.build_library([default.samples[odd]]))
+    a = path_walk.walk(clip, [[0, 0, 0], [0, 4, 0]], SEGMENTS[:1])
+    b = path_walk.walk(clip, [[0, 0, 0], [0, 4, 0]], SEGMENTS[:1], library=str(single))
+    assert [f["position"] for f in a["footsteps"][1:]] != [] and a["frame_count"] == b["frame_count"]
+    for fa, fb in zip(a["footsteps"], b["footsteps"]):
+        assert fa["arc_m"] == pytest.approx(fb["arc_m"])
+    hand = native.map_roles(clip.joint_names, clip.parents)["left"]["wrist"]
+    pa, pb = a["clip"].model_positions(), b["clip"].model_positions()
+    assert np.abs(pa[:, hand] - pb[:, hand]).max() > 0.005
+
+
+def test_walk_cli_writes_bvh_and_footsteps(native, tmp_path):
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": [[0, 0, 0], [0, 3, 0], [1.5, 5, 0]], "segments": SEGMENTS}))
+    out, steps = tmp_path / "walk.bvh", tmp_path / "F.json"
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out),
+                     "--footsteps-json", str(steps))
+    assert result.returncode == 0, result.stderr
+    assert "segment 1:" in result.stdout
+    raw = native.read_bvh(str(out))
+    source = native.read_bvh(CMU_LIKE)
+    assert raw.joint_names == source.joint_names and raw.channels == source.channels
+    doc = json.loads(steps.read_text())
+    assert doc["format"] == "walktune.footsteps" and doc["frame_count"] == raw.frame_count
+    first = doc["footsteps"][1]
+    assert set(first) >= {"foot", "position", "heading_rad", "segment", "contact_frame"}
+    # The BVH, read back in its own units and axes, puts the planted ankle on its footprint.
+    back = native.import_clip(raw)
+    roles = native.map_roles(back.joint_names, back.parents)
+    positions = back.model_positions()
+    for f in doc["footsteps"][1:-1]:
+        side = 0 if f["foot"] == "L" else 1
+        joint = roles["left" if side == 0 else "right"]["ankle"]
+        a, b = f["ankle_planted"]
+        expected = np.asarray(f["position"]) + [0, 0, doc["ankle_height_m"][side]]
+        assert np.abs(positions[a:b + 1, joint] - expected).max() < 2e-4  # BVH text precision.
+
+
+def test_walk_cli_errors_name_the_field(tmp_path):
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": [[0, 0, 0], [0, 4, 0]],
+                                "segments": [SEGMENTS[0], {"start_m": 2.0, "step_length_m": 2.5,
+                                                           "step_height_m": 0.1}]}))
+    out = tmp_path / "walk.bvh"
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out))
+    assert result.returncode == 2
+    assert "segments[1].step_length_m" in result.stderr and "allow clamping" in result.stderr
+    assert not out.exists()
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out), "--clamp")
+    assert result.returncode == 0, result.stderr
+    assert "clamped to" in result.stderr and out.exists()
+    path.write_text("{\"points\": [[0, 0, 0], [0, 4, 0]], \"segments\": [}")
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out))
+    assert result.returncode == 2 and "PATH.json:1:" in result.stderr
+
+
+def test_walk_on_a_shared_clip_skeleton(native, tmp_path):
+    clip_path = shared_clip_path("cmu_07_01_walk.bvh")
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": [[0, 0, 0], [0, 6, 0]], "segments": SEGMENTS}))
+    result = run_cli("walk", "--path", str(path), "--skeleton", clip_path, "-o", str(tmp_path / "w.bvh"))
+    assert result.returncode == 0, result.stderr
+    assert native.read_bvh(str(tmp_path / "w.bvh")).frame_count > 100
