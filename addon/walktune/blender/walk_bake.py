@@ -23,7 +23,7 @@ import numpy as np
 
 from ..native import _native
 from . import fcurves, pose_channels
-from .rig_skeleton import KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object
+from .rig_skeleton import KIND_ARMATURE, KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object
 
 # On the Action: what the last bake wrote (JSON). On the rig object: the walk Action, the action it
 # replaced and whether that one had a fake user before (so remove_walk can put things back).
@@ -167,7 +167,7 @@ def armature_channels(obj, walk_clip, rig, previous_action=None, animated_elsewh
     """
     rotations = np.array(walk_clip.rotations, dtype=np.float64)          # (F, J, 4)
     translations = np.asarray(walk_clip.translations, dtype=np.float64)  # (F, J, 3)
-    frame_count, joint_count = rotations.shape[:2]
+    joint_count = rotations.shape[1]
     rest_t = np.asarray(rig.clip.rest_translations, dtype=np.float64)
     rest_local = pose_channels.quaternions_to_matrices(rig.clip.rest_rotations)   # (J, 3, 3)
     _, rest_world_q = rig.clip.model_transforms()
@@ -327,7 +327,7 @@ def _target_action(obj, action_name, notes):
 
 
 def apply_channels(obj, channels, frame_start=1, action_name=None, push_to_nla=False, progress=None,
-                   kind="armature"):
+                   kind=KIND_ARMATURE):
     """Writes a channel list into walktune's walk Action of `obj`, replacing what the last bake wrote.
 
     Returns (action, kept action name or None, replaced curve count, written F-curves, notes,
