@@ -67,8 +67,9 @@ def _world_targets(obj, walk_clip, joints):
 
 
 def _angle(a, b):
-    cos = (np.einsum("...ij,...ij->...", a, b) - 1.0) / 2.0
-    return np.arccos(np.clip(cos, -1.0, 1.0))
+    # From the chord, not the trace: arccos near 1 would turn single-precision noise into 1e-4 rad.
+    chord = np.linalg.norm(a - b, axis=(-2, -1)) / (2.0 * np.sqrt(2.0))
+    return 2.0 * np.arcsin(np.clip(chord, 0.0, 1.0))
 
 
 def test_generated_rigs_are_told_from_metarigs_and_plain_armatures(generated):
@@ -192,6 +193,35 @@ def _compare(obj, skeleton, walk_clip):
     return {"org_m": org_error.max(), "def_m": def_error.max(), "rotation_rad": _angle(org_rot, target_rot).max(),
             "feet_m": max(org_error[:, feet].max(), def_error[:, feet].max()), "org_heads": org_heads,
             "joints": joints}
+
+
+def test_the_solve_follows_the_rigs_own_settings(generated):
+    # Rigify's follow options change what the mechanism does; the probes find it out.
+    obj, _ = generated
+    obj.pose.bones["torso"]["head_follow"] = 1.0
+    obj.pose.bones["torso"]["neck_follow"] = 0.2
+    obj.pose.bones["thigh_parent.L"]["FK_limb_follow"] = 1.0
+    obj.pose.bones["upper_arm_parent.R"]["FK_limb_follow"] = 0.5
+    skeleton = rigify_rig.walk_skeleton(obj)
+    walk_clip = _native.synthesize(skeleton.clip, _native.default_params(), 1, 30, 30.0)
+    walk_bake.bake_walk(obj, walk_clip, skeleton, frame_start=1)
+    measured = _compare(obj, skeleton, walk_clip)
+    assert measured["org_m"] < MAPPED_M and measured["def_m"] < MAPPED_M
+    assert measured["rotation_rad"] < MAPPED_RAD
+
+
+def test_a_control_that_does_not_carry_its_bone_is_named(generated):
+    obj, _ = generated
+    skeleton = rigify_rig.walk_skeleton(obj)
+    walk_clip = _native.synthesize(skeleton.clip, _native.default_params(), 1, 30, 30.0)
+    pinned = obj.pose.bones["ORG-thigh.L"].constraints.new('COPY_LOCATION')
+    pinned.target, pinned.subtarget = obj, "root"
+    with pytest.raises(RigError, match=r"'rig': bone 'ORG-thigh\.L' does not follow control 'thigh_fk\.L'"):
+        rigify_rig.control_channels(obj, walk_clip, skeleton)
+    obj.pose.bones["ORG-thigh.L"].constraints.remove(pinned)
+    bpy.context.scene.collection.objects.unlink(obj)
+    with pytest.raises(RigError, match="'rig' is not in the active view layer"):
+        rigify_rig.control_channels(obj, walk_clip, skeleton)
 
 
 def _pose_snapshot(obj):

@@ -9,18 +9,21 @@ arms and legs (switched to FK), the torso, the FK spine and its tweaks, neck and
 How the controls are solved. A control's armature-space pose is P * basis, where P is what its
 parent chain gives it. Every control gets a target pose M from the walk: the pose that moves it the
 way its ORG- bone moves (for an FK control, exactly its ORG- bone's pose, which copies it), so the
-basis is P^-1 * M. P is found per control from the rig itself, by evaluating it in a few random
-poses of the controls rather than by reading constraints:
-- a parent chain that only holds rigid links (plain parenting, or constraints that do not change
-  the pose, such as an FK "follow" at influence 0) ends at a control or at a bone no control moves:
-  P is a constant times that control's M or that bone's pose, known for every frame up front;
-- a chain through a bone that mixes several controls (a Copy Transforms at half influence, a
-  Stretch To) needs that bone's evaluated pose, with the controls it depends on already in place.
-The first kind is solved for all frames at once; the second takes one evaluation of the rig per
-level of such bones and frame (two on Rigify's human rig: the spine's pivot and the neck's
-follow, then the neck's stretch). The last controls on a chain (the spine tweaks, FK controls)
-follow their ORG- bone rigidly, so what the mixing bones do is compensated there, and the ORG-
-bones end on the walk to float precision.
+basis is P^-1 * M. How P follows from other poses is found by evaluating the rig in a few random
+poses of its controls, not by reading what its constraints say, so the solve follows whatever the
+rig does:
+- a chain of rigid links (parenting, or constraints that do not change the pose, such as an FK
+  "follow" at influence 0) ends at a control or at a bone no control moves: P is a constant times
+  that control's M or that bone's pose;
+- a bone that takes its rotation from one bone and its head from another (a Copy Rotation at full
+  influence), or that blends another bone's pose or rotation into its own at a partial influence
+  (Rigify's spine pivot and neck follow), is modelled as such once the probes confirm it;
+- anything else (the neck's mid tweak hangs below a Stretch To and a local-space copy) is read from
+  the evaluated rig, with the controls it depends on already in place.
+All but the last kind are solved for all frames at once; the last costs one evaluation of the rig
+per frame and level of such bones (one on Rigify's human rig). The last control on every chain (a
+spine tweak, an FK control) follows its ORG- bone rigidly, so whatever the mechanism in between
+does is compensated there, and the ORG- bones land on the walk to single precision.
 """
 
 import re
@@ -209,10 +212,6 @@ def _controls_of(org_name, role, bones):
     return [n for n in candidates if n and bones.get(n) is not None]
 
 
-def _rotation_mode(pose_bone):
-    return pose_bone.rotation_mode
-
-
 def _evaluate(obj):
     obj.update_tag(refresh={'DATA'})
     bpy.context.view_layer.update()
@@ -268,24 +267,19 @@ class _Control:
         self.name = pose_bone.name
         self.index = index
         self.joint = joint  # Walk joint whose motion it carries; -1 for a control kept at rest.
-        self.mode = _rotation_mode(pose_bone)
-        self.connected = pose_bone.bone.use_connect
+        self.mode = pose_bone.rotation_mode
+        # Blender ignores the location of a connected bone, and an animator cannot move a control
+        # whose location is locked; neither is keyed (the FK chains keep their lengths anyway).
+        self.has_location = not (pose_bone.bone.use_connect or all(pose_bone.lock_location))
         self.level = 0
 
 
 def _set_basis(arrays, control, basis):
-    """Writes a 4x4 basis matrix into a control's rows (location unless connected, rotation by mode)."""
-    i = control.index
-    if not control.connected:
-        arrays.values["location"][i] = basis[:3, 3]
-    rotation = basis[:3, :3]
-    if control.mode == 'QUATERNION':
-        arrays.values["rotation_quaternion"][i] = matrices_to_quaternions(rotation)
-    elif control.mode == 'AXIS_ANGLE':
-        arrays.values["rotation_axis_angle"][i] = _axis_angles(matrices_to_quaternions(rotation)[None])[0]
-    else:
-        arrays.values["rotation_euler"][i] = matrices_to_eulers(rotation[None], control.mode)[0]
-    arrays.values["scale"][i] = 1.0
+    """Writes a 4x4 basis matrix into a control's rows of `arrays` (see _channel_values), at unit scale."""
+    arrays.values["location"][control.index] = 0.0
+    for prop, values in _channel_values(control, basis[None]):
+        arrays.values[prop][control.index] = values[0]
+    arrays.values["scale"][control.index] = 1.0
 
 
 def _axis_angles(q):
@@ -382,7 +376,7 @@ class _Plan:
             for c in self.driven:
                 basis = np.eye(4)
                 basis[:3, :3] = _random_rotation(rng, _PROBE_ANGLE)
-                if not c.connected:
+                if c.has_location:
                     basis[:3, 3] = rng.uniform(-_PROBE_OFFSET_M, _PROBE_OFFSET_M, size=3)
                 _set_basis(arrays, c, basis)
                 basis_of[c.name] = basis
@@ -418,8 +412,22 @@ class _Plan:
                                        "its parent bone (does it inherit rotation? is it constrained?); the walk "
                                        "cannot be keyed on it" % (obj.name, c.name))
             c.recipe = ("mul", parent_recipe, k_c)
+        self._check_followers()
         self._dependencies(rest_arrays)
         self._levels()
+
+    def _check_followers(self):
+        # The last control of a joint carries its ORG- bone; where it does not (an IK/FK switch that
+        # did not switch, a constraint added by hand), keys on it would not move the bone.
+        last = {}
+        for c in self.driven:
+            last[c.joint] = c
+        for joint, c in last.items():
+            org = self.bone_names[joint]
+            if not self._rigid(c.name, org, "head")[0]:
+                raise RigError("generated Rigify rig '%s': bone '%s' does not follow control '%s' (is its IK/FK "
+                               "switch driven or locked to IK, or a constraint added to it?)" % (
+                                   self.obj.name, org, c.name))
 
     def _rigid(self, anchor, name, part=None):
         """(True, K) when bone `name` moves rigidly with bone `anchor` in every probe: its pose is
@@ -482,23 +490,57 @@ class _Plan:
                 if rotation is not None and head is not None:
                     out = ("split", rotation[0], rotation[1], head[0], head[1])
                 else:
-                    out = ("eval", name)
+                    out = self._blend(name) or ("eval", name)
         self._memo[name] = out
         return out
 
+    def _blend(self, name):
+        """A ("blend", before, result, influence) recipe for a bone whose one partial constraint mixes
+        another bone's pose (Copy Transforms) or rotation (Copy Rotation) into its own, when the
+        probes confirm it; else None."""
+        pb = self.obj.pose.bones[name]
+        mixing = [c for c in pb.constraints if not c.mute and 0.0 < c.influence < 1.0]
+        if pb.parent is None or len(mixing) != 1:
+            return None
+        con = mixing[0]
+        source = getattr(con, "subtarget", "")
+        if getattr(con, "target", None) != self.obj or source not in self.bone_index:
+            return None
+        i, x = self.bone_index[name], self.bone_index[source]
+        rest_parent, rest = pb.parent.bone.matrix_local, pb.bone.matrix_local
+        offset = np.array(rest_parent.inverted() @ rest @ pb.matrix_basis, dtype=np.float64)
+        before = ("mul", self._resolve(pb.parent.name), offset)
+        whole = ("mul", self._resolve(source), np.linalg.inv(self.s0[x]) @ self.s0[i])
+        rotation = ("split", self._resolve(source), self.s0[x][:3, :3].T @ self.s0[i][:3, :3], before,
+                    np.array([0.0, 0.0, 0.0, 1.0]))
+        for result in (whole, rotation):
+            recipe = ("blend", before, result, float(con.influence))
+            if all(_same(self._probe_pose(recipe, k), s[i]) for k, s in enumerate(self._states)):
+                return recipe
+        return None
+
+    def _probe_pose(self, recipe, k):
+        state = self._states[k]
+        pose_of = lambda n: state[self.bone_index[n]]  # noqa: E731
+        return _recipe_pose(recipe, pose_of, pose_of)
+
     def _dependencies(self, rest_arrays):
-        """Which driven controls move each mixing bone a recipe reads (one evaluation per control)."""
+        """Which controls that themselves wait for an evaluation move each bone a recipe reads.
+
+        Only those set a bone's level: every other control is solved before the first evaluation.
+        One evaluation per such control.
+        """
         self.evaluated = sorted(set().union(*(_evaluated_in(c.recipe) for c in self.controls)))
         self.depends = {n: set() for n in self.evaluated}
         if not self.evaluated:
             return
         rows = [self.bone_index[n] for n in self.evaluated]
         rng = np.random.default_rng(_PROBE_SEED + 1)
-        for c in self.driven:
+        for c in [c for c in self.driven if _evaluated_in(c.recipe)]:
             arrays = rest_arrays.copy()
             basis = np.eye(4)
             basis[:3, :3] = _random_rotation(rng, _PROBE_ANGLE)
-            if not c.connected:
+            if c.has_location:
                 basis[:3, 3] = rng.uniform(-_PROBE_OFFSET_M, _PROBE_OFFSET_M, size=3)
             _set_basis(arrays, c, basis)
             arrays.write()
@@ -522,7 +564,7 @@ class _Plan:
             out = 0
             for bone in _evaluated_in(c.recipe):
                 deps = [self.by_name[d] for d in self.depends[bone]]
-                out = max(out, 1 + max((level(d, stack + [c.name]) for d in deps), default=-1))
+                out = max(out, 1 + max((level(d, stack + [c.name]) for d in deps), default=0))
             done[c.name] = out
             return out
 
@@ -555,6 +597,12 @@ def _check_walk(obj, walk_clip, rig):
     if missing:
         raise RigError("generated Rigify rig '%s' has no bone %s (it changed since walk_skeleton; call it again)" % (
             obj.name, ", ".join("'%s'" % n for n in missing[:5])))
+    anim = obj.animation_data
+    if anim is not None and anim.use_tweak_mode:
+        raise RigError("generated Rigify rig '%s' is in NLA tweak mode; leave it (Tab in the NLA editor) first" %
+                       obj.name)
+    # Membership is only brought up to date by an update.
+    bpy.context.view_layer.update()
     if obj.name not in bpy.context.view_layer.objects:
         raise RigError("generated Rigify rig '%s' is not in the active view layer, so it cannot be evaluated; "
                        "include its collection first" % obj.name)
@@ -565,7 +613,7 @@ def control_channels(obj, walk_clip, rig, progress=None):
 
     rig = walk_skeleton(obj). Returns a list of (data_path, count, group_name, values), values an
     (F, count) array per walk frame: the IK_FK switch of every limb set to FK, and location (except
-    for connected bones) and rotation (in the control's rotation mode) of the torso, the FK spine,
+    for connected bones and locked locations) and rotation (in the control's rotation mode) of the torso, the FK spine,
     its tweaks, neck, head, shoulders and the FK controls of arms and legs, plus hips and chest at
     rest. Evaluated, the rig's ORG- bones (and so its DEF- bones) follow the walk's joints.
     `progress(done_frames, total_frames)` is called while the frames are solved. The rig's pose,
@@ -604,8 +652,11 @@ def _solve(plan, rest, walk_clip, progress):
     bases = {c.name: np.broadcast_to(np.eye(4), (frame_count, 4, 4)).copy() for c in plan.controls}
 
     def solve(c, frame=None, read=None):
-        target = wanted[c.name] if frame is None else wanted[c.name][frame]
-        return np.linalg.solve(_recipe_pose(c.recipe, wanted, read, frame), target)
+        if frame is None:
+            parent = _recipe_pose(c.recipe, wanted.__getitem__, None)
+            return np.linalg.solve(parent, wanted[c.name])
+        parent = _recipe_pose(c.recipe, lambda name: wanted[name][frame], read.__getitem__)
+        return np.linalg.solve(parent, wanted[c.name][frame])
 
     for c in plan.driven:
         if c.level == 0:
@@ -619,11 +670,18 @@ def _solve(plan, rest, walk_clip, progress):
     props = {"location"} | {_rotation_prop(c.mode) for c in plan.controls}
     rows = {n: plan.bone_index[n] for n in plan.evaluated}
     pose = obj.pose.bones
+    # What the first evaluation of every frame needs, converted for all frames at once.
+    first = [(c.index, _channel_values(c, bases[c.name])) for c in plan.driven if c.level == 0]
     for f in range(frame_count):
         for level in range(1, plan.level_count):
-            for c in plan.driven:
-                if c.level == level - 1:
-                    _set_basis(arrays, c, bases[c.name][f])
+            if level == 1:
+                for index, values in first:
+                    for prop, track in values:
+                        arrays.values[prop][index] = track[f]
+            else:
+                for c in plan.driven:
+                    if c.level == level - 1:
+                        _set_basis(arrays, c, bases[c.name][f])
             arrays.write(props)
             _evaluate(obj)
             read = {n: np.array(pose[n].matrix, dtype=np.float64) for n in rows}
@@ -642,27 +700,52 @@ def _evaluated_in(recipe):
         return {recipe[1]}
     if kind == "mul":
         return _evaluated_in(recipe[1])
-    if kind == "split":
-        return _evaluated_in(recipe[1]) | _evaluated_in(recipe[3])
+    if kind in ("split", "blend"):
+        return _evaluated_in(recipe[1]) | _evaluated_in(recipe[3] if kind == "split" else recipe[2])
     return set()
 
 
-def _recipe_pose(recipe, wanted, read, frame):
-    """The pose a recipe gives: (F, 4, 4) for all frames when `frame` is None, else (4, 4)."""
+def _recipe_pose(recipe, control_pose, read):
+    """The pose a recipe gives, from control_pose(name) (a control's target pose) and read(name) (an
+    evaluated bone's pose); (F, 4, 4) when those are per frame."""
     kind = recipe[0]
     if kind == "const":
         return recipe[1]
     if kind == "control":
-        return wanted[recipe[1]] if frame is None else wanted[recipe[1]][frame]
+        return control_pose(recipe[1])
     if kind == "eval":
-        return read[recipe[1]]
+        return read(recipe[1])
     if kind == "mul":
-        return _recipe_pose(recipe[1], wanted, read, frame) @ recipe[2]
-    rotation = _recipe_pose(recipe[1], wanted, read, frame)[..., :3, :3] @ recipe[2]
-    head = _recipe_pose(recipe[3], wanted, read, frame) @ recipe[4]
+        return _recipe_pose(recipe[1], control_pose, read) @ recipe[2]
+    if kind == "blend":
+        return _interpolate(_recipe_pose(recipe[1], control_pose, read), _recipe_pose(recipe[2], control_pose, read),
+                            recipe[3])
+    rotation = _recipe_pose(recipe[1], control_pose, read)[..., :3, :3] @ recipe[2]
+    head = _recipe_pose(recipe[3], control_pose, read) @ recipe[4]
     out = np.zeros(np.broadcast_shapes(rotation.shape[:-2], head.shape[:-1]) + (4, 4))
     out[..., :3, :3] = rotation
     out[..., :, 3] = head
+    return out
+
+
+def _interpolate(a, b, t):
+    """Blender's blend of a constraint's result `b` into the pose before it `a` at influence t (rigid
+    poses): heads linearly, rotations by the shorter spherical arc."""
+    a, b = np.broadcast_arrays(a, b)
+    qa, qb = matrices_to_quaternions(a[..., :3, :3]), matrices_to_quaternions(b[..., :3, :3])
+    dot = np.sum(qa * qb, axis=-1)
+    qa = np.where(dot[..., None] < 0.0, -qa, qa)
+    dot = np.abs(dot)
+    omega = np.arccos(np.clip(dot, -1.0, 1.0))
+    far = (1.0 - dot) > 1e-4
+    sin = np.where(far, np.sin(omega), 1.0)
+    wa = np.where(far, np.sin((1.0 - t) * omega) / sin, 1.0 - t)
+    wb = np.where(far, np.sin(t * omega) / sin, t)
+    q = wa[..., None] * qa + wb[..., None] * qb
+    out = np.zeros(a.shape)
+    out[..., :3, :3] = quaternions_to_matrices(q / np.linalg.norm(q, axis=-1, keepdims=True))
+    out[..., :3, 3] = (1.0 - t) * a[..., :3, 3] + t * b[..., :3, 3]
+    out[..., 3, 3] = 1.0
     return out
 
 
@@ -674,6 +757,20 @@ def _rotation_prop(mode):
     return "rotation_euler"
 
 
+def _channel_values(control, bases):
+    """[(pose bone property, (F, n) values)] of a control's (F, 4, 4) bases: location unless the bone
+    has none (see _Control), rotation in the control's mode, continuous over frames."""
+    out = [("location", bases[:, :3, 3].copy())] if control.has_location else []
+    rotation = bases[:, :3, :3]
+    if control.mode == 'QUATERNION':
+        out.append(("rotation_quaternion", continuous_quaternions(matrices_to_quaternions(rotation))))
+    elif control.mode == 'AXIS_ANGLE':
+        out.append(("rotation_axis_angle", _axis_angles(continuous_quaternions(matrices_to_quaternions(rotation)))))
+    else:
+        out.append(("rotation_euler", matrices_to_eulers(rotation, control.mode)))
+    return out
+
+
 def _channels(plan, bases, frame_count, state):
     channels = []
     for name in plan.switches:
@@ -681,19 +778,12 @@ def _channels(plan, bases, frame_count, state):
                          np.full((frame_count, 1), FK_VALUE)))
     for c in plan.controls:
         prefix = bone_path_prefix(c.name)
-        basis = bases[c.name]
-        if not c.connected:
-            channels.append((prefix + ".location", 3, c.name, basis[:, :3, 3].copy()))
-        rotation = basis[:, :3, :3]
-        if c.mode == 'QUATERNION':
-            channels.append((prefix + ".rotation_quaternion", 4, c.name,
-                             continuous_quaternions(matrices_to_quaternions(rotation))))
-        elif c.mode == 'AXIS_ANGLE':
-            q = continuous_quaternions(matrices_to_quaternions(rotation))
-            channels.append((prefix + ".rotation_axis_angle", 4, c.name, _axis_angles(q)))
-        else:
-            channels.append((prefix + ".rotation_euler", 3, c.name, matrices_to_eulers(rotation, c.mode)))
-        # The solve assumed unit scale; a control the user had scaled would otherwise stay scaled.
+        for prop, values in _channel_values(c, bases[c.name]):
+            channels.append((prefix + "." + prop, values.shape[1], c.name, values))
+        # The solve took unkeyed location and scale at rest; a pose the user left on them would
+        # otherwise stay under the walk.
+        if not c.has_location and np.any(np.abs(state.arrays.values["location"][c.index]) > 1e-6):
+            channels.append((prefix + ".location", 3, c.name, np.zeros((frame_count, 3))))
         if np.any(np.abs(state.arrays.values["scale"][c.index] - 1.0) > 1e-6):
             channels.append((prefix + ".scale", 3, c.name, np.ones((frame_count, 3))))
     return channels
