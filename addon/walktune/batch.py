@@ -6,6 +6,8 @@ Commands (``-- --help`` lists them, ``-- <command> --help`` their options):
     import CLIP.bvh [--scale S] [--save OUT.blend] [--json]
     tune [--armature NAME | --all] [--cycle K | --all-cycles] [--budget N] [--seed S] [--threads T]
     library build|load|save|show [-o LIB.json] [--selected]
+    bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--frame-start F]
+         [--push-to-nla] [--clamp] [--save OUT.blend]
 
 Commands chain in one run, each command name starting the next one, e.g.
     -- import A.bvh import B.bvh import C.bvh tune --all --all-cycles library build -o lib.json --save out.blend

@@ -1,17 +1,19 @@
 """Registers everything the Blender layer defines, in one place.
 
 Each UI module exports a ``CLASSES`` tuple (in dependency order: property groups before what
-points at them); some also export ``MENUS`` ((menu, draw function) pairs) and ``POINTERS``
-((type, attribute, property factory) triples). Unregistering undoes it in reverse.
+points at them); some also export ``MENUS`` ((menu, draw function) pairs), ``POINTERS``
+((type, attribute, property factory) triples) and ``add_handlers()`` / ``remove_handlers()`` (draw
+handlers and the like, added last). Unregistering undoes it in reverse.
 """
 
 import bpy
 
-from . import (import_bvh, library_ops, library_panel, panels, preferences, properties, tune_ops,
-               tune_panel)
+from . import (footprint_draw, import_bvh, library_ops, library_panel, panels, preferences, properties, tune_ops,
+               tune_panel, walk_ops, walk_panel, walk_props)
 
 # Property groups first: panels and pointers refer to them.
-MODULES = (preferences, properties, import_bvh, tune_ops, library_ops, panels, tune_panel, library_panel)
+MODULES = (preferences, properties, walk_props, import_bvh, tune_ops, library_ops, walk_ops, panels, tune_panel,
+           library_panel, walk_panel, footprint_draw)
 
 _registered = []
 
@@ -33,12 +35,16 @@ def register():
                 setattr(owner, attribute, factory())
             for menu, draw in getattr(module, "MENUS", ()):
                 menu.append(draw)
+        for module in MODULES:
+            getattr(module, "add_handlers", lambda: None)()
     except Exception:
         unregister()
         raise
 
 
 def unregister():
+    for module in reversed(MODULES):
+        getattr(module, "remove_handlers", lambda: None)()
     for module in reversed(MODULES):
         for menu, draw in getattr(module, "MENUS", ()):
             try:

@@ -16,9 +16,9 @@ An option value that equals a command name must be written ``--option=value``.
 import argparse
 import sys
 
-from . import import_clip, library, tune
+from . import bake, import_clip, library, tune
 
-COMMANDS = (import_clip, tune, library)
+COMMANDS = (import_clip, tune, library, bake)
 
 PROG = "walktune batch"
 

@@ -1,0 +1,319 @@
+"""Operators of the Path Walk panel: plan the footprints, bake the walk onto the rig, remove the bake,
+and add or remove segments of the path.
+
+The work is walktune.path_walk's (planner and walk synthesis, no bpy), rig_skeleton's (the rig's
+skeleton as a Clip) and walk_bake's (keys in a new Action); these operators gather the inputs from
+the scene, say clearly what is wrong with them, and store what the panel and the viewport show.
+"""
+
+import time
+import traceback
+
+import bpy
+from bpy.props import BoolProperty, StringProperty
+
+from . import curve_path, library_store, walk_props
+
+
+class WalkInputError(Exception):
+    """The scene does not hold what a path walk needs; the message is one line for the user."""
+
+
+def _input_errors():
+    # Every error type that means "your input is wrong", as opposed to a bug: bad segments or path
+    # (PathWalkError, PathError), a rig the roles cannot map or bake onto (RigError, BakeError), a
+    # library file that does not validate.
+    from .. import path_walk
+    from ..io.json_util import FormatError
+    from ..native import _native
+    from .rig_skeleton import RigError
+
+    return (WalkInputError, path_walk.PathWalkError, curve_path.PathError, RigError, FormatError, _native.Error,
+            OSError)
+
+
+def _object(name, kind, fallback):
+    if name:
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            raise WalkInputError("no object named %r in this file" % name)
+    else:
+        obj = fallback
+        if obj is None:
+            raise WalkInputError("pick the %s in the Path Walk panel" % ("rig" if kind == 'ARMATURE' else "path curve"))
+    if obj.type != kind:
+        raise WalkInputError("%r is a %s object, not %s" % (obj.name, obj.type.lower(),
+                                                           "an armature" if kind == 'ARMATURE' else "a curve"))
+    return obj
+
+
+def _library(context, settings, library_file):
+    """What path_walk takes as its library: None (the shipped default), a file path or a native index."""
+    if library_file:
+        return bpy.path.abspath(library_file), "file %s" % library_file
+    if settings.library == 'DEFAULT':
+        return None, "default library"
+    if settings.library == 'FILE':
+        if not settings.library_file:
+            raise WalkInputError("Library is File but no library file is chosen")
+        path = bpy.path.abspath(settings.library_file)
+        return path, "file %s" % settings.library_file
+    return library_store.validated(context.scene).index, "scene library"
+
+
+class WalkInputs:
+    """Everything a plan or a bake reads from the scene, validated."""
+
+    def __init__(self, context, rig_name="", path_name="", library_file=""):
+        from .. import path_walk
+        from . import rig_skeleton
+
+        settings = context.scene.walktune_path_walk
+        self.rig = _object(rig_name, 'ARMATURE', settings.rig)
+        self.path = _object(path_name, 'CURVE', settings.path)
+        self.segments = walk_props.segments_of(self.path)
+        if not self.segments:
+            raise WalkInputError("path curve %r has no segments; add one in the Path Walk panel" % self.path.name)
+        source = "segments of curve %r" % self.path.name
+        path_walk.segments_from_json({"segments": self.segments}, source)
+        self.points, self.scale = curve_path.armature_points(self.path, self.rig)
+        self.armature_segments = curve_path.segments_in_armature_space(self.segments, self.scale)
+        self.library, self.library_label = _library(context, settings, library_file)
+        self.skeleton = rig_skeleton.rig_clip(self.rig)
+        self.clamp = settings.clamp
+        render = context.scene.render
+        self.fps = render.fps / render.fps_base
+
+
+class Progress:
+    """Reports a long job's progress through the window manager's cursor counter and, headless, as
+    lines on stdout (one every ten percent)."""
+
+    def __init__(self, context, label, print_lines):
+        self.wm = context.window_manager
+        self.label = label
+        self.print_lines = print_lines
+        self.last_printed = -1
+        self.started = time.perf_counter()
+        self.wm.progress_begin(0, 100)
+
+    def update(self, fraction, what=""):
+        percent = int(max(0.0, min(1.0, fraction)) * 100)
+        self.wm.progress_update(percent)
+        if self.print_lines and percent // 10 > self.last_printed // 10:
+            self.last_printed = percent
+            print("walktune %s: %3d%% %s (%.1f s)" % (self.label, percent, what, time.perf_counter() - self.started),
+                  flush=True)
+
+    def end(self):
+        self.wm.progress_end()
+
+
+def _show_frames(scene, first, last):
+    # A walk longer than the scene's frame range would be cut off on playback.
+    if scene.frame_start > first or scene.frame_end < last:
+        scene.frame_start, scene.frame_end = min(scene.frame_start, first), max(scene.frame_end, last)
+
+
+def _segment_lines(result):
+    return ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
+            % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
+               s["step_height_m"], s["rise_m"]) for s in result.get("segments") or []]
+
+
+class WALKTUNE_OT_walk_plan(bpy.types.Operator):
+    """Plan the footprints of the rig along the path (drawn in the viewport) without baking"""
+
+    bl_idname = "walktune.walk_plan"
+    bl_label = "Plan Footprints"
+    bl_description = ("Plan the footprints of the rig along the path curve from its segments and draw them in "
+                      "the viewport; the panel lists steps per segment and how much they were stretched")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
+
+    def execute(self, context):
+        from .. import path_walk
+
+        try:
+            inputs = WalkInputs(context, self.rig, self.path)
+            result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
+                                    library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
+        except _input_errors() as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
+        walk_props._redraw_viewports()
+        for warning in result.get("warnings") or []:
+            self.report({'WARNING'}, warning)
+        self.report({'INFO'}, "Planned %d footprints along %s for %s" % (
+            len(result.get("footsteps") or []), inputs.path.name, inputs.rig.name))
+        return {'FINISHED'}
+
+
+class WALKTUNE_OT_walk_bake(bpy.types.Operator):
+    """Generate the walk along the path on the rig's own skeleton and bake it into a new Action"""
+
+    bl_idname = "walktune.walk_bake"
+    bl_label = "Bake Path Walk"
+    bl_description = ("Generate the walk along the path curve, step by step from the gait library, on the rig's "
+                      "own skeleton and key it into a new Action of the rig (its own Action is kept; baking "
+                      "again replaces only what walktune baked)")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
+    library_file: StringProperty(name="Library File", subtype='FILE_PATH',
+                                 description="walktune library JSON (empty: the panel's Library choice)")
+    print_progress: BoolProperty(name="Print Progress", default=False,
+                                 description="Print progress lines on stdout (batch)")
+
+    def execute(self, context):
+        from .. import path_walk
+        from . import walk_bake
+
+        settings = context.scene.walktune_path_walk
+        progress = Progress(context, "bake", self.print_progress or bpy.app.background)
+        try:
+            progress.update(0.0, "reading the rig, the path and its segments")
+            inputs = WalkInputs(context, self.rig, self.path, self.library_file)
+            progress.update(0.05, "synthesising the walk (%s)" % inputs.library_label)
+            result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
+                                    library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
+                                    preset=inputs.skeleton.preset)
+            frames = result["frame_count"]
+            progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
+            report = walk_bake.bake_walk(
+                inputs.rig, result["clip"], inputs.skeleton, frame_start=settings.frame_start,
+                push_to_nla=settings.push_to_nla,
+                progress=lambda fraction: progress.update(0.4 + 0.6 * fraction, "keying"))
+        except _input_errors() as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        except Exception as exc:  # A bug, not the user's input: keep the traceback for the report.
+            traceback.print_exc()
+            self.report({'ERROR'}, "walktune path walk bake failed unexpectedly: %s" % exc)
+            return {'CANCELLED'}
+        finally:
+            progress.end()
+        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
+        warnings = list(result.get("warnings") or []) + list(report.warnings)
+        walk_props.store_bake(inputs.rig, {
+            "action": report.action_name, "path": inputs.path.name, "library": inputs.library_label,
+            "frame_start": report.frame_start, "frame_count": frames, "fps": inputs.fps,
+            "footsteps": len(result["footsteps"]), "segments": result["segments"], "warnings": warnings,
+            "scale": inputs.scale, "nla_track": report.nla_track,
+        })
+        _show_frames(context.scene, report.frame_start, report.frame_end)
+        if self.print_progress or bpy.app.background:
+            for line in _segment_lines(result):
+                print("walktune bake: " + line, flush=True)
+        for warning in warnings:
+            self.report({'WARNING'}, warning)
+        self.report({'INFO'}, "Walked along '%s' (%d footprints, %s) in %.1f s. %s" % (
+            inputs.path.name, len(result["footsteps"]), inputs.library_label, time.perf_counter() - progress.started,
+            report.summary()))
+        walk_props._redraw_viewports()
+        return {'FINISHED'}
+
+
+class WALKTUNE_OT_walk_remove_bake(bpy.types.Operator):
+    """Remove the walk walktune baked onto the rig and give the rig back its own Action"""
+
+    bl_idname = "walktune.walk_remove_bake"
+    bl_label = "Remove Path Walk"
+    bl_description = "Remove the Action (and NLA track) walktune baked onto the rig; the rig's own Action is restored"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
+
+    def execute(self, context):
+        from . import walk_bake
+
+        try:
+            rig = _object(self.rig, 'ARMATURE', context.scene.walktune_path_walk.rig)
+        except WalkInputError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        try:
+            outcome = walk_bake.remove_walk(rig)
+        except walk_bake.RigError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        walk_props.clear_bake(rig)
+        if not outcome:
+            self.report({'WARNING'}, outcome.message)
+            return {'CANCELLED'}
+        self.report({'INFO'}, outcome.message)
+        return {'FINISHED'}
+
+
+def _path_curve(context):
+    path = context.scene.walktune_path_walk.path
+    return path if path is not None and path.type == 'CURVE' else None
+
+
+class WALKTUNE_OT_walk_segment_add(bpy.types.Operator):
+    """Add a segment to the path, starting halfway between the active segment and the next"""
+
+    bl_idname = "walktune.walk_segment_add"
+    bl_label = "Add Segment"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _path_curve(context) is not None
+
+    def execute(self, context):
+        path = _path_curve(context)
+        segments = walk_props.segments_of(path)
+        if not segments:
+            segments = [{"start_m": 0.0, "step_length_m": 0.7, "step_height_m": 0.08, "rise_m": 0.0}]
+            index = 0
+        else:
+            active = min(path.walktune_segment_index, len(segments) - 1)
+            try:
+                length = float(curve_path.path_length(path))
+            except curve_path.PathError as exc:
+                self.report({'ERROR'}, str(exc))
+                return {'CANCELLED'}
+            start = segments[active]["start_m"]
+            end = segments[active + 1]["start_m"] if active + 1 < len(segments) else length
+            if not end - start > 0.02:
+                self.report({'ERROR'}, "no room after segment %d (it ends %.3f m after its start)" % (active, end - start))
+                return {'CANCELLED'}
+            new = dict(segments[active], start_m=round(0.5 * (start + end), 3))
+            index = active + 1
+            segments.insert(index, new)
+        walk_props.set_segments(path, segments)
+        path.walktune_segment_index = index
+        return {'FINISHED'}
+
+
+class WALKTUNE_OT_walk_segment_remove(bpy.types.Operator):
+    """Remove the active segment of the path (the first keeps starting at 0)"""
+
+    bl_idname = "walktune.walk_segment_remove"
+    bl_label = "Remove Segment"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        path = _path_curve(context)
+        return path is not None and len(path.walktune_segments) > 0
+
+    def execute(self, context):
+        path = _path_curve(context)
+        segments = walk_props.segments_of(path)
+        index = min(path.walktune_segment_index, len(segments) - 1)
+        del segments[index]
+        if segments:
+            segments[0]["start_m"] = 0.0
+        walk_props.set_segments(path, segments)
+        path.walktune_segment_index = max(0, index - 1)
+        return {'FINISHED'}
+
+
+CLASSES = (WALKTUNE_OT_walk_plan, WALKTUNE_OT_walk_bake, WALKTUNE_OT_walk_remove_bake,
+           WALKTUNE_OT_walk_segment_add, WALKTUNE_OT_walk_segment_remove)

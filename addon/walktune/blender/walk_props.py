@@ -1,0 +1,190 @@
+"""Settings of the path walk: its segments, stored on the path curve, and what the Path Walk panel picks.
+
+The segments belong to the path (a scene may hold several paths, each with its own stepping stones
+or stairs), so they are a collection on the curve object and travel with it when it is appended to
+another file. The rig, the path and the bake options are the scene's.
+
+What a Plan computed is kept on the curve as JSON (``["walktune_plan"]``, see PLAN_PROPERTY), with
+the segments it was planned for, so the viewport can draw its footprints and the panel can say when
+the segments have changed since. What a Bake did is kept on the rig (``["walktune_path_walk"]``).
+"""
+
+import json
+
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, IntProperty,
+                       PointerProperty, StringProperty)
+
+PLAN_PROPERTY = "walktune_plan"
+PLAN_FORMAT = "walktune.path_plan"
+BAKE_PROPERTY = "walktune_path_walk"
+BAKE_FORMAT = "walktune.path_walk_bake"
+SEGMENT_FIELDS = ("start_m", "step_length_m", "step_height_m", "rise_m")
+
+
+def _redraw_viewports(_self=None, context=None):
+    wm = getattr(bpy.context, "window_manager", None)
+    for window in (wm.windows if wm is not None else ()):
+        for area in window.screen.areas:
+            if area.type == 'VIEW_3D':
+                area.tag_redraw()
+
+
+class WalktuneWalkSegment(bpy.types.PropertyGroup):
+    """One stretch of the path, from its start to the next segment's, with its own steps and ground."""
+
+    start_m: FloatProperty(
+        name="Start",
+        description="Arc length along the path (horizontal, world metres) where this segment begins; "
+                    "the first segment starts at 0",
+        default=0.0, min=0.0, soft_max=100.0, precision=3, unit='LENGTH', update=_redraw_viewports,
+    )
+    step_length_m: FloatProperty(
+        name="Step Length",
+        description="Distance from one footprint to the next (left to right); the planner fits a whole "
+                    "number of steps into the segment and reports how much it stretched them",
+        default=0.7, min=0.05, soft_max=1.5, precision=3, unit='LENGTH', update=_redraw_viewports,
+    )
+    step_height_m: FloatProperty(
+        name="Step Height",
+        description="How high the swing ankle rises above its planted height, over the higher of the two "
+                    "footprints it leaves and reaches (raise it to step over an obstacle)",
+        default=0.08, min=0.0, soft_max=0.6, precision=3, unit='LENGTH', update=_redraw_viewports,
+    )
+    rise_m: FloatProperty(
+        name="Rise",
+        description="Height of this segment's ground above the path curve (a stair tread, a block)",
+        default=0.0, soft_min=-1.0, soft_max=1.0, precision=3, unit='LENGTH', update=_redraw_viewports,
+    )
+
+
+def _is_armature(_self, obj):
+    return obj.type == 'ARMATURE'
+
+
+def _is_curve(_self, obj):
+    return obj.type == 'CURVE'
+
+
+LIBRARY_ITEMS = (
+    ('DEFAULT', "Default", "The gait library shipped with walktune (tuned on CMU walks)"),
+    ('SCENE', "Scene", "The scene's own gait library (the Library panel)"),
+    ('FILE', "File", "A walktune library JSON file"),
+)
+
+
+class WalktunePathWalkSettings(bpy.types.PropertyGroup):
+    """What the Path Walk panel plans and bakes: which rig walks which path, and how it is baked."""
+
+    rig: PointerProperty(
+        type=bpy.types.Object, name="Rig", poll=_is_armature, update=_redraw_viewports,
+        description="Armature that walks the path (imported from BVH, a Rigify metarig or a generated Rigify rig)",
+    )
+    path: PointerProperty(
+        type=bpy.types.Object, name="Path", poll=_is_curve, update=_redraw_viewports,
+        description="Curve the walk follows, from its first point; its segments are stored on it",
+    )
+    library: EnumProperty(
+        name="Library", items=LIBRARY_ITEMS, default='DEFAULT',
+        description="Gait library that gives each step its parameters for its length and height",
+    )
+    library_file: StringProperty(
+        name="Library File", subtype='FILE_PATH',
+        description="walktune library JSON used when Library is File",
+    )
+    frame_start: IntProperty(
+        name="Start Frame", default=1, description="Scene frame of the walk's first frame",
+    )
+    push_to_nla: BoolProperty(
+        name="Push to NLA", default=False,
+        description="Put the baked Action on an NLA track of the rig instead of leaving it active",
+    )
+    clamp: BoolProperty(
+        name="Clamp Infeasible Steps", default=False,
+        description="Clamp steps longer or higher than the legs allow (with a warning) instead of refusing them",
+    )
+    show_footprints: BoolProperty(
+        name="Show Footprints", default=True, update=_redraw_viewports,
+        description="Draw the planned footprints of the path in the viewport",
+    )
+
+
+CLASSES = (WalktuneWalkSegment, WalktunePathWalkSettings)
+
+POINTERS = (
+    (bpy.types.Object, "walktune_segments",
+     lambda: CollectionProperty(type=WalktuneWalkSegment, name="walktune Path Segments")),
+    (bpy.types.Object, "walktune_segment_index",
+     lambda: IntProperty(name="Active Segment", default=0, min=0)),
+    (bpy.types.Scene, "walktune_path_walk",
+     lambda: PointerProperty(type=WalktunePathWalkSettings, name="walktune Path Walk")),
+)
+
+
+def segments_of(curve_obj):
+    """The curve's segments as plain dicts ({"start_m", "step_length_m", "step_height_m", "rise_m"}).
+
+    Blender stores the values in single precision; they are rounded to micrometres so that 0.7 reads
+    back as 0.7 in SEG.json files and messages, not 0.699999988."""
+    return [{field: round(float(getattr(seg, field)), 6) for field in SEGMENT_FIELDS}
+            for seg in curve_obj.walktune_segments]
+
+
+def set_segments(curve_obj, segments):
+    """Replaces the curve's segments with `segments` (dicts; rise_m optional)."""
+    curve_obj.walktune_segments.clear()
+    for values in segments:
+        seg = curve_obj.walktune_segments.add()
+        for field in SEGMENT_FIELDS:
+            setattr(seg, field, float(values.get(field, 0.0)))
+    curve_obj.walktune_segment_index = max(0, min(curve_obj.walktune_segment_index, len(segments) - 1))
+
+
+def segments_document(curve_obj):
+    """The curve's segments as a SEG.json document."""
+    return {"segments": segments_of(curve_obj)}
+
+
+def _stored_json(obj, key, fmt):
+    text = obj.get(key) if obj is not None else None
+    if not isinstance(text, str):
+        return None
+    try:
+        doc = json.loads(text)
+    except ValueError:
+        return None
+    return doc if isinstance(doc, dict) and doc.get("format") == fmt else None
+
+
+def stored_plan(curve_obj):
+    """The plan stored on the curve (dict with rig, segments, footsteps, warnings...) or None."""
+    return _stored_json(curve_obj, PLAN_PROPERTY, PLAN_FORMAT)
+
+
+def store_plan(curve_obj, rig_obj, segments, result):
+    """Keeps a plan or walk `result` on the curve (all of it but the walk's Clip): what the viewport
+    draws and the panel shows, and what walktune.walk_checks measures a baked walk against."""
+    doc = {key: value for key, value in result.items() if key != "clip"}
+    doc.update({"format": PLAN_FORMAT, "version": 1, "rig": rig_obj.name, "requested_segments": segments})
+    from ..io.json_util import to_jsonable
+
+    curve_obj[PLAN_PROPERTY] = json.dumps(to_jsonable(doc))
+
+
+def plan_is_current(curve_obj, plan):
+    """True when the curve's segments are those the plan was made for."""
+    return plan is not None and plan.get("requested_segments") == segments_of(curve_obj)
+
+
+def stored_bake(rig_obj):
+    """What the last path-walk bake of the rig recorded (dict with action, path, warnings...) or None."""
+    return _stored_json(rig_obj, BAKE_PROPERTY, BAKE_FORMAT)
+
+
+def store_bake(rig_obj, record):
+    rig_obj[BAKE_PROPERTY] = json.dumps(dict(record, format=BAKE_FORMAT, version=1))
+
+
+def clear_bake(rig_obj):
+    if BAKE_PROPERTY in rig_obj:
+        del rig_obj[BAKE_PROPERTY]

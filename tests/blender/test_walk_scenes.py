@@ -1,0 +1,173 @@
+"""Acceptance of the walk along a path (issue 7) on the sample scenes, baked headless.
+
+sample_scenes/generate.py writes the four scenes; each is baked by the batch command (its own Blender
+process, as a pipeline would), and the baked rig's EVALUATED bone heads are read back here, frame by
+frame, through the rig's matrix_world. walktune.walk_checks measures them against the footprints the
+bake stored on the path: every planted ankle and toe within 1 cm of its footprint, stance slide at most
+5 mm, every swing clearing its segment's step height to within 1 cm, no ankle or toe more than 1 cm
+through the ground or a stair. The same on armatures of subjects the default library was not tuned on:
+the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent).
+"""
+
+import json
+import os
+import subprocess
+
+import bpy
+import numpy as np
+import pytest
+
+import support
+from walktune import walk_checks
+from walktune.blender import rig_skeleton, walk_props
+
+GENERATE = os.path.join(support.REPO_ROOT, "sample_scenes", "generate.py")
+BATCH = os.path.join(support.ADDON_DIR, "walktune", "batch.py")
+SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path")
+FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
+# A CMU subject whose walks are not in the default library (its provenance lists subjects 2, 5, 7, 8, 143).
+OTHER_SUBJECT_CLIP = "cmu_03_01_walk_uneven_terrain.bvh"
+
+
+def _blender(*args, blend=None, timeout=300):
+    command = [bpy.app.binary_path, "-b"] + ([blend] if blend else []) + ["--factory-startup",
+                                                                           "--python-exit-code", "1", *args]
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=support.REPO_ROOT)
+
+
+@pytest.fixture(scope="module")
+def scenes(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sample_scenes")
+    run = _blender("--python", GENERATE, "--", str(out))
+    assert run.returncode == 0, run.stdout + run.stderr
+    with open(out / "scenes.json") as f:
+        manifest = json.load(f)
+    assert sorted(manifest["scenes"]) == sorted(SCENES)
+    return out, manifest["scenes"]
+
+
+def _bake(blend, rig, path, out, *options):
+    run = _blender("--python", BATCH, "--", "bake", "--rig", rig, "--path", path, *options, "--save", str(out),
+                   blend=str(blend))
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "walktune bake: 100%" in run.stdout and "walktune bake: action " in run.stdout, run.stdout
+    return run
+
+
+def _default_library_subjects():
+    from walktune.io.library_file import load_default_library
+
+    return {s["provenance"]["clip"].split("_")[1] for s in load_default_library().samples}
+
+
+def measure_baked(blend, rig_name="walker", path_name="path"):
+    """walk_checks metrics of the baked rig in `blend`, from its evaluated bone heads, with the walk
+    result the bake stored on the path; also the result, the world tracks and the bake record."""
+    bpy.ops.wm.open_mainfile(filepath=str(blend))
+    rig, path = bpy.data.objects[rig_name], bpy.data.objects[path_name]
+    result = walk_props.stored_plan(path)
+    bake = walk_props.stored_bake(rig)
+    assert result is not None and bake is not None, "the bake stored no plan or record"
+    assert result["rig"] == rig_name and result["frame_count"] == bake["frame_count"]
+    skeleton = rig_skeleton.rig_clip(rig)
+    names = {(foot, joint): skeleton.bone_names[skeleton.roles[side][joint]]
+             for foot, side in (("L", "left"), ("R", "right")) for joint in walk_checks.JOINTS}
+    keys = sorted(names)
+    frames = [bake["frame_start"] + f for f in range(result["frame_count"])]
+    world = support.world_heads([rig], frames, [names[k] for k in keys])[rig.name]
+    inverse = np.array(rig.matrix_world.inverted())
+    local = world @ inverse[:3, :3].T + inverse[:3, 3]
+    joints, world_joints = {"L": {}, "R": {}}, {"L": {}, "R": {}}
+    for column, (foot, joint) in enumerate(keys):
+        joints[foot][joint] = local[:, column]
+        world_joints[foot][joint] = world[:, column]
+    metrics = walk_checks.measure(joints, result, scale=bake["scale"])
+    return metrics, result, world_joints, bake
+
+
+def _summary(name, metrics):
+    heights = metrics["planted_heights_m"]
+    return ("%s: %d frames, %d swings: planted %.3f mm, slide %.3f mm, clearance shortfall %.3f mm "
+            "(|error| %.3f mm), penetration %.3f mm; planted heights (%s) ankle %.3f/%.3f toe %.3f/%.3f m" % (
+                name, metrics["frame_count"], len(metrics["swings"]), 1000 * metrics["planted_distance_m"],
+                1000 * metrics["stance_slide_m"], 1000 * metrics["swing_clearance_shortfall_m"],
+                1000 * metrics["swing_clearance_error_m"], 1000 * metrics["ground_penetration_m"],
+                metrics["planted_heights_source"], heights["L"]["ankle"], heights["R"]["ankle"],
+                heights["L"]["toe"], heights["R"]["toe"]))
+
+
+def _assert_accepted(name, metrics, result):
+    print(_summary(name, metrics))
+    assert len(metrics["swings"]) >= len(result["footsteps"]) - 3, "fewer swings than steps"
+    problems = walk_checks.failures(metrics)
+    assert problems == [], "%s:\n  %s" % (name, "\n  ".join(problems))
+
+
+def _assert_over_obstacles(obstacles, joints, metrics):
+    # The obstacle is not in the path's ground; a joint over its top must stay its planted height above
+    # it. Boxes and `joints` are in world space.
+    for box in obstacles:
+        lo, hi = np.array(box["min"]), np.array(box["max"])
+        for foot in joints:
+            for joint, track in joints[foot].items():
+                over = np.all((track[:, :2] >= lo[:2]) & (track[:, :2] <= hi[:2]), axis=1)
+                if not over.any():
+                    continue
+                sole = track[over, 2] - metrics["planted_heights_m"][foot][joint]
+                assert sole.min() >= hi[2] - walk_checks.TOLERANCES["penetration_m"], (
+                    "%s %s goes %.3f m into %s" % (foot, joint, hi[2] - sole.min(), box["name"]))
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, tmp_path):
+    folder, manifest = scenes
+    entry = manifest[name]
+    baked = tmp_path / (name + "_baked.blend")
+    _bake(folder / entry["blend"], entry["rig"], entry["path"], baked)
+    metrics, result, joints, bake = measure_baked(baked, entry["rig"], entry["path"])
+    _assert_accepted(name, metrics, result)
+    _assert_over_obstacles(entry["obstacles"], joints, metrics)
+    # Each swing is held to at least its own segment's step height (the larger one where it crosses
+    # into a segment that asks for more).
+    heights = {s["index"]: s["step_height_m"] for s in result["segments"]}
+    for swing in metrics["swings"]:
+        assert swing["requested_m"] >= heights[swing["segment"]] * bake["scale"] - 1e-6, swing
+
+
+def _with_rig(scenes, tmp_path, clip, rig_name):
+    """The stepping-stone scene with one more rig, imported with walktune from `clip`, saved to tmp."""
+    folder, manifest = scenes
+    bpy.ops.wm.open_mainfile(filepath=str(folder / manifest["stepping_stones"]["blend"]))
+    scene = bpy.context.scene
+    rate = scene.render.fps, scene.render.fps_base
+    rig = support.walktune_import(clip)
+    rig.name = rig_name
+    # Importing sets the scene's rate to the clip's; the walk is baked at the scene's 30 fps.
+    scene.render.fps, scene.render.fps_base = rate
+    blend = tmp_path / ("stepping_stones_%s.blend" % rig_name)
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
+    return blend
+
+
+def test_a_fixture_subject_the_library_never_saw_walks_the_stones(scenes, tmp_path):
+    # Another naming preset, centimetres and an A-pose: the Rigify-named fixture is covered by the
+    # metarig of the curved path, the Rigify-generated rig by the Rigify tests.
+    fixture = "mixamo_like.bvh"
+    stem = fixture[:-4]
+    assert stem not in _default_library_subjects()
+    blend = _with_rig(scenes, tmp_path, os.path.join(FIXTURES, fixture), stem)
+    baked = tmp_path / ("stones_%s_baked.blend" % stem)
+    _bake(blend, stem, "path", baked)
+    metrics, result, _, _ = measure_baked(baked, stem, "path")
+    _assert_accepted("stepping_stones on %s" % fixture, metrics, result)
+
+
+def test_a_cmu_subject_outside_the_library_walks_the_stones(scenes, tmp_path):
+    clip = support.shared_clip(OTHER_SUBJECT_CLIP)
+    subject = OTHER_SUBJECT_CLIP.split("_")[1]
+    assert subject not in _default_library_subjects(), "subject %s is in the default library" % subject
+    blend = _with_rig(scenes, tmp_path, clip, "cmu_03")
+    baked = tmp_path / "stones_cmu_03_baked.blend"
+    _bake(blend, "cmu_03", "path", baked)
+    metrics, result, _, _ = measure_baked(baked, "cmu_03", "path")
+    _assert_accepted("stepping_stones on %s" % OTHER_SUBJECT_CLIP, metrics, result)

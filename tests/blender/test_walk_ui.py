@@ -1,0 +1,373 @@
+"""The Path Walk panel's parts: segments stored on the curve, the curve as a path in the rig's space,
+the Plan / Bake / Remove operators, the footprint outlines, the batch bake's argument checks, and (in
+a second Blender with a window under Xvfb) the panel and the footprint overlay drawing in every state.
+
+The windowed part runs this same file as its script (``__main__`` below): a timer state machine
+builds a small scene, opens the sidebar's Walk tab, plans, bakes and removes the walk, redrawing in
+between, then writes what drew (and any exception) as JSON for the pytest side to check.
+"""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import traceback
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO_ROOT = os.path.dirname(os.path.dirname(HERE))
+CMU_LIKE = os.path.join(REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
+SEGMENTS = [{"start_m": 0.0, "step_length_m": 0.68, "step_height_m": 0.13, "rise_m": 0.0},
+            {"start_m": 2.04, "step_length_m": 0.8, "step_height_m": 0.2, "rise_m": 0.1}]
+
+
+def build_scene():
+    """A walktune-imported cmu_like rig and a straight 3.64 m Poly path with SEGMENTS, set in the panel."""
+    import bpy
+
+    from walktune.blender import walk_props
+
+    assert bpy.ops.walktune.import_bvh(filepath=CMU_LIKE) == {'FINISHED'}
+    rig = bpy.context.active_object
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = 30, 1.0
+    curve = bpy.data.curves.new("path", 'CURVE')
+    curve.dimensions = '3D'
+    spline = curve.splines.new('POLY')
+    spline.points.add(1)
+    spline.points[0].co = (0.0, 0.0, -1.03, 1.0)
+    spline.points[1].co = (0.0, 3.64, -1.03, 1.0)
+    path = bpy.data.objects.new("path", curve)
+    scene.collection.objects.link(path)
+    walk_props.set_segments(path, SEGMENTS)
+    scene.walktune_path_walk.rig = rig
+    scene.walktune_path_walk.path = path
+    return rig, path
+
+
+def _run_in_window(result_path):
+    import bpy
+
+    sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
+    from walktune.blender import footprint_draw, walk_panel, walk_props
+
+    draws, errors, overlay = {}, [], {"calls": 0, "with_lines": 0}
+    original = walk_panel.WALKTUNE_PT_path_walk.draw
+
+    def panel_draw(self, context):
+        try:
+            original(self, context)
+        except Exception:
+            errors.append("WALKTUNE_PT_path_walk: " + traceback.format_exc())
+            raise
+        key = state["step"]
+        draws[key] = draws.get(key, 0) + 1
+
+    walk_panel.WALKTUNE_PT_path_walk.draw = panel_draw
+    draw_footprints = footprint_draw.draw
+
+    def counted_draw():
+        try:
+            draw_footprints()
+        except Exception:
+            errors.append("footprint_draw: " + traceback.format_exc())
+            raise
+        overlay["calls"] += 1
+        if footprint_draw._lines_for(bpy.context.scene):
+            overlay["with_lines"] += 1
+
+    footprint_draw.draw = counted_draw  # add_handlers registers whatever draw is at register time.
+    import walktune
+
+    walktune.register()
+    report = {"errors": errors, "steps": []}
+    state = {"step": "setup", "tabs": 0, "wait": 0}
+
+    def finish(ok, message=""):
+        report.update(ok=ok, message=message, draws=draws, overlay=overlay)
+        with open(result_path, "w") as f:
+            json.dump(report, f, indent=1)
+        bpy.ops.wm.quit_blender()
+
+    def view3d():
+        window = bpy.context.window_manager.windows[0]
+        area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
+        return window, area, next(r for r in area.regions if r.type == 'WINDOW')
+
+    def redraw():
+        _, area, _ = view3d()
+        for region in area.regions:
+            region.tag_redraw()
+
+    def ops(window, area, region):
+        return bpy.context.temp_override(window=window, area=area, region=region)
+
+    def advance():
+        window, area, region = view3d()
+        s = state["step"]
+        report["steps"].append(s)
+        if s == "setup":
+            for obj in list(bpy.data.objects):
+                bpy.data.objects.remove(obj)
+            with ops(window, area, region):
+                build_scene()
+            area.spaces.active.show_region_ui = True
+            window.event_simulate(type='ESC', value='PRESS', x=10, y=10)  # The splash screen.
+            window.event_simulate(type='ESC', value='RELEASE', x=10, y=10)
+            state["step"] = "tab"
+            return 0.2
+        if s == "tab":
+            if draws.get("tab"):
+                state["step"] = "segments"
+                return 0.1
+            redraw()
+            ui = next(r for r in area.regions if r.type == 'UI')
+            y = ui.y + ui.height - 8 - 12 * state["tabs"]
+            if y < ui.y + ui.height // 2:
+                raise AssertionError("the Walk tab never showed after %d clicks on the tab strip" % state["tabs"])
+            x = ui.x + ui.width - 9
+            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+            state["tabs"] += 1
+            return 0.1
+        if s == "segments":
+            path = bpy.context.scene.walktune_path_walk.path
+            with ops(window, area, region):
+                assert bpy.ops.walktune.walk_segment_add() == {'FINISHED'}
+                assert bpy.ops.walktune.walk_segment_remove() == {'FINISHED'}
+            report["segments_after_edit"] = walk_props.segments_of(path)
+            state["step"] = "plan"
+            redraw()
+            return 0.3
+        if s == "plan":
+            with ops(window, area, region):
+                assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+            report["overlay_before_plan"] = dict(overlay)
+            state["step"] = "planned"
+            redraw()
+            return 0.5
+        if s == "planned":
+            with ops(window, area, region):
+                assert bpy.ops.walktune.walk_bake('EXEC_DEFAULT') == {'FINISHED'}
+            state["step"] = "baked"
+            redraw()
+            return 0.5
+        if s == "baked":
+            rig = bpy.context.scene.walktune_path_walk.rig
+            report["baked_action"] = walk_props.stored_bake(rig)["action"]
+            with ops(window, area, region):
+                assert bpy.ops.walktune.walk_remove_bake() == {'FINISHED'}
+            report["bake_after_remove"] = walk_props.stored_bake(rig)
+            state["step"] = "removed"
+            redraw()
+            return 0.5
+        if s == "removed":
+            finish(True)
+            return None
+        raise AssertionError("unknown step %r" % s)
+
+    def step():
+        try:
+            return advance()
+        except Exception:
+            finish(False, traceback.format_exc())
+            return None
+
+    bpy.app.timers.register(step, first_interval=0.5)
+
+
+if __name__ == "__main__":
+    _run_in_window(sys.argv[sys.argv.index("--") + 1])
+
+else:
+    import bpy
+    import numpy as np
+    import pytest
+    from mathutils import Matrix, Vector
+
+    import support
+    from walktune.blender import batch_commands, curve_path, footprint_draw, walk_props
+
+    def _bezier_path(points, name="curve"):
+        curve = bpy.data.curves.new(name, 'CURVE')
+        curve.dimensions = '3D'
+        curve.resolution_u = 8
+        spline = curve.splines.new('BEZIER')
+        spline.bezier_points.add(len(points) - 1)
+        for bp, co in zip(spline.bezier_points, points):
+            bp.co = co
+            bp.handle_left_type = bp.handle_right_type = 'VECTOR'
+        obj = bpy.data.objects.new(name, curve)
+        bpy.context.scene.collection.objects.link(obj)
+        return obj
+
+    def test_segments_round_trip_on_the_curve_and_survive_saving(tmp_path):
+        _, path = build_scene()
+        assert walk_props.segments_of(path) == SEGMENTS  # Rounded back from single precision.
+        out = str(tmp_path / "segments.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=out)
+        bpy.ops.wm.open_mainfile(filepath=out)
+        assert walk_props.segments_of(bpy.data.objects["path"]) == SEGMENTS
+        assert bpy.context.scene.walktune_path_walk.path.name == "path"
+
+    def test_add_and_remove_segments_keep_the_first_at_zero():
+        _, path = build_scene()
+        path.walktune_segment_index = 0
+        assert bpy.ops.walktune.walk_segment_add() == {'FINISHED'}
+        starts = [s["start_m"] for s in walk_props.segments_of(path)]
+        assert starts == [0.0, 1.02, 2.04]  # Halfway between the active segment and the next.
+        assert path.walktune_segment_index == 1
+        path.walktune_segment_index = 0
+        assert bpy.ops.walktune.walk_segment_remove() == {'FINISHED'}
+        segments = walk_props.segments_of(path)
+        assert [s["start_m"] for s in segments] == [0.0, 2.04]
+        assert segments[0]["step_length_m"] == SEGMENTS[0]["step_length_m"]
+
+    def test_bezier_curve_points_in_world_and_in_a_moved_rigs_space():
+        path = _bezier_path([(0, 0, 0), (0, 2, 0), (1, 3, 0)])
+        path.location = (1.0, 0.0, 0.5)
+        bpy.context.view_layer.update()
+        world = curve_path.world_points(path)
+        assert world.shape == (17, 3)  # Two pieces of resolution 8.
+        assert np.allclose(world[0], (1, 0, 0.5)) and np.allclose(world[-1], (2, 3, 0.5))
+        assert curve_path.path_length(path) == pytest.approx(2 + math.sqrt(2), abs=1e-6)
+        rig = bpy.data.objects.new("rig", bpy.data.armatures.new("rig"))
+        bpy.context.scene.collection.objects.link(rig)
+        rig.matrix_world = Matrix.Translation((0, 1, 0)) @ Matrix.Rotation(math.pi / 2, 4, 'Z') @ Matrix.Scale(2, 4)
+        bpy.context.view_layer.update()
+        local, scale = curve_path.armature_points(path, rig)
+        assert scale == pytest.approx(2.0)
+        back = np.array([tuple(rig.matrix_world @ Vector(p)) for p in local])
+        assert np.allclose(back, world, atol=1e-6)  # Blender matrices are single precision.
+        segs = curve_path.segments_in_armature_space(SEGMENTS, scale)
+        assert segs[1] == pytest.approx({"start_m": 1.02, "step_length_m": 0.4, "step_height_m": 0.1, "rise_m": 0.05})
+
+    def test_rigs_without_one_scale_and_paths_without_one_spline_are_refused():
+        rig = bpy.data.objects.new("stretched", bpy.data.armatures.new("stretched"))
+        bpy.context.scene.collection.objects.link(rig)
+        rig.scale = (1.0, 1.0, 1.5)
+        bpy.context.view_layer.update()
+        with pytest.raises(curve_path.PathError, match=r"rig 'stretched' has non-uniform scale \(1, 1, 1.5\)"):
+            curve_path.rig_scale(rig)
+        rig.scale = (-1.0, 1.0, 1.0)
+        bpy.context.view_layer.update()
+        with pytest.raises(curve_path.PathError, match="mirrored"):
+            curve_path.rig_scale(rig)
+        path = _bezier_path([(0, 0, 0), (0, 1, 0)])
+        path.data.splines.new('POLY').points.add(1)
+        with pytest.raises(curve_path.PathError, match="path curve 'curve' has 2 splines"):
+            curve_path.world_points(path)
+        with pytest.raises(curve_path.PathError, match="not a curve"):
+            curve_path.world_points(rig)
+
+    def test_footprint_outline_runs_from_heel_to_toe_along_the_heading():
+        step = {"foot": "L", "position": [0.0, 1.0, 0.0], "toe_position": [0.0, 1.13, 0.0], "heading_rad": 0.0}
+        ys = [p[1] for p in footprint_draw.footprint_outline(step)]
+        assert min(ys) == pytest.approx(1.0 - 0.07) and max(ys) == pytest.approx(1.13 + 0.05)
+        turned = dict(step, position=[0.0, 0.0, 0.0], toe_position=[-0.13, 0.0, 0.0], heading_rad=math.pi / 2)
+        xs = [p[0] for p in footprint_draw.footprint_outline(turned)]
+        assert min(xs) == pytest.approx(-0.18) and max(xs) == pytest.approx(0.07)
+
+    def test_plan_stores_footprints_drawn_through_the_rig_and_greyed_when_stale():
+        rig, path = build_scene()
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        plan = walk_props.stored_plan(path)
+        assert plan["rig"] == rig.name and walk_props.plan_is_current(path, plan)
+        assert [s["step_count"] for s in plan["segments"]] == [3, 2]
+        lines = footprint_draw._lines_for(bpy.context.scene)
+        assert set(lines) == {footprint_draw._COLORS["L"], footprint_draw._COLORS["R"]}
+        assert sum(len(v) for v in lines.values()) == 8 * len(plan["footsteps"])
+        first = np.array(plan["footsteps"][1]["position"]) + np.array(rig.matrix_world.translation)
+        left = np.array(lines[footprint_draw._COLORS[plan["footsteps"][1]["foot"]]])
+        assert np.linalg.norm(left[:, :2] - first[:2], axis=1).min() < 0.1
+        path.walktune_segments[1].step_height_m = 0.25
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+        bpy.context.scene.walktune_path_walk.show_footprints = False
+        assert footprint_draw._lines_for(bpy.context.scene) == {}
+        footprint_draw.add_handlers()  # No window here: adds nothing.
+        assert footprint_draw._handle is None
+
+    def test_bake_records_the_action_and_remove_takes_it_off():
+        rig, path = build_scene()
+        own = rig.animation_data.action
+        scene = bpy.context.scene
+        scene.frame_end = 10
+        assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
+        bake = walk_props.stored_bake(rig)
+        assert rig.animation_data.action.name == bake["action"] != own.name
+        assert bake["path"] == "path" and bake["library"] == "default library"
+        assert scene.frame_end == bake["frame_start"] + bake["frame_count"] - 1 > 10
+        assert len(walk_props.stored_plan(path)["swings"]) > 0
+        assert bpy.ops.walktune.walk_remove_bake() == {'FINISHED'}
+        assert walk_props.stored_bake(rig) is None and rig.animation_data.action == own
+        assert bake["action"] not in bpy.data.actions
+
+    @pytest.mark.parametrize("change, message", [
+        (lambda rig, path: path.walktune_segments.clear(), "has no segments"),
+        (lambda rig, path: setattr(path.walktune_segments[1], "start_m", 5.0), "is not before the end of the path"),
+        (lambda rig, path: setattr(rig, "scale", (1, 2, 1)), "non-uniform scale"),
+        (lambda rig, path: setattr(bpy.context.scene.walktune_path_walk, "path", None), "pick the path curve"),
+    ])
+    def test_bad_inputs_cancel_the_bake_with_a_message(change, message):
+        rig, path = build_scene()
+        change(rig, path)
+        with pytest.raises(RuntimeError, match=message):
+            bpy.ops.walktune.walk_bake()
+        assert walk_props.stored_bake(rig) is None
+
+    def _batch_error(argv, capsys):
+        status = batch_commands.run(argv)
+        err = capsys.readouterr().err.strip().splitlines()
+        return status, err[-1] if err else ""
+
+    def test_batch_bake_arguments_are_checked_before_anything_runs(tmp_path, capsys):
+        bad = tmp_path / "bad.json"
+        bad.write_text(json.dumps({"segments": [{"start_m": 0.0, "step_length_m": 0.7, "step_hieght_m": 0.1}]}))
+        cases = [
+            (["bake", "--path", "path"], "the following arguments are required: --rig"),
+            (["bake", "--rig", "r", "--path", "p", "--segments", str(tmp_path / "none.json")], "is not a file"),
+            (["bake", "--rig", "r", "--path", "p", "--segments", str(bad)], "unknown field 'step_hieght_m'"),
+            (["bake", "--rig", "r", "--path", "p", "--library", str(bad)], "--library"),
+            (["bake", "--rig", "r", "--path", "p", "--save", str(tmp_path / "out.txt")], "must end in .blend"),
+        ]
+        for argv, message in cases:
+            status, line = _batch_error(argv, capsys)
+            assert status == 2 and message in line and line.startswith("walktune batch"), (argv, line)
+
+    def test_batch_bake_names_missing_objects_and_stores_given_segments(tmp_path, capsys):
+        build_scene()
+        status, line = _batch_error(["bake", "--rig", "nobody", "--path", "path"], capsys)
+        assert status == 1 and "--rig 'nobody': no such object" in line and "cmu_like" in line
+        status, line = _batch_error(["bake", "--rig", "cmu_like", "--path", "cmu_like"], capsys)
+        assert status == 1 and "--path 'cmu_like' is not a curve (it is an armature)" in line
+        seg = tmp_path / "seg.json"
+        seg.write_text(json.dumps({"segments": SEGMENTS[:1]}))
+        out = tmp_path / "baked.blend"
+        status = batch_commands.run(["bake", "--rig", "cmu_like", "--path", "path", "--segments", str(seg),
+                                     "--save", str(out)])
+        printed = capsys.readouterr().out
+        assert status == 0 and "1 segments from" in printed and "walktune bake: 100%" in printed
+        bpy.ops.wm.open_mainfile(filepath=str(out))
+        assert walk_props.segments_of(bpy.data.objects["path"]) == SEGMENTS[:1]
+        assert walk_props.stored_bake(bpy.data.objects["cmu_like"])["frame_count"] > 30
+
+    @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt install xvfb xauth)")
+    def test_path_walk_panel_and_footprints_draw_in_a_window(tmp_path):
+        result_path = str(tmp_path / "ui.json")
+        command = ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", bpy.app.binary_path, "--factory-startup",
+                   "--enable-event-simulate", "-p", "0", "0", "1600", "1000", "--python-exit-code", "1",
+                   "--python", os.path.abspath(__file__), "--", result_path]
+        run = subprocess.run(command, capture_output=True, text=True, timeout=240, cwd=support.REPO_ROOT)
+        assert os.path.isfile(result_path), "the windowed Blender wrote no result:\n%s\n%s" % (run.stdout, run.stderr)
+        with open(result_path) as f:
+            report = json.load(f)
+        assert report["ok"], report["message"]
+        assert report["errors"] == []
+        for step in ("tab", "segments", "plan", "planned", "baked", "removed"):
+            assert report["draws"].get(step, 0) >= 1, "the panel did not draw after %s: %s" % (step, report["draws"])
+        assert report["segments_after_edit"] == SEGMENTS
+        assert report["overlay_before_plan"]["with_lines"] == 0
+        assert report["overlay"]["with_lines"] >= 1, report["overlay"]
+        assert report["baked_action"] and report["bake_after_remove"] is None
