@@ -53,7 +53,8 @@ TRUNK_CONTROLS = {"pelvis": "torso", "neck": "neck", "head": "head"}
 # A chain link's head meets the previous link's tail within this distance (metres).
 _JOINED_M = 1e-4
 # Two evaluated bone matrices this close (per entry; metres for the translation) are the same pose.
-# Blender evaluates in single precision, so this is a few hundred ulps at the scale of a rig.
+# Blender evaluates in single precision: this is about a thousand times its rounding at a rig's scale,
+# and a hundred times less than what the smallest mix in a probe pose moves.
 _SAME_POSE = 2e-4
 # Random control poses that tell rigid links from mixing ones: rotations up to this angle (radians)
 # and locations up to this distance (metres).
@@ -64,7 +65,6 @@ _NUMBERED = re.compile(r"^(.*)\.(\d{3})$")
 
 _POSE_PROPS = (("location", 3), ("rotation_quaternion", 4), ("rotation_euler", 3),
                ("rotation_axis_angle", 4), ("scale", 3))
-_EULER_MODES = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 
 def is_generated_rigify(obj):
@@ -230,12 +230,18 @@ def _same(a, b):
     return np.max(np.abs(a - b), axis=(-2, -1)) <= _SAME_POSE
 
 
-def _random_rotation(rng, angle_max):
+def _random_basis(rng, control):
+    """A probe basis: a rotation of a few tenths of a radian about a random axis, and a random
+    location of a few centimetres where the control has one."""
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
-    angle = rng.uniform(0.3, 1.0) * angle_max
+    angle = rng.uniform(0.3, 1.0) * _PROBE_ANGLE
     k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+    basis = np.eye(4)
+    basis[:3, :3] = np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+    if control.has_location:
+        basis[:3, 3] = rng.uniform(-_PROBE_OFFSET_M, _PROBE_OFFSET_M, size=3)
+    return basis
 
 
 class _PoseArrays:
@@ -374,10 +380,7 @@ class _Plan:
             arrays = rest_arrays.copy()
             basis_of = {}
             for c in self.driven:
-                basis = np.eye(4)
-                basis[:3, :3] = _random_rotation(rng, _PROBE_ANGLE)
-                if c.has_location:
-                    basis[:3, 3] = rng.uniform(-_PROBE_OFFSET_M, _PROBE_OFFSET_M, size=3)
+                basis = _random_basis(rng, c)
                 _set_basis(arrays, c, basis)
                 basis_of[c.name] = basis
             arrays.write()
@@ -538,11 +541,7 @@ class _Plan:
         rng = np.random.default_rng(_PROBE_SEED + 1)
         for c in [c for c in self.driven if _evaluated_in(c.recipe)]:
             arrays = rest_arrays.copy()
-            basis = np.eye(4)
-            basis[:3, :3] = _random_rotation(rng, _PROBE_ANGLE)
-            if c.has_location:
-                basis[:3, 3] = rng.uniform(-_PROBE_OFFSET_M, _PROBE_OFFSET_M, size=3)
-            _set_basis(arrays, c, basis)
+            _set_basis(arrays, c, _random_basis(rng, c))
             arrays.write()
             _evaluate(self.obj)
             moved = _pose_matrices(self.obj)[rows]
