@@ -337,10 +337,10 @@ SCENES = {"stepping_stones": stepping_stones, "obstacle": obstacle, "stairs": st
 
 # Camera position and look-at point per scene (world metres).
 CAMERAS = {
-    "stepping_stones": ((5.2, 1.2, 2.4), (0.0, 3.5, 0.4)),
-    "obstacle": ((4.6, 1.2, 1.9), (0.0, 3.0, 0.4)),
+    "stepping_stones": ((6.3, 2.6, 2.7), (0.0, 3.9, 0.3)),
+    "obstacle": ((4.8, 1.6, 1.7), (0.0, 3.0, 0.35)),
     "stairs": ((4.8, 0.8, 2.4), (0.0, 2.8, 0.7)),
-    "curved_path": ((2.6, -2.6, 3.4), (-1.4, 2.2, 0.3)),
+    "curved_path": ((2.4, 5.6, 4.6), (-1.2, 1.9, 0.2)),
 }
 
 
@@ -353,6 +353,9 @@ def camera_and_render(name):
     cam.rotation_euler = (target - location).to_track_quat('-Z', 'Y').to_euler()
     scene.collection.objects.link(cam)
     scene.camera = cam
+    world = bpy.data.worlds.new("sky")
+    world.color = (0.62, 0.72, 0.82)  # Workbench's background.
+    scene.world = world
     scene.render.engine = 'BLENDER_WORKBENCH'
     scene.render.resolution_x, scene.render.resolution_y = 960, 540
     scene.render.resolution_percentage = 100

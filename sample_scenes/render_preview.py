@@ -76,13 +76,14 @@ def _read(path):
 
 def _write(path, pixels):
     height, width = pixels.shape[:2]
-    image = bpy.data.images.new(os.path.basename(path), width, height, alpha=True)
+    image = bpy.data.images.new(os.path.basename(path), width, height, alpha=False)
+    settings = bpy.context.scene.render.image_settings
+    settings.file_format, settings.color_mode, settings.color_depth, settings.compression = 'PNG', 'RGB', '8', 100
     try:
         image.pixels.foreach_set(np.ascontiguousarray(pixels, dtype=np.float32).ravel())
         tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp.png")
-        image.filepath_raw = tmp
-        image.file_format = 'PNG'
-        image.save()
+        # save_render writes with the scene's output settings: 8-bit RGB, best compression.
+        image.save_render(tmp, scene=bpy.context.scene)
         os.replace(tmp, path)
     finally:
         bpy.data.images.remove(image)
@@ -124,6 +125,7 @@ def main(argv):
     first, last = _baked_range(args.rig)
     scene = bpy.context.scene
     scene.render.resolution_percentage = args.percent
+    scene.render.dither_intensity = 0.0  # Dither noise would triple the PNGs' size.
     scratch = os.path.join(outdir, ".render_scratch.png")
 
     frames = []

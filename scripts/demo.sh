@@ -3,6 +3,10 @@
 # walking clip with the add-on (printing its gait analysis), tunes the procedural walk to its middle
 # gait cycle, adds the tuned set to the scene's gait library, and saves the .blend. Then it queries the
 # shipped default library for a longer, higher step and writes that walk as BVH on the clip's skeleton.
+# Then the walk along a path (the paper's Fig. 3), headless: it generates the stepping-stone sample
+# scene (sample_scenes/generate.py), bakes the walk along its path onto its rig with the default
+# library (batch command bake), saves stepping_stones.blend and renders a Workbench preview (frames,
+# a contact sheet and a strobe picture) into preview/.
 # Output goes to out/demo/ (or $WALKTUNE_DEMO_OUT).
 # Uses ../shared/mocap/cmu_07_01_walk.bvh when that folder is beside the checkout; otherwise it first
 # synthesises a walk on the project's own fixture skeleton, so a plain clone runs it too.
@@ -36,3 +40,19 @@ echo "(all 194 interpolated parameters: $OUT/query.txt)"
 "$ROOT/scripts/walktune" synth --params "$OUT/query_params.json" --skeleton "$CLIP" --cycles 3 \
   -o "$OUT/query_walk.bvh"
 echo "demo: wrote $OUT/demo.blend, $OUT/demo_library.json, $OUT/query_walk.bvh"
+
+echo "demo: stepping-stone scene, baked headless with the default library -> $OUT/stepping_stones.blend"
+blender -b --factory-startup --python-exit-code 1 --python sample_scenes/generate.py -- "$OUT/scenes" \
+  stepping_stones | grep '^sample_scenes'
+blender -b "$OUT/scenes/stepping_stones.blend" --factory-startup --python-exit-code 1 \
+  --python addon/walktune/batch.py -- bake --rig walker --path path --save "$OUT/stepping_stones.blend" \
+  | grep '^walktune bake'
+
+echo "demo: Workbench preview of the baked walk -> $OUT/preview/"
+render_preview() {  # "$@": a command to run Blender under (none, or xvfb-run).
+  "$@" blender -b "$OUT/stepping_stones.blend" --factory-startup --python-exit-code 1 \
+    --python sample_scenes/render_preview.py -- "$OUT/preview" | grep '^render_preview'
+}
+# Workbench needs an OpenGL context; when Blender finds no display for one, give it a virtual one.
+render_preview || { echo "demo: rendering without a display failed; retrying under xvfb-run"; render_preview xvfb-run -a; }
+echo "demo: wrote $OUT/stepping_stones.blend and $OUT/preview/ (docs/stepping_stones.png is its strobe.png)"
