@@ -144,7 +144,7 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
-        walk_props._redraw_viewports()
+        walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
             self.report({'WARNING'}, warning)
         self.report({'INFO'}, "Planned %d footprints along %s for %s" % (
@@ -214,7 +214,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
         self.report({'INFO'}, "Walked along '%s' (%d footprints, %s) in %.1f s. %s" % (
             inputs.path.name, len(result["footsteps"]), inputs.library_label, time.perf_counter() - progress.started,
             report.summary()))
-        walk_props._redraw_viewports()
+        walk_props.redraw_viewports()
         return {'FINISHED'}
 
 

@@ -22,7 +22,8 @@ BAKE_FORMAT = "walktune.path_walk_bake"
 SEGMENT_FIELDS = ("start_m", "step_length_m", "step_height_m", "rise_m")
 
 
-def _redraw_viewports(_self=None, context=None):
+def redraw_viewports(_self=None, _context=None):
+    """Redraws every 3D viewport (the footprint overlay); also a property update callback."""
     wm = getattr(bpy.context, "window_manager", None)
     for window in (wm.windows if wm is not None else ()):
         for area in window.screen.areas:
@@ -37,24 +38,24 @@ class WalktuneWalkSegment(bpy.types.PropertyGroup):
         name="Start",
         description="Arc length along the path (horizontal, world metres) where this segment begins; "
                     "the first segment starts at 0",
-        default=0.0, min=0.0, soft_max=100.0, precision=3, unit='LENGTH', update=_redraw_viewports,
+        default=0.0, min=0.0, soft_max=100.0, precision=3, unit='LENGTH', update=redraw_viewports,
     )
     step_length_m: FloatProperty(
         name="Step Length",
         description="Distance from one footprint to the next (left to right); the planner fits a whole "
                     "number of steps into the segment and reports how much it stretched them",
-        default=0.7, min=0.05, soft_max=1.5, precision=3, unit='LENGTH', update=_redraw_viewports,
+        default=0.7, min=0.05, soft_max=1.5, precision=3, unit='LENGTH', update=redraw_viewports,
     )
     step_height_m: FloatProperty(
         name="Step Height",
         description="How high the swing ankle rises above its planted height, over the higher of the two "
                     "footprints it leaves and reaches (raise it to step over an obstacle)",
-        default=0.08, min=0.0, soft_max=0.6, precision=3, unit='LENGTH', update=_redraw_viewports,
+        default=0.08, min=0.0, soft_max=0.6, precision=3, unit='LENGTH', update=redraw_viewports,
     )
     rise_m: FloatProperty(
         name="Rise",
         description="Height of this segment's ground above the path curve (a stair tread, a block)",
-        default=0.0, soft_min=-1.0, soft_max=1.0, precision=3, unit='LENGTH', update=_redraw_viewports,
+        default=0.0, soft_min=-1.0, soft_max=1.0, precision=3, unit='LENGTH', update=redraw_viewports,
     )
 
 
@@ -77,11 +78,11 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
     """What the Path Walk panel plans and bakes: which rig walks which path, and how it is baked."""
 
     rig: PointerProperty(
-        type=bpy.types.Object, name="Rig", poll=_is_armature, update=_redraw_viewports,
+        type=bpy.types.Object, name="Rig", poll=_is_armature, update=redraw_viewports,
         description="Armature that walks the path (imported from BVH, a Rigify metarig or a generated Rigify rig)",
     )
     path: PointerProperty(
-        type=bpy.types.Object, name="Path", poll=_is_curve, update=_redraw_viewports,
+        type=bpy.types.Object, name="Path", poll=_is_curve, update=redraw_viewports,
         description="Curve the walk follows, from its first point; its segments are stored on it",
     )
     library: EnumProperty(
@@ -104,7 +105,7 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         description="Clamp steps longer or higher than the legs allow (with a warning) instead of refusing them",
     )
     show_footprints: BoolProperty(
-        name="Show Footprints", default=True, update=_redraw_viewports,
+        name="Show Footprints", default=True, update=redraw_viewports,
         description="Draw the planned footprints of the path in the viewport",
     )
 
