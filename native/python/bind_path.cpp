@@ -144,21 +144,26 @@ void BindPath(py::module_& m) {
         const ImportedClip& c = ClipOf(clip, "plan_footsteps");
         const GaitLibraryIndex* lib = LibraryOf(library);
         FootstepPlan plan;
+        std::vector<Eigen::Vector3d> toes;
         double leg = 0.0;
         {
           py::gil_scoped_release release;
           Prepared p = Prepare(c, points, segments, preset, clamp, source);
           plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
+          toes = PlannedToePositions(*p.rig, plan);
           leg = p.rig->leg_length_m;
         }
         py::dict d = PlanDict(plan);
+        py::list footsteps = d["footsteps"];
+        for (size_t k = 0; k < toes.size(); ++k) footsteps[k]["toe_position"] = Vec(toes[k]);
         d["leg_length_m"] = leg;
         return d;
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
       py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
       "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
-      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps, segments, ground, warnings, "
+      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps (with toe_position), segments, "
+      "ground, warnings, "
       "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
 
   m.def(

@@ -156,3 +156,16 @@ def test_walk_on_a_shared_clip_skeleton(native, tmp_path):
     result = run_cli("walk", "--path", str(path), "--skeleton", clip_path, "-o", str(tmp_path / "w.bvh"))
     assert result.returncode == 0, result.stderr
     assert native.read_bvh(str(tmp_path / "w.bvh")).frame_count > 100
+
+
+def test_plan_gives_the_footprints_the_walk_stands_on(clip):
+    from walktune import path_walk
+
+    points = [[0, 0, 0], [0, 3, 0], [2, 5, 0]]
+    planned = path_walk.plan(clip, points, SEGMENTS)
+    walked = path_walk.walk(clip, points, SEGMENTS)
+    assert len(planned["footsteps"]) == len(walked["footsteps"])
+    for a, b in zip(planned["footsteps"], walked["footsteps"]):
+        assert a["foot"] == b["foot"] and a["segment"] == b["segment"]
+        assert a["position"] == pytest.approx(b["position"], abs=1e-12)
+        assert a["toe_position"] == pytest.approx(b["toe_position"], abs=1e-12)

@@ -198,6 +198,16 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   return PlanFootsteps(path, request);
 }
 
+std::vector<Eigen::Vector3d> PlannedToePositions(const WalkRig& rig, const FootstepPlan& plan) {
+  const FootGeometry foot[2] = {FootOf(rig, 0), FootOf(rig, 1)};
+  std::vector<Eigen::Vector3d> out;
+  for (const Footprint& f : plan.footprints) {
+    const Eigen::Vector3d offset = AxisAngle(f.heading_rad, Eigen::Vector3d::UnitZ()) * foot[f.foot].toe_offset;
+    out.push_back(f.position + Eigen::Vector3d(offset.x(), offset.y(), 0.0));
+  }
+  return out;
+}
+
 PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
                             const GaitLibraryIndex* library, const PathWalkOptions& options) {
   if (!(options.fps > 0.0) || !std::isfinite(options.fps) || options.fps > 1000.0)
@@ -266,12 +276,12 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
 
   walk.footprints.resize(size_t(M));
   std::vector<Eigen::Vector3d> planted_toe(static_cast<size_t>(M));
+  const std::vector<Eigen::Vector3d> toe_positions = PlannedToePositions(rig, walk.plan);
   for (int j = 0; j < M; ++j) {
     PathWalkFootprint& out = walk.footprints[size_t(j)];
     out.footprint = F[size_t(j)];
     const FootGeometry& g = foot[F[size_t(j)].foot];
-    const Eigen::Vector3d offset = AxisAngle(F[size_t(j)].heading_rad, Eigen::Vector3d::UnitZ()) * g.toe_offset;
-    out.toe_position = F[size_t(j)].position + Eigen::Vector3d(offset.x(), offset.y(), 0.0);
+    out.toe_position = toe_positions[size_t(j)];
     planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, g.toe_height);
     out.contact_seconds = contact_time[size_t(j)];
     out.contact_frame = std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, frame_count - 1);

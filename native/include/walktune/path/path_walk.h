@@ -77,6 +77,9 @@ struct PathWalk {
 FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, const std::vector<StepSegment>& segments,
                                const GaitLibraryIndex* library, const PathWalkOptions& options);
 
+// Ground point under the toe joint of each footprint of a plan, while that foot stands flat on it.
+std::vector<Eigen::Vector3d> PlannedToePositions(const WalkRig& rig, const FootstepPlan& plan);
+
 // The whole walk. `library` may be null: every step then uses the default parameters (with its own
 // step length and height). Throws walktune::Error for invalid requests (see PlanFootsteps), a library
 // whose dimension is not the parameter count, or a walk too long to hold.
