@@ -3,56 +3,107 @@
 bake the walk with progress, remove it; shows the baked Action, the planner's warnings and how much
 each segment's steps were stretched."""
 
+import textwrap
+
 import bpy
 
 from . import walk_ops, walk_props
 
 _MAX_WARNINGS = 6
+# Share of a segment row the index takes; the four values split the rest evenly.
+_INDEX_FACTOR = 0.12
+_COLUMNS = ("Start", "Length", "Height", "Rise")
+
+
+def _segment_columns(layout):
+    """The index cell and the cells of the four values, the same split for the header and each row."""
+    split = layout.split(factor=_INDEX_FACTOR, align=True)
+    return split.row(), split.row(align=True)
+
+
+def _short(metres):
+    # Number fields too narrow for "0.680 m" draw no text at all (the sidebar's default width), so the
+    # list shows the values as text that fits, and the active segment is edited in full below.
+    return ("%.3f" % metres).rstrip("0").rstrip(".")
 
 
 class WALKTUNE_UL_walk_segments(bpy.types.UIList):
-    """The path's segments, one row each: start, step length, step height, rise"""
+    """The path's segments, one row each: start, step length, step height, rise (metres)"""
 
     bl_idname = "WALKTUNE_UL_walk_segments"
 
     def draw_item(self, _context, layout, _data, item, _icon, _active_data, _active_prop, index=0):
-        row = layout.row(align=True)
-        row.label(text="%d" % index)
+        index_cell, values = _segment_columns(layout)
+        index_cell.label(text="%d" % index)
         for field in walk_props.SEGMENT_FIELDS:
-            row.prop(item, field, text="", emboss=False)
+            cell = values.row()
+            cell.alignment = 'CENTER'
+            cell.label(text=_short(getattr(item, field)))
 
 
 def _segment_header(layout):
-    row = layout.row(align=True)
-    row.label(text="#")
-    for text in ("Start", "Length", "Height", "Rise"):
-        row.label(text=text)
+    # Laid out like the list beside its +/- column, so each title sits over its column.
+    row = layout.row()
+    index_cell, values = _segment_columns(row.row())
+    index_cell.label(text="#")
+    for text in _COLUMNS:
+        cell = values.row()
+        cell.alignment = 'CENTER'
+        cell.label(text=text)
+    row.label(text="", icon='BLANK1')
 
 
-def _draw_plan(layout, path, plan):
+def _draw_active_segment(layout, path):
+    index = path.walktune_segment_index
+    if not 0 <= index < len(path.walktune_segments):
+        return
+    segment = path.walktune_segments[index]
+    col = layout.column(align=True)
+    start = col.row(align=True)
+    start.enabled = index > 0  # The first segment starts where the path does.
+    start.prop(segment, "start_m", text="Segment %d Start" % index)
+    col.prop(segment, "step_length_m")
+    col.prop(segment, "step_height_m")
+    col.prop(segment, "rise_m")
+
+
+def _draw_plan(layout, context, path, plan):
     box = layout.box()
     col = box.column(align=True)
     current = walk_props.plan_is_current(path, plan)
-    col.label(text="%d footprints planned for %s%s" % (len(plan.get("footsteps") or []), plan.get("rig", "?"),
-                                                      "" if current else " (segments changed since)"),
+    col.label(text="%d footprints for %s" % (len(plan.get("footsteps") or []), plan.get("rig", "?")),
               icon='CHECKMARK' if current else 'ERROR')
+    if not current:
+        col.label(text="Segments changed since: plan again", icon='BLANK1')
     for seg in plan.get("segments") or []:
-        stretched = abs(seg.get("stretch", 1.0) - 1.0) > 0.1
-        col.label(text="%d: %d x %.3f m (asked %.3f, x%.2f)" % (
+        stretch = seg.get("stretch", 1.0)
+        # The stretch is said only where there is one, so the lines fit the sidebar's default width.
+        percent = int(round(100.0 * (stretch - 1.0)))
+        col.label(text="%d: %d steps of %.3f m%s" % (
             seg.get("index", 0), seg.get("step_count", 0), seg.get("step_length_m", 0.0),
-            seg.get("requested_step_length_m", 0.0), seg.get("stretch", 1.0)),
-            icon='ERROR' if stretched else 'BLANK1')
-    _draw_warnings(col, plan.get("warnings") or [])
+            ", stretched %+d%%" % percent if percent else ""),
+            icon='ERROR' if abs(stretch - 1.0) > 0.1 else 'BLANK1')
+    _draw_warnings(col, plan.get("warnings") or [], context)
 
 
-def _draw_warnings(col, warnings):
+def _wrapped(text, context):
+    """`text` in lines that fit the sidebar: labels do not wrap, and a warning cut in the middle
+    (Blender elides there) loses the part that says what to do."""
+    scale = context.preferences.system.ui_scale
+    width = context.region.width if context.region is not None else 300
+    # About 6.5 px a character in the UI font at scale 1, less the box's margins and the icon.
+    return textwrap.wrap(text, max(24, int((width - 70 * scale) / (6.5 * scale)))) or [""]
+
+
+def _draw_warnings(col, warnings, context):
     for warning in warnings[:_MAX_WARNINGS]:
-        col.label(text=warning, icon='ERROR')
+        for k, line in enumerate(_wrapped(warning, context)):
+            col.label(text=line, icon='ERROR' if k == 0 else 'BLANK1')
     if len(warnings) > _MAX_WARNINGS:
         col.label(text="... %d more warnings" % (len(warnings) - _MAX_WARNINGS))
 
 
-def _draw_bake(layout, rig, bake):
+def _draw_bake(layout, context, bake):
     box = layout.box()
     col = box.column(align=True)
     action = bake.get("action", "?")
@@ -63,7 +114,7 @@ def _draw_bake(layout, rig, bake):
     col.label(text="Frames %d-%d, %d footprints along %s" % (
         start, start + int(bake.get("frame_count", 1)) - 1, bake.get("footsteps", 0), bake.get("path", "?")))
     col.label(text="Library: %s" % bake.get("library", "?"))
-    _draw_warnings(col, bake.get("warnings") or [])
+    _draw_warnings(col, bake.get("warnings") or [], context)
 
 
 class WALKTUNE_PT_path_walk(bpy.types.Panel):
@@ -86,7 +137,7 @@ class WALKTUNE_PT_path_walk(bpy.types.Panel):
             layout.label(text="Pick a path curve to edit its segments.", icon='INFO')
             return
 
-        layout.label(text="Segments of %s" % path.name)
+        layout.label(text="Segments of %s (metres)" % path.name)
         _segment_header(layout)
         row = layout.row()
         row.template_list(WALKTUNE_UL_walk_segments.bl_idname, "", path, "walktune_segments",
@@ -94,17 +145,22 @@ class WALKTUNE_PT_path_walk(bpy.types.Panel):
         side = row.column(align=True)
         side.operator(walk_ops.WALKTUNE_OT_walk_segment_add.bl_idname, text="", icon='ADD')
         side.operator(walk_ops.WALKTUNE_OT_walk_segment_remove.bl_idname, text="", icon='REMOVE')
+        _draw_active_segment(layout, path)
 
         col = layout.column(align=True)
-        col.row(align=True).prop(settings, "library", expand=True)
+        col.prop(settings, "library")
         if settings.library == 'FILE':
-            col.prop(settings, "library_file", text="")
+            col.prop(settings, "library_file", text="File")
         col = layout.column(align=True)
         col.prop(settings, "frame_start")
         col.prop(settings, "push_to_nla")
         col.prop(settings, "clamp")
         col.prop(settings, "show_footprints")
 
+        if settings.rig is None:
+            layout.label(text="Pick the rig to plan or bake.", icon='INFO')
+        elif not path.walktune_segments:
+            layout.label(text="Add a segment (+) to plan or bake.", icon='INFO')
         ready = settings.rig is not None and len(path.walktune_segments) > 0
         row = layout.row(align=True)
         row.enabled = ready
@@ -117,9 +173,9 @@ class WALKTUNE_PT_path_walk(bpy.types.Panel):
 
         plan = walk_props.stored_plan(path)
         if plan is not None:
-            _draw_plan(layout, path, plan)
+            _draw_plan(layout, context, path, plan)
         if bake is not None:
-            _draw_bake(layout, settings.rig, bake)
+            _draw_bake(layout, context, bake)
 
 
 CLASSES = (WALKTUNE_UL_walk_segments, WALKTUNE_PT_path_walk)
