@@ -1,10 +1,13 @@
 """The Path Walk panel's parts: segments stored on the curve, the curve as a path in the rig's space,
-the Plan / Bake / Remove operators, the footprint outlines, the batch bake's argument checks, and (in
-a second Blender with a window under Xvfb) the panel and the footprint overlay drawing in every state.
+the Plan / Bake / Remove operators and the failures they keep on the curve, the footprint outlines,
+what the panel draws (into a recording stand-in for its layout, as panels do not draw in -b), the
+batch bake's argument checks, and (in a second Blender with a window under Xvfb) the panel and the
+footprint overlay drawing in every state.
 
 The windowed part runs this same file as its script (``__main__`` below): a timer state machine
-builds a small scene, opens the sidebar's Walk tab, plans, bakes and removes the walk, redrawing in
-between, then writes what drew (and any exception) as JSON for the pytest side to check.
+builds a small scene, opens the sidebar's Walk tab, plans, fails a plan, scales the rig unevenly,
+bakes and removes the walk, redrawing in between, then writes what drew (and any exception) as JSON
+for the pytest side to check.
 """
 
 import json
@@ -50,6 +53,9 @@ def _run_in_window(result_path):
     import bpy
 
     sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
+    sys.path.insert(0, HERE)
+    import support  # noqa: F401  (puts tools/ on sys.path)
+    import sidebar_clicks
     from walktune.blender import footprint_draw, walk_panel, walk_props
 
     draws, errors, overlay = {}, [], {"calls": 0, "with_lines": 0}
@@ -92,8 +98,8 @@ def _run_in_window(result_path):
 
     def view3d():
         window = bpy.context.window_manager.windows[0]
-        area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
-        return window, area, next(r for r in area.regions if r.type == 'WINDOW')
+        area, region, _ = sidebar_clicks.largest_view3d(window)
+        return window, area, region
 
     def redraw():
         _, area, _ = view3d()
@@ -113,8 +119,7 @@ def _run_in_window(result_path):
             with ops(window, area, region):
                 build_scene()
             area.spaces.active.show_region_ui = True
-            window.event_simulate(type='ESC', value='PRESS', x=10, y=10)  # The splash screen.
-            window.event_simulate(type='ESC', value='RELEASE', x=10, y=10)
+            sidebar_clicks.close_splash(window)
             state["step"] = "tab"
             return 0.2
         if s == "tab":
@@ -123,13 +128,7 @@ def _run_in_window(result_path):
                 return 0.1
             redraw()
             ui = next(r for r in area.regions if r.type == 'UI')
-            y = ui.y + ui.height - 8 - 12 * state["tabs"]
-            if y < ui.y + ui.height // 2:
-                raise AssertionError("the Walk tab never showed after %d clicks on the tab strip" % state["tabs"])
-            x = ui.x + ui.width - 9
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+            sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
         if s == "segments":
@@ -149,6 +148,28 @@ def _run_in_window(result_path):
             redraw()
             return 0.5
         if s == "planned":
+            # A step the legs cannot make: the failure and the old plan are drawn.
+            path = bpy.context.scene.walktune_path_walk.path
+            path.walktune_segments[1].step_length_m = 1.5
+            with ops(window, area, region):
+                try:
+                    bpy.ops.walktune.walk_plan()
+                except RuntimeError:  # The operator's error report, raised for a Python caller.
+                    pass
+            report["failure"] = walk_props.current_error(path, bpy.context.scene.walktune_path_walk.rig)
+            state["step"] = "failed"
+            redraw()
+            return 0.5
+        if s == "failed":
+            # A rig scaled differently along one axis: the panel says so under the rig.
+            settings = bpy.context.scene.walktune_path_walk
+            settings.path.walktune_segments[1].step_length_m = SEGMENTS[1]["step_length_m"]
+            settings.rig.scale = (1.0, 1.0, 1.5)
+            state["step"] = "scaled"
+            redraw()
+            return 0.5
+        if s == "scaled":
+            bpy.context.scene.walktune_path_walk.rig.scale = (1.0, 1.0, 1.0)
             with ops(window, area, region):
                 assert bpy.ops.walktune.walk_bake('EXEC_DEFAULT') == {'FINISHED'}
             state["step"] = "baked"
@@ -317,6 +338,167 @@ else:
             bpy.ops.walktune.walk_bake()
         assert walk_props.stored_bake(rig) is None
 
+    class RecordingLayout:
+        """Stands in for the panel's bpy.types.UILayout (panels do not draw in -b): keeps, in drawing
+        order, every label (text, icon, drawn as an alert), property and operator put into it."""
+
+        def __init__(self, items=None, parent=None):
+            self.items = [] if items is None else items
+            self.parent = parent
+            self.alert, self.enabled, self.alignment = False, True, 'EXPAND'
+
+        def _alerted(self):
+            return self.alert or (self.parent is not None and self.parent._alerted())
+
+        def _child(self, *_args, **_kwargs):
+            return RecordingLayout(self.items, self)
+
+        row = column = box = split = _child
+
+        def label(self, text="", icon='NONE'):
+            self.items.append(("label", text, icon, self._alerted()))
+
+        def prop(self, data, name, **_kwargs):
+            self.items.append(("prop", name))
+
+        def operator(self, idname, **_kwargs):
+            self.items.append(("operator", idname))
+
+        def template_list(self, *_args, **_kwargs):
+            self.items.append(("list",))
+
+    def _panel():
+        from walktune.blender import walk_panel
+
+        layout = RecordingLayout()
+        walk_panel.draw_path_walk(layout, bpy.context)
+        return layout.items
+
+    def _labels(items):
+        return [item[1] for item in items if item[0] == "label"]
+
+    def _plan_failing(path, index=1, length=1.5):
+        path.walktune_segments[index].step_length_m = length
+        with pytest.raises(RuntimeError, match="above what the walk allows"):
+            bpy.ops.walktune.walk_plan()
+
+    def test_a_failed_plan_stays_in_the_panel_over_the_old_plan_until_an_edit_or_a_new_plan(tmp_path):
+        rig, path = build_scene()
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        old_plan = walk_props.stored_plan(path)
+        _plan_failing(path)
+        error = walk_props.current_error(path, rig)
+        assert error["operation"] == "Plan" and error["rig"] == rig.name
+        assert walk_props.stored_plan(path) == old_plan and not walk_props.plan_is_current(path, old_plan)
+        items = _panel()
+        labels = _labels(items)
+        assert ("label", "Plan failed:", 'ERROR', True) in items
+        # Wrapped into lines that fit the sidebar, all of it shown, in the alert colour.
+        shown = [item for item in items if item[0] == "label"][labels.index("Plan failed:") + 1:]
+        shown = shown[:[item[3] for item in shown].index(False)]
+        assert " ".join(item[1] for item in shown) == error["message"] and len(shown) > 1
+        assert max(len(line) for line in labels) < 45
+        assert "Old plan: the last Plan failed" in labels
+        assert "%d footprints for %s" % (len(old_plan["footsteps"]), rig.name) in labels
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+
+        # Kept in the file.
+        out = str(tmp_path / "failed.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=out)
+        bpy.ops.wm.open_mainfile(filepath=out)
+        rig, path = bpy.data.objects["cmu_like"], bpy.data.objects["path"]
+        assert walk_props.current_error(path, rig)["message"] == error["message"]
+        assert "Plan failed:" in _labels(_panel())
+
+        # An edit of the segments may be the fix: the failure is no longer shown.
+        path.walktune_segments[1].step_length_m = 1.4
+        assert walk_props.current_error(path, rig) is None and "Plan failed:" not in _labels(_panel())
+        path.walktune_segments[1].step_length_m = 1.5
+        assert walk_props.current_error(path, rig) is not None
+        # A successful plan clears it.
+        path.walktune_segments[1].step_length_m = SEGMENTS[1]["step_length_m"]
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        assert walk_props.ERROR_PROPERTY not in path
+        labels = _labels(_panel())
+        assert "Plan failed:" not in labels and not any(line.startswith("Old plan") for line in labels)
+
+    def test_a_failed_bake_is_kept_too_and_cleared_by_a_bake():
+        rig, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        settings.library = 'FILE'
+        with pytest.raises(RuntimeError, match="Library is File but no library file is chosen"):
+            bpy.ops.walktune.walk_bake()
+        error = walk_props.current_error(path, rig)
+        assert error["operation"] == "Bake" and "no library file is chosen" in error["message"]
+        assert "Bake failed:" in _labels(_panel())
+        # Another rig in the panel: the failure was this rig's.
+        other = bpy.data.objects.new("other", bpy.data.armatures.new("other"))
+        bpy.context.scene.collection.objects.link(other)
+        settings.rig = other
+        assert "Bake failed:" not in _labels(_panel())
+        settings.rig, settings.library = rig, 'DEFAULT'
+        assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
+        assert walk_props.current_error(path, rig) is None and walk_props.stored_bake(rig) is not None
+
+    def test_rig_and_bake_errors_are_the_users_and_bugs_are_said_to_be_bugs(monkeypatch):
+        from walktune import path_walk
+        from walktune.blender import walk_bake
+
+        rig, path = build_scene()
+        unmapped = bpy.data.objects.new("unmapped", bpy.data.armatures.new("unmapped"))
+        bpy.context.scene.collection.objects.link(unmapped)
+        bpy.context.view_layer.objects.active = unmapped
+        bpy.ops.object.mode_set(mode='EDIT')
+        unmapped.data.edit_bones.new("bone").tail = (0.0, 0.0, 1.0)
+        bpy.ops.object.mode_set(mode='OBJECT')
+        bpy.context.scene.walktune_path_walk.rig = unmapped
+        for operator in (bpy.ops.walktune.walk_plan, bpy.ops.walktune.walk_bake):
+            with pytest.raises(RuntimeError, match="armature 'unmapped': the walk needs a pelvis") as raised:
+                operator()
+            assert "unexpectedly" not in str(raised.value)
+        assert "no role preset maps them all" in walk_props.current_error(path, unmapped)["message"]
+
+        bpy.context.scene.walktune_path_walk.rig = rig
+
+        def refuse(*_args, **_kwargs):
+            raise walk_bake.BakeError("armature 'cmu_like': refused for the test")
+
+        monkeypatch.setattr(walk_bake, "bake_walk", refuse)
+        with pytest.raises(RuntimeError, match="refused for the test") as raised:
+            bpy.ops.walktune.walk_bake()
+        assert "unexpectedly" not in str(raised.value)
+        assert walk_props.current_error(path, rig)["message"] == "armature 'cmu_like': refused for the test"
+
+        def broken(*_args, **_kwargs):
+            raise KeyError("footsteps")
+
+        monkeypatch.setattr(path_walk, "plan", broken)
+        with pytest.raises(RuntimeError, match="plan failed unexpectedly \\(KeyError: 'footsteps'\\)"):
+            bpy.ops.walktune.walk_plan()
+        assert "unexpectedly" in walk_props.current_error(path, rig)["message"]
+
+    def test_the_panel_says_when_the_rigs_scale_differs_between_axes_before_plan():
+        rig, _ = build_scene()
+        assert not any(item[3] for item in _panel() if item[0] == "label")
+        rig.scale = (1.0, 2.0, 1.0)
+        bpy.context.view_layer.update()
+        items = _panel()
+        rig_at = items.index(("prop", "rig"))
+        said = [item for item in items[rig_at:items.index(("prop", "path"))] if item[0] == "label"]
+        assert said[0][2] == 'ERROR' and all(item[3] for item in said)
+        assert "non-uniform scale (1, 2, 1)" in " ".join(item[1] for item in said)
+        assert "Apply > Scale" in " ".join(item[1] for item in said)
+
+    def test_show_footprints_is_with_the_plan_results():
+        _, path = build_scene()
+        assert ("prop", "show_footprints") not in _panel()  # Nothing to show yet.
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        items = _panel()
+        at = items.index(("prop", "show_footprints"))
+        assert items.index(("operator", "walktune.walk_bake")) < at
+        assert items[at - 1][0] == "label" and "footprints for" in items[at - 1][1]
+        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps of 0.680 m")
+
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)
         err = capsys.readouterr().err.strip().splitlines()
@@ -365,9 +547,10 @@ else:
             report = json.load(f)
         assert report["ok"], report["message"]
         assert report["errors"] == []
-        for step in ("tab", "segments", "plan", "planned", "baked", "removed"):
+        for step in ("tab", "segments", "plan", "planned", "failed", "scaled", "baked", "removed"):
             assert report["draws"].get(step, 0) >= 1, "the panel did not draw after %s: %s" % (step, report["draws"])
         assert report["segments_after_edit"] == SEGMENTS
+        assert "above what the walk allows" in report["failure"]["message"]
         assert report["overlay_before_plan"]["with_lines"] == 0
         assert report["overlay"]["with_lines"] >= 1, report["overlay"]
         assert report["baked_action"] and report["bake_after_remove"] is None

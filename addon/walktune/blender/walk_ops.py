@@ -3,7 +3,8 @@ and add or remove segments of the path.
 
 The work is walktune.path_walk's (planner and walk synthesis, no bpy), rig_skeleton's (the rig's
 skeleton as a Clip) and walk_bake's (keys in a new Action); these operators gather the inputs from
-the scene, say clearly what is wrong with them, and store what the panel and the viewport show.
+the scene, say clearly what is wrong with them, and store what the panel and the viewport show:
+the plan or bake, or why it failed (walk_props.store_error), which the panel keeps showing.
 """
 
 import time
@@ -21,8 +22,8 @@ class WalkInputError(Exception):
 
 def _input_errors():
     # Every error type that means "your input is wrong", as opposed to a bug: bad segments or path
-    # (PathWalkError, PathError), a rig the roles cannot map or bake onto (RigError, BakeError), a
-    # library file that does not validate.
+    # (PathWalkError, PathError), a rig the roles cannot map or bake onto (RigError, and
+    # walk_bake.BakeError, a RigError), a library file that does not validate.
     from .. import path_walk
     from ..io.json_util import FormatError
     from ..native import _native
@@ -115,6 +116,33 @@ def _show_frames(scene, first, last):
         scene.frame_start, scene.frame_end = min(scene.frame_start, first), max(scene.frame_end, last)
 
 
+def _store_failure(context, operation, rig_name, path_name, message):
+    # On the path the operator ran on, when there is one (without a path the panel asks for one).
+    settings = context.scene.walktune_path_walk
+    path = bpy.data.objects.get(path_name) if path_name else settings.path
+    if path is None or path.type != 'CURVE':
+        return
+    rig = bpy.data.objects.get(rig_name) if rig_name else settings.rig
+    walk_props.store_error(path, rig, operation, message)
+    walk_props.redraw_viewports()
+
+
+def _run(operator, context, operation, work):
+    """`work()`'s result, or {'CANCELLED'} after reporting and storing why it failed: the message
+    of an input error (the user's to fix) as it is, anything else as a bug."""
+    try:
+        return work()
+    except _input_errors() as exc:
+        message = str(exc)
+    except Exception as exc:  # A bug, not the user's input: keep the traceback for the report.
+        traceback.print_exc()
+        message = "walktune path walk %s failed unexpectedly (%s: %s); the traceback is in the system console" % (
+            operation.lower(), type(exc).__name__, exc)
+    operator.report({'ERROR'}, message)
+    _store_failure(context, operation, operator.rig, operator.path, message)
+    return {'CANCELLED'}
+
+
 def _segment_lines(result):
     return ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
             % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
@@ -134,15 +162,14 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
     path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
 
     def execute(self, context):
+        return _run(self, context, "Plan", lambda: self._plan(context))
+
+    def _plan(self, context):
         from .. import path_walk
 
-        try:
-            inputs = WalkInputs(context, self.rig, self.path)
-            result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
-                                    library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
-        except _input_errors() as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
+        inputs = WalkInputs(context, self.rig, self.path)
+        result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
+                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
@@ -170,6 +197,9 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                                  description="Print progress lines on stdout (batch)")
 
     def execute(self, context):
+        return _run(self, context, "Bake", lambda: self._bake(context))
+
+    def _bake(self, context):
         from .. import path_walk
         from . import walk_bake
 
@@ -188,13 +218,6 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                 inputs.rig, result["clip"], inputs.skeleton, frame_start=settings.frame_start,
                 push_to_nla=settings.push_to_nla,
                 progress=lambda fraction: progress.update(0.4 + 0.6 * fraction, "keying"))
-        except _input_errors() as exc:
-            self.report({'ERROR'}, str(exc))
-            return {'CANCELLED'}
-        except Exception as exc:  # A bug, not the user's input: keep the traceback for the report.
-            traceback.print_exc()
-            self.report({'ERROR'}, "walktune path walk bake failed unexpectedly: %s" % exc)
-            return {'CANCELLED'}
         finally:
             progress.end()
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)

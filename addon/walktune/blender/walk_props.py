@@ -7,6 +7,9 @@ another file. The rig, the path and the bake options are the scene's.
 What a Plan computed is kept on the curve as JSON (``["walktune_plan"]``, see PLAN_PROPERTY), with
 the segments it was planned for, so the viewport can draw its footprints and the panel can say when
 the segments have changed since. What a Bake did is kept on the rig (``["walktune_path_walk"]``).
+Why the last Plan or Bake of the path failed is kept on the curve too (``["walktune_walk_error"]``),
+so the panel keeps saying it, and that the plan it shows is older, after the status bar has moved on
+and after the file is saved and reopened.
 """
 
 import json
@@ -19,6 +22,8 @@ PLAN_PROPERTY = "walktune_plan"
 PLAN_FORMAT = "walktune.path_plan"
 BAKE_PROPERTY = "walktune_path_walk"
 BAKE_FORMAT = "walktune.path_walk_bake"
+ERROR_PROPERTY = "walktune_walk_error"
+ERROR_FORMAT = "walktune.path_walk_error"
 SEGMENT_FIELDS = ("start_m", "step_length_m", "step_height_m", "rise_m")
 
 
@@ -170,11 +175,39 @@ def store_plan(curve_obj, rig_obj, segments, result):
     from ..io.json_util import to_jsonable
 
     curve_obj[PLAN_PROPERTY] = json.dumps(to_jsonable(doc))
+    clear_error(curve_obj)
 
 
 def plan_is_current(curve_obj, plan):
-    """True when the curve's segments are those the plan was made for."""
-    return plan is not None and plan.get("requested_segments") == segments_of(curve_obj)
+    """True when the curve's segments are those the plan was made for and no Plan or Bake of the
+    plan's rig along the curve has failed since."""
+    if plan is None or plan.get("requested_segments") != segments_of(curve_obj):
+        return False
+    return current_error(curve_obj, bpy.data.objects.get(plan.get("rig", ""))) is None
+
+
+def store_error(curve_obj, rig_obj, operation, message):
+    """Keeps why `operation` ("Plan" or "Bake") of `rig_obj` (None: no rig was picked) along the
+    curve failed, with the segments it failed on; the next successful plan (store_plan) clears it."""
+    curve_obj[ERROR_PROPERTY] = json.dumps({
+        "format": ERROR_FORMAT, "version": 1, "operation": operation, "message": message,
+        "rig": rig_obj.name if rig_obj is not None else "", "requested_segments": segments_of(curve_obj),
+    })
+
+
+def clear_error(curve_obj):
+    if ERROR_PROPERTY in curve_obj:
+        del curve_obj[ERROR_PROPERTY]
+
+
+def current_error(curve_obj, rig_obj):
+    """The stored failure ({"operation", "message", "rig", ...}) of the last Plan or Bake of `rig_obj`
+    along the curve, or None: none failed, or the segments were edited since (the edit may be the
+    fix), or it was another rig's."""
+    error = _stored_json(curve_obj, ERROR_PROPERTY, ERROR_FORMAT)
+    if error is None or error.get("requested_segments") != segments_of(curve_obj):
+        return None
+    return error if error.get("rig", "") == (rig_obj.name if rig_obj is not None else "") else None
 
 
 def stored_bake(rig_obj):
