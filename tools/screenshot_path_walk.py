@@ -26,6 +26,8 @@ import bpy
 from mathutils import Euler, Vector
 
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sidebar_clicks  # noqa: E402  (tools/, on the path above)
 GENERATE = os.path.join(REPO_ROOT, "sample_scenes", "generate.py")
 SCENE = "stepping_stones"
 # Where the view looks from, relative to the middle of the path: from the right of the walk and
@@ -38,7 +40,6 @@ FRAME_MARGIN_PX = 30
 VIEW_LENS_MM = 35.0
 # The sidebar is dragged wider by this much so the segment list's columns and the plan lines fit.
 SIDEBAR_WIDEN_PX = 110
-SIDEBAR_HANDLE_PX = 8
 
 
 _scratch = []
@@ -151,14 +152,12 @@ def main():
     except Exception:
         traceback.print_exc()
         _fail("failed")
-    state = {"step": "setup", "tabs": 0, "drags": 0}
+    state = {"step": "setup", "tabs": 0}
+    widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
     def view3d():
         window = bpy.context.window_manager.windows[0]
-        area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
-        region = next(r for r in area.regions if r.type == 'WINDOW')
-        ui = next(r for r in area.regions if r.type == 'UI')
-        return window, area, region, ui
+        return (window,) + sidebar_clicks.largest_view3d(window)
 
     def walk_tab_drawn(ui):
         # Whether the Path Walk panel drew since the last call; the region is redrawn by the event
@@ -200,45 +199,14 @@ def main():
             space.overlay.show_floor = False
             space.overlay.show_axis_x = space.overlay.show_axis_y = False
             space.overlay.show_cursor = False
-            # Close the splash screen, which would swallow the clicks below.
-            window.event_simulate(type='ESC', value='PRESS', x=10, y=10)
-            window.event_simulate(type='ESC', value='RELEASE', x=10, y=10)
+            sidebar_clicks.close_splash(window)
             state["step"] = "widen"
             return 0.3
         if state["step"] == "widen":
-            # Drag the sidebar's left edge so the panel's lines are not cut. Its handle is a few pixels
-            # inside the region (the panels overlap the viewport with a margin); the pointer rests
-            # on it first so Blender sees the handle under it when the button goes down. The drag
-            # ends at one place whatever the edge's, so a retry after a late first drag cannot
-            # widen it twice.
-            state.setdefault("target", (ui.x + SIDEBAR_HANDLE_PX - SIDEBAR_WIDEN_PX,
-                                        ui.width + SIDEBAR_WIDEN_PX))
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=ui.x + SIDEBAR_HANDLE_PX,
-                                  y=ui.y + ui.height // 2)
-            state["step"] = "press"
-            return 0.3
-        if state["step"] == "press":
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=ui.x + SIDEBAR_HANDLE_PX,
-                                  y=ui.y + ui.height // 2)
-            state["step"] = "drag"
-            return 0.3
-        if state["step"] == "drag":
-            x0, y = ui.x + SIDEBAR_HANDLE_PX, ui.y + ui.height // 2
-            x1 = state["target"][0]
-            for k in range(1, 11):
-                window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x0 + (x1 - x0) * k // 10, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x1, y=y)
-            state["step"] = "maximize"
-            return 0.5
-        if state["step"] == "maximize":
-            if ui.width < state["target"][1] - 10:
-                # The first drag right after the file opened is often not taken; try again.
-                state["drags"] += 1
-                if state["drags"] >= 5:
-                    raise RuntimeError("dragging the sidebar's edge did not widen it (%d px wide after %d tries)"
-                                       % (ui.width, state["drags"]))
-                state["step"] = "widen"
-                return 0.3
+            # Wider, so the panel's lines are not cut.
+            wait = widening.step(window, ui)
+            if wait is not None:
+                return wait
             # The viewport takes the whole window; it keeps its sidebar's width (a drag after this
             # is not taken in Blender 3.4, hence the order).
             with bpy.context.temp_override(window=window, area=area, region=region):
@@ -256,13 +224,7 @@ def main():
             if walk_tab_drawn(ui):
                 state["step"] = "shoot"
                 return 0.5
-            y = ui.y + ui.height - 8 - 12 * state["tabs"]
-            if y < ui.y + ui.height // 2:
-                raise RuntimeError("the Walk tab did not open after %d clicks on the tab strip" % state["tabs"])
-            x = ui.x + ui.width - 9
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+            sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
         if state["step"] == "shoot":

@@ -7,9 +7,10 @@ Needs a window, so run it under Xvfb from the repository root:
 
 The clip defaults to ../shared/mocap/cmu_07_01_walk.bvh, or, when that folder is absent, a walk the
 procedure synthesises on tests/data/bvh/skeletons/cmu_like.bvh. The script imports it, tunes every
-gait cycle briefly, previews the middle cycle's set, builds the scene's library, opens the sidebar on
-the Walk tab (by clicking its tab: Blender 3.4 has no API to choose a sidebar tab) and saves the area
-screenshot. Exit code 0 on success, 1 on failure.
+gait cycle briefly, previews the middle cycle's set, builds the scene's library, opens the sidebar,
+drags it wider and switches it to the Walk tab (by simulated clicks, tools/sidebar_clicks.py: Blender
+3.4 has no API to choose a sidebar tab or its width) and saves the area screenshot. Exit code 0 on
+success, 1 on failure.
 """
 
 import argparse
@@ -21,8 +22,12 @@ import traceback
 import bpy
 
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sidebar_clicks  # noqa: E402  (tools/, on the path above)
 SHARED_CLIP = os.path.join(REPO_ROOT, "..", "shared", "mocap", "cmu_07_01_walk.bvh")
 SKELETON = os.path.join(REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
+# The sidebar is dragged wider by this much so the panels' lines are not cut.
+SIDEBAR_WIDEN_PX = 160
 
 
 def _arguments():
@@ -64,13 +69,11 @@ def main():
     walktune.register()
     clip = args.clip or (SHARED_CLIP if os.path.isfile(SHARED_CLIP) else _fallback_clip())
     state = {"step": "setup", "tabs": 0}
+    widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
     def view3d():
         window = bpy.context.window_manager.windows[0]
-        area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
-        region = next(r for r in area.regions if r.type == 'WINDOW')
-        ui = next(r for r in area.regions if r.type == 'UI')
-        return window, area, region, ui
+        return (window,) + sidebar_clicks.largest_view3d(window)
 
     def walk_tab_drawn(ui):
         # Whether the MoCap panel drew since the last call; the region is redrawn by the event loop
@@ -105,19 +108,13 @@ def main():
             scene = bpy.context.scene
             scene.walktune_mocap_panel.show_steps = False
             scene.frame_set((scene.frame_start + scene.frame_end) // 2)
-            # Close the splash screen, which would swallow the clicks below.
-            window.event_simulate(type='ESC', value='PRESS', x=10, y=10)
-            window.event_simulate(type='ESC', value='RELEASE', x=10, y=10)
+            sidebar_clicks.close_splash(window)
             state["step"] = "widen"
             return 0.3
         if state["step"] == "widen":
-            # Drag the sidebar's left edge so the panels' lines are not cut.
-            y = ui.y + ui.height // 2
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=ui.x + 2, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=ui.x + 2, y=y)
-            for dx in range(0, 161, 20):
-                window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=ui.x + 2 - dx, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=ui.x - 158, y=y)
+            wait = widening.step(window, ui)
+            if wait is not None:
+                return wait
             with bpy.context.temp_override(window=window, area=area, region=region):
                 bpy.ops.view3d.view_selected()
             state["step"] = "tab"
@@ -126,13 +123,7 @@ def main():
             if walk_tab_drawn(ui):
                 state["step"] = "shoot"
                 return 0.5
-            y = ui.y + ui.height - 8 - 12 * state["tabs"]
-            if y < ui.y + ui.height // 2:
-                raise RuntimeError("the Walk tab did not open after %d clicks on the tab strip" % state["tabs"])
-            x = ui.x + ui.width - 9
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+            sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
         if state["step"] == "shoot":

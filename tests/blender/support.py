@@ -1,7 +1,10 @@
-"""Helpers shared by the Blender-side tests: paths, the bundled importer, pose sampling."""
+"""Helpers shared by the Blender-side tests: paths, the bundled importer, pose sampling; and tools/
+on sys.path, for the windowed tests' sidebar clicks (tools/sidebar_clicks.py, shared with the
+screenshot tools)."""
 
 import builtins
 import os
+import sys
 
 import bpy
 import numpy as np
@@ -11,6 +14,11 @@ REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__fi
 ADDON_DIR = os.path.join(REPO_ROOT, "addon")
 DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 SHARED_MOCAP_DIR = os.path.normpath(os.path.join(REPO_ROOT, "..", "shared", "mocap"))
+TOOLS_DIR = os.path.join(REPO_ROOT, "tools")
+
+# Appended, so nothing in tools/ shadows a module of the tests or of Python.
+if TOOLS_DIR not in sys.path:
+    sys.path.append(TOOLS_DIR)
 
 # CMU cgspeed files: 1 unit = 1/0.45 inch.
 CMU_UNIT = 0.056444

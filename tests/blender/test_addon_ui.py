@@ -27,6 +27,9 @@ def _run_in_window(result_path, clip_path):
     import bpy
 
     sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
+    sys.path.insert(0, HERE)
+    import support  # noqa: F401  (puts tools/ on sys.path)
+    import sidebar_clicks
     from walktune.blender import library_panel, panels, tune_panel, tune_ops, tuned_sets
 
     draws = {}
@@ -65,8 +68,7 @@ def _run_in_window(result_path, clip_path):
 
     def view3d():
         window = bpy.context.window_manager.windows[0]
-        area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
-        region = next(r for r in area.regions if r.type == 'WINDOW')
+        area, region, _ = sidebar_clicks.largest_view3d(window)
         return window, area, region
 
     def redraw():
@@ -94,9 +96,7 @@ def _run_in_window(result_path, clip_path):
             with bpy.context.temp_override(window=window, area=area, region=region):
                 assert bpy.ops.walktune.import_bvh(filepath=clip_path) == {'FINISHED'}
             area.spaces.active.show_region_ui = True
-            # Close the splash screen (--factory-startup shows it), which would swallow the clicks.
-            window.event_simulate(type='ESC', value='PRESS', x=10, y=10)
-            window.event_simulate(type='ESC', value='RELEASE', x=10, y=10)
+            sidebar_clicks.close_splash(window)
             state["step"] = "tab"
             return 0.2
         if s == "tab":
@@ -105,16 +105,9 @@ def _run_in_window(result_path, clip_path):
                 return 0.1
             draws.clear()
             redraw()
-            # The category tabs run down the sidebar's right edge; click down the strip until the
-            # Walk tab (the last one) is hit. Clicking the built-in tabs on the way is harmless.
+            # Until the Walk tab (the last one) is hit.
             ui = next(r for r in area.regions if r.type == 'UI')
-            y = ui.y + ui.height - 8 - 12 * state["tabs"]
-            if y < ui.y + ui.height // 2:
-                raise AssertionError("the Walk tab never showed after %d clicks on the tab strip" % state["tabs"])
-            x = ui.x + ui.width - 9
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+            sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
         if s == "modal":
