@@ -59,9 +59,43 @@ Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Qu
 // Trunk targets (spine and neck shares of the chest and head rotations) at cycle time `time`.
 void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f);
 
-// One pass over the joints in parent-first order; writes the joints of `groups`. W, pos and D are
-// per-joint scratch (world rotation, world position, world delta from the faced rest pose).
+// Where EvaluateFrame writes one frame's local poses: Eigen arrays indexed by joint, or (when those
+// are null) joint-major fields as WalkPoseJob::out_fields lays them out, already offset to the frame.
+struct PoseSink {
+  Eigen::Vector3d* t = nullptr;
+  Eigen::Quaterniond* r = nullptr;
+  double* fields = nullptr;
+  size_t stride = 0;
+
+  void Write(int j, const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation) const {
+    if (t) {
+      t[j] = translation;
+      r[j] = rotation;
+      return;
+    }
+    double* o = fields + size_t(j) * kPoseFieldCount * stride;
+    o[kPoseTx * stride] = translation.x();
+    o[kPoseTy * stride] = translation.y();
+    o[kPoseTz * stride] = translation.z();
+    o[kPoseQw * stride] = rotation.w();
+    o[kPoseQx * stride] = rotation.x();
+    o[kPoseQy * stride] = rotation.y();
+    o[kPoseQz * stride] = rotation.z();
+  }
+};
+
+// One pass over the joints in parent-first order (those rig.visit_joints lists for `groups`); writes
+// the joints of `groups`. W, pos and D are per-joint scratch (world rotation, world position, world
+// delta from the faced rest pose).
 void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
-                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t, Eigen::Quaterniond* out_r);
+                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, const PoseSink& out);
+inline void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
+                          Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t,
+                          Eigen::Quaterniond* out_r) {
+  PoseSink sink;
+  sink.t = out_t;
+  sink.r = out_r;
+  EvaluateFrame(rig, f, groups, W, pos, D, sink);
+}
 
 }  // namespace walktune::procedure_internal

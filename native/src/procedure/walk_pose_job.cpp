@@ -101,19 +101,23 @@ bool ShouldWrite(uint32_t joint_group, uint32_t groups) {
 
 }  // namespace
 
-// Joints of groups that are not evaluated, and that no evaluated group depends on, just follow
-// their parent (their result is not written).
+// Joints of groups that are not evaluated but that an evaluated group reads (ancestors, the chest an
+// arm hangs from) just follow their parent (their result is not written); joints nothing reads are not
+// visited.
 void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
-                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t,
-                   Eigen::Quaterniond* out_r) {
+                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, const PoseSink& out) {
   const bool legs[2] = {(groups & kGroupLeftLeg) != 0, (groups & kGroupRightLeg) != 0};
   const bool arms[2] = {(groups & kGroupLeftArm) != 0, (groups & kGroupRightArm) != 0};
   const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
   const Skeleton& sk = *rig.skeleton;
-  const int n = rig.joint_count;
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Z = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d knee_target[2];
-  for (int j = 0; j < n; ++j) {
+  // A rig built by hand may lack the visit lists; then every joint is visited.
+  const std::vector<int>& visit = rig.visit_joints[groups & kAllGroups];
+  const bool all = visit.empty() && groups != 0;
+  const int count = all ? rig.joint_count : int(visit.size());
+  for (int v = 0; v < count; ++v) {
+    const int j = all ? v : visit[size_t(v)];
     const int parent = sk.parents[size_t(j)];
     const Eigen::Quaterniond& rest_local = sk.rest_rotations[size_t(j)];
     const Eigen::Quaterniond parent_rot = parent >= 0 ? W[parent] : Eigen::Quaterniond::Identity();
@@ -180,10 +184,7 @@ void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, E
     }
     W[j] = world;
     D[j] = world * faced.conjugate();
-    if (ShouldWrite(rig.group[size_t(j)], groups)) {
-      out_t[j] = translation;
-      out_r[j] = inherit.conjugate() * world;
-    }
+    if (ShouldWrite(rig.group[size_t(j)], groups)) out.Write(j, translation, inherit.conjugate() * world);
   }
 }
 
@@ -249,7 +250,10 @@ bool WalkPoseJob::Validate() const {
       int(rig->skeleton->rest_rotations.size()) != rig->joint_count)
     return false;
   if (frames_per_cycle < 4 || output_frames <= 0) return false;
-  if (out_translations == nullptr || out_rotations == nullptr) return false;
+  const bool eigen_output = out_translations != nullptr && out_rotations != nullptr;
+  const bool field_output = out_translations == nullptr && out_rotations == nullptr && out_fields != nullptr &&
+                            field_stride >= output_frames;
+  if (!eigen_output && !field_output) return false;
   if (frames != nullptr) {
     if (frame_count < 0) return false;
     for (int k = 0; k < frame_count; ++k)
@@ -272,8 +276,16 @@ bool WalkPoseJob::Run() const {
     const int frame = frames ? frames[k] : k;
     const double time = double(frame) / double(frames_per_cycle);
     PlanFrame(*rig, curves, params, time, groups, &targets);
-    const size_t row = size_t(frame) * size_t(n);
-    procedure_internal::EvaluateFrame(*rig, targets, groups, W, pos, D, out_translations + row, out_rotations + row);
+    procedure_internal::PoseSink sink;
+    if (out_translations) {
+      const size_t row = size_t(frame) * size_t(n);
+      sink.t = out_translations + row;
+      sink.r = out_rotations + row;
+    } else {
+      sink.fields = out_fields + frame;
+      sink.stride = size_t(field_stride);
+    }
+    procedure_internal::EvaluateFrame(*rig, targets, groups, W, pos, D, sink);
   }
   return true;
 }

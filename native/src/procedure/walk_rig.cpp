@@ -205,6 +205,21 @@ WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles) {
       throw Error(std::string("walk procedure: the ") + SideName(Side(s)) + " arm joint " +
                   JointLabel(skeleton, first_arm) + " has no parent");
   }
+
+  // What the pose job visits per group mask: the groups' joints and what they read, closed over
+  // ancestors (parents come before their children, so one pass from the last joint back closes it).
+  for (uint32_t mask = 0; mask <= kAllGroups; ++mask) {
+    std::vector<char> visit(size_t(n), mask == kAllGroups ? 1 : 0);
+    for (int j = 0; j < n; ++j)
+      if (rig.group[size_t(j)] & mask) visit[size_t(j)] = 1;
+    if (mask & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) visit[size_t(roles.pelvis)] = 1;
+    for (int s = 0; s < 2; ++s)
+      if (mask & (s == 0 ? kGroupLeftArm : kGroupRightArm)) visit[size_t(rig.arm_reference[s])] = 1;
+    for (int j = n - 1; j >= 0; --j)
+      if (visit[size_t(j)] && skeleton.parents[size_t(j)] >= 0) visit[size_t(skeleton.parents[size_t(j)])] = 1;
+    for (int j = 0; j < n; ++j)
+      if (visit[size_t(j)]) rig.visit_joints[mask].push_back(j);
+  }
   return rig;
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -256,6 +257,90 @@ TEST(WalkPoseJob, ValidateRejectsBadInput) {
   p = DefaultParams();
   EXPECT_THROW(SynthesizeWalk(rig, p, 0, K, 30.0), Error);
   EXPECT_THROW(SynthesizeWalk(rig, p, 1, K, 0.0), Error);
+}
+
+// The joint-major output (what the objective's FK reads) holds exactly what the Eigen arrays get,
+// for whole cycles and for a subset of frames and groups.
+TEST(WalkPoseJob, JointMajorFieldsHoldTheSamePoses) {
+  for (const std::string& name : testing::FixtureSkeletonNames()) {
+    SCOPED_TRACE(name);
+    const auto s = LoadBvhSkeleton(FixtureSkeleton(name));
+    const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+    const int K = 13, S = 16, n = rig.joint_count;
+    std::vector<double> p = DefaultParams();
+    p[kArmSwing] = Param(kArmSwing).upper;
+    for (uint32_t groups : {uint32_t(kAllGroups), uint32_t(kGroupLeftArm | kGroupTrunk), uint32_t(kGroupRightLeg)}) {
+      std::vector<Eigen::Vector3d> t(size_t(K) * n, Eigen::Vector3d::Constant(7.0));
+      std::vector<Eigen::Quaterniond> r(size_t(K) * n, Eigen::Quaterniond(7.0, 7.0, 7.0, 7.0));
+      std::vector<double> fields(size_t(n) * kPoseFieldCount * S, 7.0);
+      const int frames[] = {0, 3, 4, 12};
+      WalkPoseJob job;
+      job.rig = &rig;
+      job.params = p.data();
+      job.frames_per_cycle = K;
+      job.groups = groups;
+      if (groups != kAllGroups) {
+        job.frames = frames;
+        job.frame_count = 4;
+      }
+      job.output_frames = K;
+      job.out_translations = t.data();
+      job.out_rotations = r.data();
+      ASSERT_TRUE(job.Run());
+      job.out_translations = nullptr;
+      job.out_rotations = nullptr;
+      job.out_fields = fields.data();
+      job.field_stride = S;
+      ASSERT_TRUE(job.Run());
+      for (int k = 0; k < K; ++k)
+        for (int j = 0; j < n; ++j) {
+          const double* f = fields.data() + size_t(j) * kPoseFieldCount * S + k;
+          const Eigen::Vector3d& tv = t[size_t(k) * n + j];
+          const Eigen::Quaterniond& q = r[size_t(k) * n + j];
+          const double expected[kPoseFieldCount] = {tv.x(), tv.y(), tv.z(), q.w(), q.x(), q.y(), q.z()};
+          for (int field = 0; field < kPoseFieldCount; ++field)
+            ASSERT_EQ(f[field * S], expected[field]) << "groups " << groups << " frame " << k << " joint " << j;
+        }
+    }
+    // The field output needs a stride that holds every output frame, and one kind of output.
+    std::vector<double> fields(size_t(n) * kPoseFieldCount * S);
+    WalkPoseJob job;
+    job.rig = &rig;
+    job.params = p.data();
+    job.frames_per_cycle = K;
+    job.output_frames = K;
+    job.out_fields = fields.data();
+    job.field_stride = K;
+    EXPECT_TRUE(job.Validate());
+    job.field_stride = K - 1;
+    EXPECT_FALSE(job.Validate());
+    job.field_stride = S;
+    job.out_fields = nullptr;
+    EXPECT_FALSE(job.Validate());
+  }
+}
+
+// The pose job visits only the joints the evaluated groups write and read.
+TEST(WalkRig, VisitListsHoldTheGroupsAndWhatTheyRead) {
+  const auto s = LoadBvhSkeleton(FixtureSkeleton("cmu_like.bvh"));
+  const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+  const int n = rig.joint_count;
+  ASSERT_EQ(int(rig.visit_joints[kAllGroups].size()), n);
+  EXPECT_TRUE(rig.visit_joints[0].empty());
+  for (uint32_t mask = 1; mask < kAllGroups; ++mask) {
+    const std::vector<int>& v = rig.visit_joints[mask];
+    EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
+    auto visited = [&](int j) { return std::find(v.begin(), v.end(), j) != v.end(); };
+    for (int j = 0; j < n; ++j) {
+      if (rig.group[j] & mask) EXPECT_TRUE(visited(j)) << "mask " << mask << " joint " << j;
+      if (visited(j) && s.clip.skeleton.parents[j] >= 0) EXPECT_TRUE(visited(s.clip.skeleton.parents[j]));
+    }
+    if (mask & kGroupLeftArm) EXPECT_TRUE(visited(rig.arm_reference[0]));
+    if (mask & kGroupTrunk) EXPECT_TRUE(visited(rig.roles.pelvis));
+  }
+  // The legs need nothing of the trunk or the arms.
+  for (int j : rig.group_joints[4]) EXPECT_FALSE(std::count(rig.visit_joints[kGroupLeftLeg].begin(),
+                                                           rig.visit_joints[kGroupLeftLeg].end(), j));
 }
 
 // The contract the annealer relies on: after a one-parameter change, re-evaluating only the frames

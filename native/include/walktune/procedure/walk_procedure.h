@@ -46,6 +46,10 @@ struct WalkRig {
   std::vector<int> group_joints[6];
   // Every joint the procedure writes a non-rest pose to.
   std::vector<int> driven_joints;
+  // Joints the pose job visits to write the groups of a JointGroup mask (the index): their joints and
+  // every joint those read (ancestors, the pelvis, the arm references), in index order; every joint
+  // for kAllGroups. The others would only follow their parents, unread.
+  std::vector<int> visit_joints[kAllGroups + 1];
 
   // Per-joint layout for the pose job's single pass over the joints (index = joint).
   std::vector<uint8_t> action;                    // What the job does at the joint (internal code).
@@ -69,6 +73,10 @@ WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles);
 // Joint indices (of rig's skeleton) that channel `channel` can change, from ChannelGroups(channel).
 std::vector<int> ChannelJoints(const WalkRig& rig, int channel);
 
+// Fields of the pose job's joint-major output (WalkPoseJob::out_fields): local translation, then the
+// pose rotation's w, x, y, z.
+enum PoseField { kPoseTx, kPoseTy, kPoseTz, kPoseQw, kPoseQx, kPoseQy, kPoseQz, kPoseFieldCount };
+
 // Evaluates local poses for selected frames into caller-owned buffers. Never allocates.
 // Joints outside `groups` are left untouched in the output, so a caller can re-evaluate a subset of
 // groups over a subset of frames in place (the annealer's one-parameter moves, see Influence()).
@@ -87,9 +95,13 @@ struct WalkPoseJob {
   int output_frames = 0;
   Eigen::Vector3d* out_translations = nullptr;   // Local translations (root: world position).
   Eigen::Quaterniond* out_rotations = nullptr;   // Pose rotations (local = rest * pose).
+  // Or, when both of the above are null, joint-major structure-of-arrays (what the objective's FK
+  // reads): field f of joint j in frame k at out_fields[(j * kPoseFieldCount + f) * field_stride + k].
+  double* out_fields = nullptr;
+  int field_stride = 0;                          // >= output_frames.
 
-  // Validates job parameters (non-null buffers, K >= 4, frames within output_frames, params finite
-  // and within bounds).
+  // Validates job parameters (one kind of output buffer, K >= 4, frames within output_frames, params
+  // finite and within bounds).
   bool Validate() const;
   // Runs the job; returns false (and does nothing) when Validate() fails.
   bool Run() const;
