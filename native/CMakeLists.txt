@@ -13,6 +13,28 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(walktune_core PRIVATE -O3)
 endif()
 
+# The objective's FK kernel is compiled once per vector width and picked at run time from what the
+# CPU supports (src/objective/fk_kernel.h), so the library stays portable: only these two files get
+# wider instruction sets, never -march=native. Contraction into fused multiply-adds (which AVX-512F
+# has) is off so that every width rounds as the SSE2 baseline does.
+include(CheckCXXCompilerFlag)
+set(_wt_fk ${CMAKE_CURRENT_SOURCE_DIR}/src/objective)
+set(_wt_fk_widths "scalar sse2")
+set_source_files_properties(${_wt_fk}/fk_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  check_cxx_compiler_flag(-mavx2 WALKTUNE_HAVE_MAVX2)
+  check_cxx_compiler_flag(-mavx512f WALKTUNE_HAVE_MAVX512F)
+  if(WALKTUNE_HAVE_MAVX2)
+    set_source_files_properties(${_wt_fk}/fk_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+    string(APPEND _wt_fk_widths " avx2")
+  endif()
+  if(WALKTUNE_HAVE_MAVX512F)
+    set_source_files_properties(${_wt_fk}/fk_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off")
+    string(APPEND _wt_fk_widths " avx512")
+  endif()
+endif()
+message(STATUS "walktune: FK kernels built: ${_wt_fk_widths} (the widest the CPU runs is used)")
+
 if(WALKTUNE_BUILD_PYTHON)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/find_blender_python.cmake)
   add_subdirectory(python)

@@ -261,12 +261,14 @@ void BindTuner(py::module_& m) {
             double f = 0.0;
             py::gil_scoped_release release;
             const double L = o.state()[kStepLength] * o.target().leg_length_m;
-            for (int r = 0; r < repeats; ++r)
-              f = o.FkDistance(o.local_translations().data(), o.local_rotations().data(), L);
+            for (int r = 0; r < repeats; ++r) f = o.FkDistanceOfState(L);
             return f;
           },
           py::arg("repeats"),
-          "Runs the FK + distance half on the current local poses `repeats` times (benchmarks); returns f.")
+          "Runs the FK + distance half on the current local poses, as the objective holds them, `repeats` "
+          "times (benchmarks); returns f.")
+      .def_property_readonly("fk_width", &WalkObjective::fk_width,
+                             "Doubles per register of the FK kernel in use (1, 2, 4 or 8; the same bits at every width).")
       .def(
           "reset_repeat",
           [](WalkObjective& o, const DoubleArray& x, int repeats) {

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@
 // from them, so a proposal's value is a full evaluation's to rounding (1e-16 relative measured) and
 // nothing drifts over millions of accepted moves.
 namespace walktune {
+namespace objective_internal {
+struct FkKernel;
+}
 
 // How well a parameter set fits, in metres.
 struct FitReport {
@@ -65,30 +69,56 @@ class WalkObjective final : public IncrementalObjective {
   int joint_count() const;
 
   // The FK + distance half of a full evaluation on given local poses ([k * J + j], as WalkPoseJob
-  // writes them) and step length (metres): what the numpy benchmark reimplements.
+  // writes them into Eigen arrays) and step length (metres). Copies them into the objective's layout
+  // first (see FkDistanceOfState).
   double FkDistance(const Eigen::Vector3d* local_translations, const Eigen::Quaterniond* local_rotations,
                     double step_length_m) const;
-  // Local poses of the current state (for the same benchmark).
-  const std::vector<Eigen::Vector3d>& local_translations() const { return cur_.t; }
-  const std::vector<Eigen::Quaterniond>& local_rotations() const { return cur_.q; }
+  // The FK + distance half of a full evaluation on the current state's local poses as the objective
+  // holds them (the pose job writes them in that layout): what the numpy benchmark reimplements.
+  double FkDistanceOfState(double step_length_m) const;
+  // Vector widths (doubles per register) the FK runs at in this build on this CPU, narrowest first: 1
+  // (plain doubles), 2 (SSE2), 4 (AVX2), 8 (AVX-512). An objective starts with the widest; all give the
+  // same bits.
+  static std::vector<int> SupportedFkWidths();
+  // Runs this objective's FK at `width` from now on (tests, benchmarks). Throws walktune::Error when
+  // the width is not supported.
+  void SetFkWidth(int width);
+  int fk_width() const;
+  // Local poses of the current state, [k * J + j] (copies, for tests and the benchmark).
+  std::vector<Eigen::Vector3d> local_translations() const;
+  std::vector<Eigen::Quaterniond> local_rotations() const;
 
   struct Data;  // Immutable, shared between clones.
 
  private:
-  // Cached state of one evaluation. Local poses are frame-major as WalkPoseJob writes them; FK results
-  // are joint-major structure-of-arrays over frames, fk[(j * kFkFields + field) * K + k], so the FK loop
-  // runs over independent frames (no dependency chain, vectorisable) and a proposal touches contiguous
-  // frame ranges.
+  // 64-byte aligned storage: the FK's registers of eight frames then never straddle cache lines.
+  template <typename T>
+  struct CacheLineAllocator {
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <typename U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+    void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+    friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
+    friend bool operator!=(const CacheLineAllocator&, const CacheLineAllocator&) { return false; }
+  };
+  using AlignedDoubles = std::vector<double, CacheLineAllocator<double>>;
+
+  // Cached state of one evaluation, all joint-major structure-of-arrays over frames with a field stride
+  // S (K rounded up to whole registers): local poses pose[(j * kPoseFieldCount + field) * S + k], as the
+  // pose job writes them; FK results fk[(j * kFkFields + field) * S + k]. The FK loop then runs over
+  // independent frames with aligned loads, and a proposal touches contiguous frame ranges.
   struct Buffers {
-    std::vector<Eigen::Vector3d> t;    // Local translations.
-    std::vector<Eigen::Quaterniond> q; // Local pose rotations.
-    std::vector<double> fk;            // World position, world rotation and weighted distance per joint.
+    AlignedDoubles pose;               // Local translation and pose rotation per joint.
+    AlignedDoubles fk;                 // World position, world rotation and weighted distance per joint.
     std::vector<double> frame_sum;     // Per frame, summed over joints in index order.
-    std::vector<double> progression;   // Scratch: the walking frame's progression per frame.
+    AlignedDoubles progression;        // Scratch: the walking frame's progression per frame.
   };
   struct FrameRange {
     int first, end;
   };
+  struct FkScratch;
 
   void FullEvaluate(const std::vector<double>& x, Buffers* b) const;
   // FK, distances and frame sums of `joints` on the frames of `ranges` (their parents up to date).
@@ -99,6 +129,7 @@ class WalkObjective final : public IncrementalObjective {
   void RestorePending();
 
   std::shared_ptr<const Data> data_;
+  const objective_internal::FkKernel* fk_ = nullptr;  // Static lifetime.
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
   double total_ = 0.0, prop_total_ = 0.0;
