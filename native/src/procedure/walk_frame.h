@@ -53,11 +53,16 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
 
 // Arm targets of side s (0 left, 1 right) at that side's own phase (the left curves, mirrored).
 void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f);
+// The same from the left curves' values at that phase, left[channel].
+void SetArmTargets(const double* left, int s, FrameTargets* f);
 // Pelvis rotation in the walking frame at cycle time `time`; *yaw_rotation gets its yaw part, which
 // the knee poles follow.
 Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation);
+// The same from the centre channels' values at that time, value[channel] (ChannelCurves::Value).
+Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation);
 // Trunk targets (spine and neck shares of the chest and head rotations) at cycle time `time`.
 void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f);
+void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f);
 
 // Where EvaluateFrame writes one frame's local poses: Eigen arrays indexed by joint, or (when those
 // are null) joint-major fields as WalkPoseJob::out_fields lays them out, already offset to the frame.

@@ -47,38 +47,64 @@ Eigen::Vector3d SolveKnee(const Eigen::Vector3d& hip, const Eigen::Vector3d& tar
   return hip + x * axis + h * n;
 }
 
-// Plans one frame. Feet and pelvis are always needed (the pelvis height depends on the feet); the
-// trunk and arm targets only when those groups are evaluated.
-void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, double time, uint32_t groups,
+// Channels a frame's plan reads for `groups`: feet and pelvis always (the pelvis height depends on
+// the feet), the trunk for the trunk and the arms (which hang from the chest), the arms for the arms.
+uint32_t PlannedChannels(uint32_t groups) {
+  uint32_t channels = 0;
+  auto add = [&](int first, int last) {
+    for (int c = first; c <= last; ++c) channels |= 1u << c;
+  };
+  add(kChFootProgress, kChPelvisTilt);
+  if (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) add(kChSpinePitch, kChHeadYaw);
+  if (groups & (kGroupLeftArm | kGroupRightArm)) add(kChShoulderSwing, kChWristFlex);
+  return channels;
+}
+
+// Samples `channels` of the frame at cycle time `time`.
+void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
+  for (int ch = 0; ch < kChannelCount; ++ch) {
+    if (!(channels & (1u << ch))) continue;
+    if (ChannelIsSided(ch)) {
+      v->side[0][ch] = c.Left(ch, time);
+      v->side[1][ch] = c.Left(ch, time - 0.5);
+    } else {
+      v->centre[ch] = c.Value(ch, time);
+    }
+  }
+}
+
+// Plans one frame from its channel values. Feet and pelvis are always needed (the pelvis height
+// depends on the feet); the trunk and arm targets only when those groups are evaluated.
+void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p, double time, uint32_t groups,
                FrameTargets* f) {
   const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
   const double leg = rig.leg_length_m;
   const double L = p[kStepLength] * leg;
   const double half_width = 0.5 * p[kStepWidth] * leg;
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY();
 
   // Feet: the right side reads the left curves half a cycle later, mirrored in x.
   for (int s = 0; s < 2; ++s) {
     const double sigma = s == 0 ? 1.0 : -1.0;
-    const double phase = s == 0 ? time : time - 0.5;
     const double base = s == 0 ? 0.0 : L;
-    const double progress = c.Left(kChFootProgress, phase);
-    const double lift = c.Left(kChFootLift, phase) * leg;
-    const double lateral = c.Left(kChFootLateral, phase) * leg;
+    const double* left = v.side[s];
+    const double progress = left[kChFootProgress];
+    const double lift = left[kChFootLift] * leg;
+    const double lateral = left[kChFootLateral] * leg;
     f->ankle[s] = Eigen::Vector3d(-sigma * (half_width + lateral), base + 2.0 * L * progress,
                                   rig.ankle_height_m[s] + lift);
-    f->foot[s] = AxisAngle(c.Left(kChFootPitch, phase) * kDeg, X);
-    f->toe[s] = f->foot[s] * AxisAngle(c.Left(kChToePitch, phase) * kDeg, X);
+    f->foot[s] = AxisAngle(left[kChFootPitch] * kDeg, X);
+    f->toe[s] = f->foot[s] * AxisAngle(left[kChToePitch] * kDeg, X);
     if (!(groups & (s == 0 ? kGroupLeftArm : kGroupRightArm))) continue;
-    procedure_internal::SetArmTargets(c, s, phase, f);
+    procedure_internal::SetArmTargets(left, s, f);
   }
 
   // Pelvis: steady progression (over the left ankle at left mid-stance) plus the channel offsets.
   Eigen::Quaterniond yaw_rotation;
-  f->pelvis_delta = procedure_internal::PelvisRotation(c, time, &yaw_rotation);
-  Eigen::Vector3d pelvis(-c.Value(kChPelvisSway, time) * leg,
-                         2.0 * L * time - 0.5 * L + c.Value(kChPelvisSurge, time) * leg,
-                         rig.rest_pelvis_height_m + c.Value(kChPelvisHeight, time) * leg);
+  f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation);
+  Eigen::Vector3d pelvis(-v.centre[kChPelvisSway] * leg,
+                         2.0 * L * time - 0.5 * L + v.centre[kChPelvisSurge] * leg,
+                         rig.rest_pelvis_height_m + v.centre[kChPelvisHeight] * leg);
   procedure_internal::LimitPelvisReach(rig, f->pelvis_delta, f->ankle, &pelvis);
   f->pelvis = pelvis;
   const Eigen::Vector3d pole = yaw_rotation * Y;  // Knees point where the pelvis faces.
@@ -87,7 +113,7 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
   // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
   // shared by the neck joints and the head.
   if (!trunk) return;
-  procedure_internal::SetTrunkTargets(rig, c, time, f);
+  procedure_internal::SetTrunkTargets(rig, v.centre, f);
 }
 
 }  // namespace
@@ -208,31 +234,48 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
 }
 
 void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f) {
+  double left[kChannelCount];
+  for (int ch : {kChClavicleSwing, kChShoulderSwing, kChShoulderAbduction, kChElbowFlex, kChWristFlex})
+    left[ch] = c.Left(ch, phase);
+  SetArmTargets(left, s, f);
+}
+
+void SetArmTargets(const double* left, int s, FrameTargets* f) {
   const Eigen::Vector3d Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   const double sigma = s == 0 ? 1.0 : -1.0;
-  f->clavicle[s] = sigma * c.Left(kChClavicleSwing, phase) * kDeg;
-  f->swing[s] = c.Left(kChShoulderSwing, phase) * kDeg;
-  f->abduction[s] = sigma * c.Left(kChShoulderAbduction, phase) * kDeg;
+  f->clavicle[s] = sigma * left[kChClavicleSwing] * kDeg;
+  f->swing[s] = left[kChShoulderSwing] * kDeg;
+  f->abduction[s] = sigma * left[kChShoulderAbduction] * kDeg;
   f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
-  f->elbow[s] = c.Left(kChElbowFlex, phase) * kDeg;
-  f->wrist[s] = c.Left(kChWristFlex, phase) * kDeg;
+  f->elbow[s] = left[kChElbowFlex] * kDeg;
+  f->wrist[s] = left[kChWristFlex] * kDeg;
 }
 
 Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation) {
+  double value[kChannelCount];
+  for (int ch : {kChPelvisYaw, kChPelvisRoll, kChPelvisTilt}) value[ch] = c.Value(ch, time);
+  return PelvisRotation(value, yaw_rotation);
+}
+
+Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   // Computed once: the pelvis and the knee pole both turn by the yaw.
-  *yaw_rotation = AxisAngle(-c.Value(kChPelvisYaw, time) * kDeg, Z);
-  return *yaw_rotation * AxisAngle(c.Value(kChPelvisRoll, time) * kDeg, Y) *
-         AxisAngle(-c.Value(kChPelvisTilt, time) * kDeg, X);
+  *yaw_rotation = AxisAngle(-value[kChPelvisYaw] * kDeg, Z);
+  return *yaw_rotation * AxisAngle(value[kChPelvisRoll] * kDeg, Y) * AxisAngle(-value[kChPelvisTilt] * kDeg, X);
 }
 
 void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f) {
+  double value[kChannelCount];
+  for (int ch : {kChSpineTwist, kChSpineSideBend, kChSpinePitch, kChHeadYaw, kChHeadPitch}) value[ch] = c.Value(ch, time);
+  SetTrunkTargets(rig, value, f);
+}
+
+void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
-  const Eigen::Quaterniond chest = AxisAngle(-c.Value(kChSpineTwist, time) * kDeg, Z) *
-                                   AxisAngle(-c.Value(kChSpineSideBend, time) * kDeg, Y) *
-                                   AxisAngle(-c.Value(kChSpinePitch, time) * kDeg, X);
-  const Eigen::Quaterniond head = AxisAngle(-c.Value(kChHeadYaw, time) * kDeg, Z) *
-                                  AxisAngle(-c.Value(kChHeadPitch, time) * kDeg, X);
+  const Eigen::Quaterniond chest = AxisAngle(-value[kChSpineTwist] * kDeg, Z) *
+                                   AxisAngle(-value[kChSpineSideBend] * kDeg, Y) *
+                                   AxisAngle(-value[kChSpinePitch] * kDeg, X);
+  const Eigen::Quaterniond head = AxisAngle(-value[kChHeadYaw] * kDeg, Z) * AxisAngle(-value[kChHeadPitch] * kDeg, X);
   f->spine_total = chest;
   const Eigen::AngleAxisd chest_aa(chest), head_aa(head);
   const double spine_n = rig.roles.spine.empty() ? 1.0 : double(rig.roles.spine.size());
@@ -271,11 +314,15 @@ bool WalkPoseJob::Run() const {
   Eigen::Quaterniond D[kMaxWalkJoints];
   Eigen::Vector3d pos[kMaxWalkJoints];
   const int count = frames ? frame_count : output_frames;
+  const uint32_t planned = PlannedChannels(groups);
   FrameTargets targets;
+  WalkChannelSamples local;
   for (int k = 0; k < count; ++k) {
     const int frame = frames ? frames[k] : k;
     const double time = double(frame) / double(frames_per_cycle);
-    PlanFrame(*rig, curves, params, time, groups, &targets);
+    WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
+    SampleChannels(curves, time, channel_cache ? resample_channels : planned, samples);
+    PlanFrame(*rig, *samples, params, time, groups, &targets);
     procedure_internal::PoseSink sink;
     if (out_translations) {
       const size_t row = size_t(frame) * size_t(n);

@@ -344,44 +344,73 @@ TEST(WalkRig, VisitListsHoldTheGroupsAndWhatTheyRead) {
 }
 
 // The contract the annealer relies on: after a one-parameter change, re-evaluating only the frames
-// of Influence().phase_intervals and the joints of Influence().groups reproduces a full evaluation.
+// of Influence().phase_intervals and the joints of Influence().groups reproduces a full evaluation;
+// with a channel cache, resampling only the channels of Influence().channels does too.
 TEST(WalkPoseJob, PartialReevaluationMatchesFullEvaluation) {
-  const auto s = LoadBvhSkeleton(FixtureSkeleton("rigify_metarig.bvh"));
-  const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
-  const int K = 30, n = rig.joint_count;
-  std::vector<double> p = DefaultParams();
-  const Motion base = SynthesizeWalk(rig, p, 1, K, 30.0);
-  std::mt19937_64 rng(5);
-  for (int trial = 0; trial < 60; ++trial) {
-    const int index = trial < 10 ? trial : int(rng() % kParamCount);
-    const ParamSpec& spec = Param(index);
-    std::vector<double> q = p;
-    q[size_t(index)] = spec.lower + 0.37 * (spec.upper - spec.lower);
-    const Motion full = SynthesizeWalk(rig, q, 1, K, 30.0);
-    const ParamInfluence inf = Influence(index);
-    std::vector<int> frames;
-    for (int f = 0; f < K; ++f)
-      if (inf.phase_intervals & (1u << FrameInterval(f, K))) frames.push_back(f);
-    Motion partial = base;
-    WalkPoseJob job;
-    job.rig = &rig;
-    job.params = q.data();
-    job.frames_per_cycle = K;
-    job.frames = frames.data();
-    job.frame_count = int(frames.size());
-    job.groups = inf.groups;
-    job.output_frames = K;
-    job.out_translations = partial.translations.data();
-    job.out_rotations = partial.rotations.data();
-    ASSERT_TRUE(job.Run());
-    for (int f = 0; f < K; ++f)
-      for (int j = 0; j < n; ++j) {
-        const size_t i = size_t(f) * n + j;
-        ASSERT_LT((partial.translations[i] - full.translations[i]).norm(), 1e-12)
-            << spec.name << " frame " << f << " joint " << s.clip.skeleton.names[size_t(j)];
-        ASSERT_LT(partial.rotations[i].angularDistance(full.rotations[i]), 1e-9)
-            << spec.name << " frame " << f << " joint " << s.clip.skeleton.names[size_t(j)];
+  for (const std::string& name : {std::string("rigify_metarig.bvh"), std::string("cmu_like.bvh")}) {
+    const auto s = LoadBvhSkeleton(FixtureSkeleton(name));
+    const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+    const int K = 30, n = rig.joint_count;
+    std::vector<double> p = DefaultParams();
+    const Motion base = SynthesizeWalk(rig, p, 1, K, 30.0);
+    std::vector<WalkChannelSamples> base_cache(static_cast<size_t>(K));
+    {
+      Motion m = base;
+      WalkPoseJob job;
+      job.rig = &rig;
+      job.params = p.data();
+      job.frames_per_cycle = K;
+      job.output_frames = K;
+      job.out_translations = m.translations.data();
+      job.out_rotations = m.rotations.data();
+      job.channel_cache = base_cache.data();
+      ASSERT_TRUE(job.Run());
+      for (size_t i = 0; i < m.translations.size(); ++i) {
+        ASSERT_EQ(m.translations[i], base.translations[i]);
+        ASSERT_EQ(m.rotations[i].coeffs(), base.rotations[i].coeffs());
       }
+    }
+    std::mt19937_64 rng(5);
+    for (int trial = 0; trial < 80; ++trial) {
+      const int index = trial < 26 ? trial : int(rng() % kParamCount);
+      const ParamSpec& spec = Param(index);
+      std::vector<double> q = p;
+      q[size_t(index)] = spec.lower + 0.37 * (spec.upper - spec.lower);
+      const Motion full = SynthesizeWalk(rig, q, 1, K, 30.0);
+      const ParamInfluence inf = Influence(index);
+      for (bool cached : {false, true}) {
+        Motion partial = base;
+        std::vector<WalkChannelSamples> cache = base_cache;
+        std::vector<int> frames;
+        for (int f = 0; f < K; ++f)
+          if (inf.phase_intervals & (1u << FrameInterval(f, K))) frames.push_back(f);
+        WalkPoseJob job;
+        job.rig = &rig;
+        job.params = q.data();
+        job.frames_per_cycle = K;
+        job.frames = frames.data();
+        job.frame_count = int(frames.size());
+        job.groups = inf.groups;
+        job.output_frames = K;
+        job.out_translations = partial.translations.data();
+        job.out_rotations = partial.rotations.data();
+        if (cached) {
+          job.channel_cache = cache.data();
+          job.resample_channels = inf.channels;
+        }
+        ASSERT_TRUE(job.Run());
+        for (int f = 0; f < K; ++f)
+          for (int j = 0; j < n; ++j) {
+            const size_t i = size_t(f) * n + j;
+            ASSERT_LT((partial.translations[i] - full.translations[i]).norm(), 1e-12)
+                << name << " " << spec.name << (cached ? " cached" : "") << " frame " << f << " joint "
+                << s.clip.skeleton.names[size_t(j)];
+            ASSERT_LT(partial.rotations[i].angularDistance(full.rotations[i]), 1e-9)
+                << name << " " << spec.name << (cached ? " cached" : "") << " frame " << f << " joint "
+                << s.clip.skeleton.names[size_t(j)];
+          }
+      }
+    }
   }
 }
 

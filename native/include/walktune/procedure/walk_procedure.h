@@ -73,6 +73,17 @@ WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles);
 // Joint indices (of rig's skeleton) that channel `channel` can change, from ChannelGroups(channel).
 std::vector<int> ChannelJoints(const WalkRig& rig, int channel);
 
+// Channel values of one frame as the pose job samples them: a sided channel's left curve at each
+// side's own phase (the frame's time, and half a cycle earlier for the right side), a centre channel's
+// value combined from both halves (ChannelCurves::Value). Entries of channels that are not centre or
+// not sided are unused.
+struct WalkChannelSamples {
+  double side[2][kChannelCount];
+  double centre[kChannelCount];
+};
+
+constexpr uint32_t kAllChannels = (1u << kChannelCount) - 1;
+
 // Fields of the pose job's joint-major output (WalkPoseJob::out_fields): local translation, then the
 // pose rotation's w, x, y, z.
 enum PoseField { kPoseTx, kPoseTy, kPoseTz, kPoseQw, kPoseQx, kPoseQy, kPoseQz, kPoseFieldCount };
@@ -99,6 +110,12 @@ struct WalkPoseJob {
   // reads): field f of joint j in frame k at out_fields[(j * kPoseFieldCount + f) * field_stride + k].
   double* out_fields = nullptr;
   int field_stride = 0;                          // >= output_frames.
+  // Optional channel samples the caller keeps between runs (output_frames entries, [frame]): the job
+  // samples only the channels of `resample_channels` into the evaluated frames' entries and reads the
+  // others from there. A run with every channel fills it; after a change to a few parameters a run that
+  // resamples the channels they enter (Influence().channels) gives the poses of a full run.
+  WalkChannelSamples* channel_cache = nullptr;
+  uint32_t resample_channels = kAllChannels;
 
   // Validates job parameters (one kind of output buffer, K >= 4, frames within output_frames, params
   // finite and within bounds).
