@@ -67,8 +67,11 @@ struct WalkObjective::Data {
   std::vector<double> fk_rest;
   objective_internal::FkModel model;
   std::vector<int> fk_joints[kAllGroups + 1];            // By joint-group mask: groups + subtrees.
+  // Per parameter, what a proposal re-evaluates (Influence()): joint groups, phase intervals and the
+  // channels to resample.
   uint32_t groups_of[kParamCount] = {};
   uint32_t intervals_of[kParamCount] = {};
+  uint32_t channels_of[kParamCount] = {};
 };
 
 WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, CycleTarget target,
@@ -155,6 +158,7 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
     const ParamInfluence inf = Influence(p);
     d->groups_of[p] = inf.groups & kAllGroups;
     d->intervals_of[p] = inf.phase_intervals & ((1u << kIntervalCount) - 1);
+    d->channels_of[p] = inf.channels;
   }
   // The step length also moves the walking frame's progression, which every joint is measured in.
   d->groups_of[kStepLength] = kAllGroups;
@@ -167,6 +171,7 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
     b->fk.assign(size_t(S) * J * kFkFields, 0.0);
     b->frame_sum.assign(K, 0.0);
     b->progression.assign(S, 0.0);
+    b->channels.assign(K, WalkChannelSamples{});
   }
   pending_indices_.reserve(16);
   Reset(DefaultParams());
@@ -234,6 +239,7 @@ void WalkObjective::FullEvaluate(const std::vector<double>& x, Buffers* b) const
   job.output_frames = d.frames;
   job.out_fields = b->pose.data();
   job.field_stride = d.stride;
+  job.channel_cache = b->channels.data();
   if (!job.Run()) throw Error("walk objective: the walk procedure rejected its input");
   const double L = StepLengthMetres(x);
   UpdateFrames(d.all_ranges, d.all_joints, L, b);
@@ -262,23 +268,25 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
 
 // Copies the pending frames and joints of `from` into `to`.
 void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
-  const size_t S = size_t(data_->stride);
+  const Data& d = *data_;
+  const size_t S = size_t(d.stride);
   for (const FrameRange& r : *pending_ranges_) {
-    const size_t n = size_t(r.end - r.first) * sizeof(double);
+    const size_t n = size_t(r.end - r.first);
     for (int j : *pending_joints_) {
       for (int f = 0; f < kPoseFieldCount; ++f) {
         const size_t at = (size_t(j) * kPoseFieldCount + f) * S + r.first;
-        std::memcpy(to->pose.data() + at, from.pose.data() + at, n);
+        std::memcpy(to->pose.data() + at, from.pose.data() + at, n * sizeof(double));
       }
       // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
-      const bool rotation = data_->has_children[j] != 0;
+      const bool rotation = d.has_children[j] != 0;
       for (int f = 0; f < kFkFields; ++f) {
         if (!rotation && f >= kQw && f <= kQz) continue;
         const size_t at = (size_t(j) * kFkFields + f) * S + r.first;
-        std::memcpy(to->fk.data() + at, from.fk.data() + at, n);
+        std::memcpy(to->fk.data() + at, from.fk.data() + at, n * sizeof(double));
       }
     }
-    std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n);
+    std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n * sizeof(double));
+    std::memcpy(to->channels.data() + r.first, from.channels.data() + r.first, n * sizeof(WalkChannelSamples));
   }
 }
 
@@ -289,10 +297,14 @@ void WalkObjective::RestorePending() {
   pending_ = false;
 }
 
+// A proposal recomputes the union of its parameters' groups on the union of their intervals. Finer
+// sets (a sided channel's timing moves only the left limb in its interval and the right one half a
+// cycle later) would be cheaper still, but they leave different last bits in the joints they skip
+// (a limb's local pose recomputed under a moved trunk), which would change every annealing path.
 double WalkObjective::Propose(const int* indices, const double* values, int count) {
   RestorePending();
   const Data& d = *data_;
-  uint32_t groups = 0, intervals = 0;
+  uint32_t groups = 0, intervals = 0, channels = 0;
   pending_indices_.clear();
   for (int c = 0; c < count; ++c) {
     const int i = indices[c];
@@ -300,6 +312,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     pending_indices_.push_back(i);
     groups |= d.groups_of[i];
     intervals |= d.intervals_of[i];
+    channels |= d.channels_of[i];
   }
   pending_ = true;
   pending_frames_ = &d.interval_frames[groups ? intervals : 0];
@@ -316,6 +329,8 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     job.output_frames = d.frames;
     job.out_fields = prop_.pose.data();
     job.field_stride = d.stride;
+    job.channel_cache = prop_.channels.data();
+    job.resample_channels = channels;
     if (!job.Run()) throw Error("walk objective: the walk procedure rejected a proposal (a value out of bounds?)");
     const double L = StepLengthMetres(xp_);
     UpdateFrames(*pending_ranges_, *pending_joints_, L, &prop_);

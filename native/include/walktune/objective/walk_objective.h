@@ -114,6 +114,7 @@ class WalkObjective final : public IncrementalObjective {
     AlignedDoubles fk;                 // World position, world rotation and weighted distance per joint.
     std::vector<double> frame_sum;     // Per frame, summed over joints in index order.
     AlignedDoubles progression;        // Scratch: the walking frame's progression per frame.
+    std::vector<WalkChannelSamples> channels;  // The pose job's channel samples per frame.
   };
   struct FrameRange {
     int first, end;
