@@ -10,11 +10,14 @@ One clip (default ../shared/mocap/cmu_02_01_walk.bvh), its middle gait cycle res
                      over frames and over all joints of one tree depth, one depth at a time), removal
                      of the walking frame's progression, and the weighted sum of Euclidean distances to
                      the MoCap target.
-  C++ FK+distance    exactly the same work on the same local poses (WalkObjective::FkDistance).
+  C++ FK+distance    exactly the same work on the same local poses, as the objective holds them
+                     (joint-major arrays over frames, which the pose job writes directly;
+                     WalkObjective::FkDistanceOfState), in the widest registers the CPU has.
   C++ full           what the annealer's Reset does: the walk procedure (194 parameters -> local
                      poses for all 60 frames) plus FK and distances, keeping every cache.
   C++ one-parameter  a proposal changing one parameter (cycling over all 194), recomputing only the
-                     frames, joint groups and FK subtrees it influences.
+                     frames, joint groups and FK subtrees it influences and resampling only the
+                     channels it enters.
 
 The numpy value must agree with the C++ value to 1e-6 relative; the script fails otherwise.
 Targets (docs/DESIGN.md section 8): C++ >= 300x numpy; one-parameter re-evaluation <= 0.3x a full one.
@@ -144,6 +147,7 @@ def main(argv):
     print()
     print("time per evaluation: numpy %.1f us, C++ FK+distance %.1f us, C++ full %.1f us, one-parameter %.1f us"
           % (1e6 / numpy_rate, 1e6 / fk_rate, 1e6 / full_rate, 1e6 / one_rate))
+    print("C++ FK kernel: %d doubles a register" % objective.fk_width)
     print("targets: C++ FK+distance >= 300x numpy: %s; one-parameter <= 0.3x full: %s"
           % ("met" if fk_rate / numpy_rate >= 300 else "NOT met",
              "met" if full_rate / one_rate <= 0.3 else "NOT met"))

@@ -17,11 +17,13 @@
 // frame k, at phase k / K, has the steady progression 2 L k / K (L = step length) removed along +Y.
 //
 // Cost. A full evaluation runs the procedure on every frame, FK over the flat parents array and the
-// distances. A proposal that changes a few parameters recomputes only what they influence (see
+// distances; the FK runs over frames in the widest registers the CPU has (same bits at every width).
+// A proposal that changes a few parameters recomputes only what they influence (see
 // walktune::Influence): the frames of their phase intervals, the joint groups they drive and the FK
-// subtrees below those groups. Per-frame sums are kept and the total is always re-added in frame order
-// from them, so a proposal's value is a full evaluation's to rounding (1e-16 relative measured) and
-// nothing drifts over millions of accepted moves.
+// subtrees below those groups, resampling only the channels the parameters enter (the others come
+// from per-frame channel samples kept with the state). Per-frame sums are kept and the total is always
+// re-added in frame order from them, so a proposal's value is a full evaluation's to rounding (1e-16
+// relative measured) and nothing drifts over millions of accepted moves.
 namespace walktune {
 namespace objective_internal {
 struct FkKernel;
