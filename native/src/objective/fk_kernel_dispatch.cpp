@@ -6,9 +6,11 @@ namespace walktune::objective_internal {
 namespace {
 
 // Whether this CPU (and its operating system, which must save the wider registers) runs a width.
-// GCC's and Clang's __builtin_cpu_supports check both.
+// GCC's and Clang's __builtin_cpu_supports check both; __builtin_cpu_init makes them safe to ask even
+// from a static initialiser that runs before the runtime's own.
 bool CpuRuns(int width) {
 #if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
   if (width == 8) return __builtin_cpu_supports("avx512f");
   if (width == 4) return __builtin_cpu_supports("avx2");
 #endif
