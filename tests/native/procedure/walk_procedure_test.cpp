@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -258,45 +259,158 @@ TEST(WalkPoseJob, ValidateRejectsBadInput) {
   EXPECT_THROW(SynthesizeWalk(rig, p, 1, K, 0.0), Error);
 }
 
-// The contract the annealer relies on: after a one-parameter change, re-evaluating only the frames
-// of Influence().phase_intervals and the joints of Influence().groups reproduces a full evaluation.
-TEST(WalkPoseJob, PartialReevaluationMatchesFullEvaluation) {
-  const auto s = LoadBvhSkeleton(FixtureSkeleton("rigify_metarig.bvh"));
-  const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
-  const int K = 30, n = rig.joint_count;
-  std::vector<double> p = DefaultParams();
-  const Motion base = SynthesizeWalk(rig, p, 1, K, 30.0);
-  std::mt19937_64 rng(5);
-  for (int trial = 0; trial < 60; ++trial) {
-    const int index = trial < 10 ? trial : int(rng() % kParamCount);
-    const ParamSpec& spec = Param(index);
-    std::vector<double> q = p;
-    q[size_t(index)] = spec.lower + 0.37 * (spec.upper - spec.lower);
-    const Motion full = SynthesizeWalk(rig, q, 1, K, 30.0);
-    const ParamInfluence inf = Influence(index);
-    std::vector<int> frames;
-    for (int f = 0; f < K; ++f)
-      if (inf.phase_intervals & (1u << FrameInterval(f, K))) frames.push_back(f);
-    Motion partial = base;
+// The joint-major output (what the objective's FK reads) holds exactly what the Eigen arrays get,
+// for whole cycles and for a subset of frames and groups.
+TEST(WalkPoseJob, JointMajorFieldsHoldTheSamePoses) {
+  for (const std::string& name : testing::FixtureSkeletonNames()) {
+    SCOPED_TRACE(name);
+    const auto s = LoadBvhSkeleton(FixtureSkeleton(name));
+    const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+    const int K = 13, S = 16, n = rig.joint_count;
+    std::vector<double> p = DefaultParams();
+    p[kArmSwing] = Param(kArmSwing).upper;
+    for (uint32_t groups : {uint32_t(kAllGroups), uint32_t(kGroupLeftArm | kGroupTrunk), uint32_t(kGroupRightLeg)}) {
+      std::vector<Eigen::Vector3d> t(size_t(K) * n, Eigen::Vector3d::Constant(7.0));
+      std::vector<Eigen::Quaterniond> r(size_t(K) * n, Eigen::Quaterniond(7.0, 7.0, 7.0, 7.0));
+      std::vector<double> fields(size_t(n) * kPoseFieldCount * S, 7.0);
+      const int frames[] = {0, 3, 4, 12};
+      WalkPoseJob job;
+      job.rig = &rig;
+      job.params = p.data();
+      job.frames_per_cycle = K;
+      job.groups = groups;
+      if (groups != kAllGroups) {
+        job.frames = frames;
+        job.frame_count = 4;
+      }
+      job.output_frames = K;
+      job.out_translations = t.data();
+      job.out_rotations = r.data();
+      ASSERT_TRUE(job.Run());
+      job.out_translations = nullptr;
+      job.out_rotations = nullptr;
+      job.out_fields = fields.data();
+      job.field_stride = S;
+      ASSERT_TRUE(job.Run());
+      for (int k = 0; k < K; ++k)
+        for (int j = 0; j < n; ++j) {
+          const double* f = fields.data() + size_t(j) * kPoseFieldCount * S + k;
+          const Eigen::Vector3d& tv = t[size_t(k) * n + j];
+          const Eigen::Quaterniond& q = r[size_t(k) * n + j];
+          const double expected[kPoseFieldCount] = {tv.x(), tv.y(), tv.z(), q.w(), q.x(), q.y(), q.z()};
+          for (int field = 0; field < kPoseFieldCount; ++field)
+            ASSERT_EQ(f[field * S], expected[field]) << "groups " << groups << " frame " << k << " joint " << j;
+        }
+    }
+    // The field output needs a stride that holds every output frame, and one kind of output.
+    std::vector<double> fields(size_t(n) * kPoseFieldCount * S);
     WalkPoseJob job;
     job.rig = &rig;
-    job.params = q.data();
+    job.params = p.data();
     job.frames_per_cycle = K;
-    job.frames = frames.data();
-    job.frame_count = int(frames.size());
-    job.groups = inf.groups;
     job.output_frames = K;
-    job.out_translations = partial.translations.data();
-    job.out_rotations = partial.rotations.data();
-    ASSERT_TRUE(job.Run());
-    for (int f = 0; f < K; ++f)
-      for (int j = 0; j < n; ++j) {
-        const size_t i = size_t(f) * n + j;
-        ASSERT_LT((partial.translations[i] - full.translations[i]).norm(), 1e-12)
-            << spec.name << " frame " << f << " joint " << s.clip.skeleton.names[size_t(j)];
-        ASSERT_LT(partial.rotations[i].angularDistance(full.rotations[i]), 1e-9)
-            << spec.name << " frame " << f << " joint " << s.clip.skeleton.names[size_t(j)];
+    job.out_fields = fields.data();
+    job.field_stride = K;
+    EXPECT_TRUE(job.Validate());
+    job.field_stride = K - 1;
+    EXPECT_FALSE(job.Validate());
+    job.field_stride = S;
+    job.out_fields = nullptr;
+    EXPECT_FALSE(job.Validate());
+  }
+}
+
+// The pose job visits only the joints the evaluated groups write and read.
+TEST(WalkRig, VisitListsHoldTheGroupsAndWhatTheyRead) {
+  const auto s = LoadBvhSkeleton(FixtureSkeleton("cmu_like.bvh"));
+  const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+  const int n = rig.joint_count;
+  ASSERT_EQ(int(rig.visit_joints[kAllGroups].size()), n);
+  EXPECT_TRUE(rig.visit_joints[0].empty());
+  for (uint32_t mask = 1; mask < kAllGroups; ++mask) {
+    const std::vector<int>& v = rig.visit_joints[mask];
+    EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
+    auto visited = [&](int j) { return std::find(v.begin(), v.end(), j) != v.end(); };
+    for (int j = 0; j < n; ++j) {
+      if (rig.group[j] & mask) EXPECT_TRUE(visited(j)) << "mask " << mask << " joint " << j;
+      if (visited(j) && s.clip.skeleton.parents[j] >= 0) EXPECT_TRUE(visited(s.clip.skeleton.parents[j]));
+    }
+    if (mask & kGroupLeftArm) EXPECT_TRUE(visited(rig.arm_reference[0]));
+    if (mask & kGroupTrunk) EXPECT_TRUE(visited(rig.roles.pelvis));
+  }
+  // The legs need nothing of the trunk or the arms.
+  for (int j : rig.group_joints[4]) EXPECT_FALSE(std::count(rig.visit_joints[kGroupLeftLeg].begin(),
+                                                           rig.visit_joints[kGroupLeftLeg].end(), j));
+}
+
+// The contract the annealer relies on: after a one-parameter change, re-evaluating only the frames
+// of Influence().phase_intervals and the joints of Influence().groups reproduces a full evaluation;
+// with a channel cache, resampling only the channels of Influence().channels does too.
+TEST(WalkPoseJob, PartialReevaluationMatchesFullEvaluation) {
+  for (const std::string& name : {std::string("rigify_metarig.bvh"), std::string("cmu_like.bvh")}) {
+    const auto s = LoadBvhSkeleton(FixtureSkeleton(name));
+    const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+    const int K = 30, n = rig.joint_count;
+    std::vector<double> p = DefaultParams();
+    const Motion base = SynthesizeWalk(rig, p, 1, K, 30.0);
+    std::vector<WalkChannelSamples> base_cache(static_cast<size_t>(K));
+    {
+      Motion m = base;
+      WalkPoseJob job;
+      job.rig = &rig;
+      job.params = p.data();
+      job.frames_per_cycle = K;
+      job.output_frames = K;
+      job.out_translations = m.translations.data();
+      job.out_rotations = m.rotations.data();
+      job.channel_cache = base_cache.data();
+      ASSERT_TRUE(job.Run());
+      for (size_t i = 0; i < m.translations.size(); ++i) {
+        ASSERT_EQ(m.translations[i], base.translations[i]);
+        ASSERT_EQ(m.rotations[i].coeffs(), base.rotations[i].coeffs());
       }
+    }
+    std::mt19937_64 rng(5);
+    for (int trial = 0; trial < 80; ++trial) {
+      const int index = trial < 26 ? trial : int(rng() % kParamCount);
+      const ParamSpec& spec = Param(index);
+      std::vector<double> q = p;
+      q[size_t(index)] = spec.lower + 0.37 * (spec.upper - spec.lower);
+      const Motion full = SynthesizeWalk(rig, q, 1, K, 30.0);
+      const ParamInfluence inf = Influence(index);
+      for (bool cached : {false, true}) {
+        Motion partial = base;
+        std::vector<WalkChannelSamples> cache = base_cache;
+        std::vector<int> frames;
+        for (int f = 0; f < K; ++f)
+          if (inf.phase_intervals & (1u << FrameInterval(f, K))) frames.push_back(f);
+        WalkPoseJob job;
+        job.rig = &rig;
+        job.params = q.data();
+        job.frames_per_cycle = K;
+        job.frames = frames.data();
+        job.frame_count = int(frames.size());
+        job.groups = inf.groups;
+        job.output_frames = K;
+        job.out_translations = partial.translations.data();
+        job.out_rotations = partial.rotations.data();
+        if (cached) {
+          job.channel_cache = cache.data();
+          job.resample_channels = inf.channels;
+        }
+        ASSERT_TRUE(job.Run());
+        for (int f = 0; f < K; ++f)
+          for (int j = 0; j < n; ++j) {
+            const size_t i = size_t(f) * n + j;
+            ASSERT_LT((partial.translations[i] - full.translations[i]).norm(), 1e-12)
+                << name << " " << spec.name << (cached ? " cached" : "") << " frame " << f << " joint "
+                << s.clip.skeleton.names[size_t(j)];
+            ASSERT_LT(partial.rotations[i].angularDistance(full.rotations[i]), 1e-9)
+                << name << " " << spec.name << (cached ? " cached" : "") << " frame " << f << " joint "
+                << s.clip.skeleton.names[size_t(j)];
+          }
+      }
+    }
   }
 }
 
