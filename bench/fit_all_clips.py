@@ -1,6 +1,6 @@
 """Tunes the middle gait cycle of every shared clip with the CLI's default settings and prints the fit.
 
-    PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--threads 2] [--mocap ../shared/mocap]
+    PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--threads 2] [--budget N] [--mocap ../shared/mocap]
 
 One `walktune tune` process per clip (default budget and seed, 2 threads), timed from outside (wall
 time a user waits, interpreter start included); MPJPE and worst-joint error come from the written
@@ -23,6 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def main():
     parser = argparse.ArgumentParser(prog="fit_all_clips")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--budget", type=int, default=0, help="evaluations per clip (default: the CLI's)")
     parser.add_argument("--mocap", default=os.path.join(ROOT, "..", "shared", "mocap"))
     args = parser.parse_args()
     clips = sorted(glob.glob(os.path.join(args.mocap, "*.bvh")))
@@ -35,7 +36,8 @@ def main():
             out = os.path.join(tmp, os.path.basename(clip) + ".json")
             started = time.perf_counter()
             proc = subprocess.run([sys.executable, "-m", "walktune", "tune", clip, "-o", out,
-                                   "--threads", str(args.threads)], env=env, capture_output=True, text=True)
+                                   "--threads", str(args.threads)]
+                                  + (["--budget", str(args.budget)] if args.budget else []), env=env, capture_output=True, text=True)
             wall = time.perf_counter() - started
             if proc.returncode != 0:
                 print("%-40s failed (exit %d): %s" % (os.path.basename(clip), proc.returncode, (proc.stderr + proc.stdout).strip()[-300:]))

@@ -42,7 +42,9 @@ that shape the motion between two keys. `walktune params` prints the same table;
   leaves or arrives at twice the mean rate. Every ease in [-1, 1] keeps the timing monotone.
 - **Feet.** The feet are planned, not rotated: the left heel strikes at phase 0 on a footprint, stays
   there (exactly) until phase 0.5 and swings to the next footprint, `2 * step_length` ahead, lifting by
-  `foot_lift`, whose apex at `left_passing` is `step_height`. Legs are solved by analytic two-bone IK, and
+  `foot_lift`, whose apex at `left_passing` is `step_height`. While the foot pitches toes down it rolls
+  over its ball (the heel comes off the ground; the toe joint never goes below it), and that roll fades
+  out as the foot lifts into its swing. Legs are solved by analytic two-bone IK, and
   the pelvis is lowered smoothly wherever a planned foot would otherwise be out of reach. The gait
   analysis that measures MoCap measures `step_length` and `step_height` back from the generated walk.
 - **Units.** `leg_length` values are multiples of the skeleton's rest leg length (hip to knee plus knee

@@ -50,15 +50,15 @@ constexpr KeyRow kKeyRows[kKeyParamCount] = {
      "Outward swing of the ankle at passing (circumduction)."},
     {"heel_strike_pitch", ParamUnit::kDegrees, -10.0, 35.0, 12.0,
      "Foot pitch at its own contact, toes up positive."},
-    {"push_off_pitch", ParamUnit::kDegrees, -20.0, 15.0, -5.0,
+    {"push_off_pitch", ParamUnit::kDegrees, -45.0, 15.0, -5.0,
      "Foot pitch at the other foot's contact (late stance), toes up positive."},
-    {"swing_foot_pitch", ParamUnit::kDegrees, -30.0, 30.0, 5.0,
+    {"swing_foot_pitch", ParamUnit::kDegrees, -60.0, 30.0, 5.0,
      "Foot pitch at passing, toes up positive."},
     {"push_off_toe_bend", ParamUnit::kDegrees, -10.0, 50.0, 10.0,
      "Toe bend relative to the foot at the other foot's contact, toes up positive."},
-    {"pelvis_drop", ParamUnit::kLegLength, 0.0, 0.30, 0.10,
+    {"pelvis_drop", ParamUnit::kLegLength, -0.05, 0.30, 0.10,
      "How far the pelvis is below its rest height at contact."},
-    {"pelvis_bob", ParamUnit::kLegLength, 0.0, 0.08, 0.02,
+    {"pelvis_bob", ParamUnit::kLegLength, 0.0, 0.12, 0.02,
      "Pelvis rise from contact to passing."},
     {"pelvis_surge", ParamUnit::kLegLength, -0.06, 0.06, 0.01,
      "Pelvis ahead of steady progression at contact and behind it at passing."},
@@ -76,7 +76,7 @@ constexpr KeyRow kKeyRows[kKeyParamCount] = {
      "Chest counter-rotation against the pelvis at contact (opposite shoulder forward)."},
     {"spine_side_bend", ParamUnit::kDegrees, -10.0, 10.0, 1.5,
      "Chest bend toward the stance side at passing."},
-    {"head_pitch", ParamUnit::kDegrees, -25.0, 25.0, 0.0,
+    {"head_pitch", ParamUnit::kDegrees, -45.0, 25.0, 0.0,
      "Mean head pitch relative to the chest, nose down positive."},
     {"head_yaw", ParamUnit::kDegrees, -15.0, 15.0, 3.0,
      "Head yaw relative to the chest at contact, positive brings the leading-leg side forward."},
@@ -240,7 +240,7 @@ uint32_t ChannelGroups(int channel) {
     case kChFootProgress:
     case kChFootLift:
     case kChFootLateral: return kGroupRoot | legs;  // The reach limit lowers the pelvis.
-    case kChFootPitch:
+    case kChFootPitch: return kGroupRoot | legs;  // Heel off raises the ankle: the reach limit again.
     case kChToePitch: return legs;
     case kChPelvisSurge:
     case kChPelvisHeight:

@@ -17,6 +17,8 @@ constexpr double kDeg = M_PI / 180.0;
 // Planned feet are kept within this fraction of the leg's full reach: a knee that is never quite
 // straight keeps the IK's knee angle smooth (its derivative is infinite at full extension).
 constexpr double kReachFraction = 0.99;
+// Toe-down pitch over which the foot's roll over its ball sets in (see PlanFrame).
+constexpr double kRollOnsetRad = 3.0 * kDeg;
 // Width of the smooth minimum that lowers the pelvis to keep feet in reach, in leg lengths.
 constexpr double kReachSoftness = 0.02;
 

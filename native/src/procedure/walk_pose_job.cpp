@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "channel_curves.h"
@@ -67,8 +68,21 @@ void PlanFrame(const WalkRig& rig, const ChannelCurves& c, const double* p, doub
     const double lateral = c.Left(kChFootLateral, phase) * leg;
     f->ankle[s] = Eigen::Vector3d(-sigma * (half_width + lateral), base + 2.0 * L * progress,
                                   rig.ankle_height_m[s] + lift);
-    f->foot[s] = AxisAngle(c.Left(kChFootPitch, phase) * kDeg, X);
+    const double pitch = c.Left(kChFootPitch, phase) * kDeg;
+    f->foot[s] = AxisAngle(pitch, X);
     f->toe[s] = f->foot[s] * AxisAngle(c.Left(kChToePitch, phase) * kDeg, X);
+    const int toe_joint = rig.roles.side[s].toe;
+    if (toe_joint >= 0 && pitch < 0.0) {
+      // Toes down, the foot rolls over its ball (heel off) instead of pushing the toe into the ground.
+      // The roll sets in smoothly over the first few degrees, so the ankle starts moving without a
+      // velocity jump when the pitch passes zero, and fades out as the foot lifts into its swing.
+      const Eigen::Vector3d o = rig.faced_rest_positions[size_t(toe_joint)] -
+                                rig.faced_rest_positions[size_t(rig.roles.side[s].ankle)];
+      const double lift_rel = std::clamp(c.Left(kChFootLift, phase) / p[kStepHeight], 0.0, 1.0);
+      const double u = std::min(1.0, -pitch / procedure_internal::kRollOnsetRad);
+      const double onset = u * u * (3.0 - 2.0 * u);
+      f->ankle[s] += (onset * (1.0 - lift_rel)) * (o - f->foot[s] * o);
+    }
     if (!(groups & (s == 0 ? kGroupLeftArm : kGroupRightArm))) continue;
     procedure_internal::SetArmTargets(c, s, phase, f);
   }

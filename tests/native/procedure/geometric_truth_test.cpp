@@ -43,15 +43,25 @@ GridResult MeasureWalk(const testing::LoadedSkeleton& s, const WalkRig& rig, dou
     r.worst_length_error = std::max(r.worst_length_error, std::abs(step.step_length_m - length_m));
     r.worst_height_error = std::max(r.worst_height_error, std::abs(step.step_height_m - height_m));
   }
-  // Slide: horizontal travel of each ankle over each planned stance (phase [0, 0.5] of its own cycle).
+  // Slide: horizontal travel, over each planned stance (phase [0, 0.5] of its own cycle), of what the
+  // foot stands on: the ankle while the foot pitches toes up or is flat, the toe joint once it rolls
+  // over its ball (toes down).
   const int n = rig.joint_count;
   for (int side = 0; side < 2; ++side) {
-    const int ankle = rig.roles.side[side].ankle;
+    const int ankle = rig.roles.side[side].ankle, toe = rig.roles.side[side].toe;
     for (int start = side == 0 ? 0 : kFramesPerCycle / 2; start + kFramesPerCycle / 2 < m.frame_count;
          start += kFramesPerCycle) {
       const Eigen::Vector3d a = pos[size_t(start) * n + size_t(ankle)];
+      bool rolled = false;
+      Eigen::Vector3d t = Eigen::Vector3d::Zero();
       for (int f = start; f <= start + kFramesPerCycle / 2; ++f) {
-        const Eigen::Vector3d d = pos[size_t(f) * n + size_t(ankle)] - a;
+        const double pitch = ChannelCurve(p.data(), kChFootPitch, double(f - start) / kFramesPerCycle);
+        if (pitch < 0.0 && !rolled) {
+          rolled = true;
+          t = pos[size_t(f) * n + size_t(toe)];
+        }
+        const Eigen::Vector3d d = rolled ? Eigen::Vector3d(pos[size_t(f) * n + size_t(toe)] - t)
+                                         : Eigen::Vector3d(pos[size_t(f) * n + size_t(ankle)] - a);
         r.worst_slide = std::max(r.worst_slide, std::hypot(d.x(), d.y()));
       }
     }

@@ -26,7 +26,9 @@ bool AllFinite(const Motion& m) {
   return true;
 }
 
-// Every stance ankle is exactly on its footprint and the swing ankle follows the plan: the IK reaches.
+// Stance feet stay on their footprint and the IK reaches: while the foot pitches toes up or is flat
+// the ankle is exactly on the footprint; once it rolls over its ball (toes down past the roll's onset)
+// the toe joint is exactly where the flat foot put it, and within the roll's onset it is within 3 mm.
 void ExpectPlantedFeet(const WalkRig& rig, const std::vector<double>& p, const Motion& m, int K,
                        const std::string& what) {
   const auto pos = WorldPositions(*rig.skeleton, m);
@@ -34,7 +36,8 @@ void ExpectPlantedFeet(const WalkRig& rig, const std::vector<double>& p, const M
   const double L = p[kStepLength] * rig.leg_length_m;
   const double half_width = 0.5 * p[kStepWidth] * rig.leg_length_m;
   for (int s = 0; s < 2; ++s) {
-    const int ankle = rig.roles.side[s].ankle;
+    const int ankle = rig.roles.side[s].ankle, toe = rig.roles.side[s].toe;
+    const Eigen::Vector3d toe_offset = rig.faced_rest_positions[size_t(toe)] - rig.faced_rest_positions[size_t(ankle)];
     for (int f = 0; f < m.frame_count; ++f) {
       const double phase = double(f) / K - (s == 0 ? 0.0 : 0.5);
       const double local = phase - std::floor(phase);
@@ -42,9 +45,17 @@ void ExpectPlantedFeet(const WalkRig& rig, const std::vector<double>& p, const M
       const double cycle = std::floor(phase);
       const Eigen::Vector3d expected((s == 0 ? -1 : 1) * half_width, (s == 0 ? 0.0 : L) + 2.0 * L * cycle,
                                      rig.ankle_height_m[s]);
+      const double pitch = ChannelCurve(p.data(), kChFootPitch, local);
       const Eigen::Vector3d got = pos[size_t(f) * n + size_t(ankle)];
-      ASSERT_LT((got - expected).norm(), 1e-6) << what << " side " << s << " frame " << f << " got "
-                                              << got.transpose() << " expected " << expected.transpose();
+      const Eigen::Vector3d got_toe = pos[size_t(f) * n + size_t(toe)];
+      if (pitch >= 0.0) {
+        ASSERT_LT((got - expected).norm(), 1e-6) << what << " side " << s << " frame " << f << " got "
+                                                << got.transpose() << " expected " << expected.transpose();
+      } else {
+        const double tolerance = pitch <= -3.0 ? 1e-6 : 3e-3;
+        ASSERT_LT((got_toe - (expected + toe_offset)).norm(), tolerance)
+            << what << " side " << s << " frame " << f << " toe " << got_toe.transpose();
+      }
     }
   }
 }
