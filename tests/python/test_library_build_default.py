@@ -31,9 +31,23 @@ def mocap(tmp_path_factory):
 def built(mocap, tmp_path_factory):
     out = tmp_path_factory.mktemp("lib") / "lib.json"
     r = run_cli("library", "build-default", "--mocap", str(mocap), "-o", str(out), "--budget", "600",
-                "--max-cycles-per-clip", "2", "--max-mpjpe", "0.5", "--threads", "1")
+                "--max-cycles-per-clip", "2", "--max-mpjpe", "0.5", "--threads", "1",
+                "--consistency", "reference", "--no-neighbour-pass")
     assert r.returncode == 0, r.stderr
     return out, r.stdout
+
+
+def test_build_default_by_default_retunes_every_sample_from_its_neighbours(mocap, tmp_path):
+    # The shipped library's settings: cycles tuned from the defaults, then a neighbour pass.
+    out = tmp_path / "lib.json"
+    r = run_cli("library", "build-default", "--mocap", str(mocap), "-o", str(out), "--budget", "600",
+                "--max-cycles-per-clip", "2", "--max-mpjpe", "0.5", "--threads", "1")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert len(doc["samples"]) == 6
+    assert {s["fit"]["start"] for s in doc["samples"]} == {"neighbours"}
+    log = (tmp_path / "lib.log.txt").read_text()
+    assert "--consistency none --neighbour-pass" in log
 
 
 def test_build_default_writes_library_and_log(built):

@@ -72,15 +72,22 @@ def test_walk_with_the_default_library(native, clip):
     # Planted joints are where the footprints say, measured through the clip's own FK.
     positions = walk.model_positions()
     roles = native.map_roles(walk.joint_names, walk.parents)
+    # A foot that lands toes first (a library set with a negative heel-strike pitch, e.g. for high
+    # steps) plants only its toe; every inner footprint plants one of the two for a third of a step.
+    step_frames = result["frame_count"] / (len(result["footsteps"]) - 2)
     for f in result["footsteps"][1:-1]:
         side = 0 if f["foot"] == "L" else 1
         limb = roles["left" if side == 0 else "right"]
-        first, last = f["ankle_planted"]
-        ankle = np.asarray(f["position"]) + [0, 0, result["ankle_height_m"][side]]
-        assert np.abs(positions[first:last + 1, limb["ankle"]] - ankle).max() < 1e-6
-        first, last = f["toe_planted"]
-        toe = np.asarray(f["toe_position"]) + [0, 0, result["toe_height_m"][side]]
-        assert np.abs(positions[first:last + 1, limb["toe"]] - toe).max() < 1e-6
+        planted = 0
+        for joint, key, where, height in (("ankle", "ankle_planted", "position", "ankle_height_m"),
+                                          ("toe", "toe_planted", "toe_position", "toe_height_m")):
+            if not f[key]:
+                continue
+            first, last = f[key]
+            planted = max(planted, last - first + 1)
+            expected = np.asarray(f[where]) + [0, 0, result[height][side]]
+            assert np.abs(positions[first:last + 1, limb[joint]] - expected).max() < 1e-6
+        assert planted >= step_frames / 3
     assert path_walk.ground_height(result, [0.3, 1.0, 2.0]) == 0.0
 
 
@@ -123,12 +130,19 @@ def test_walk_cli_writes_bvh_and_footsteps(native, tmp_path):
     back = native.import_clip(raw)
     roles = native.map_roles(back.joint_names, back.parents)
     positions = back.model_positions()
+    checked = 0
     for f in doc["footsteps"][1:-1]:
         side = 0 if f["foot"] == "L" else 1
-        joint = roles["left" if side == 0 else "right"]["ankle"]
-        a, b = f["ankle_planted"]
-        expected = np.asarray(f["position"]) + [0, 0, doc["ankle_height_m"][side]]
-        assert np.abs(positions[a:b + 1, joint] - expected).max() < 2e-4  # BVH text precision.
+        for joint, key, where, height in (("ankle", "ankle_planted", "position", "ankle_height_m"),
+                                          ("toe", "toe_planted", "toe_position", "toe_height_m")):
+            if not f[key]:
+                continue
+            a, b = f[key]
+            expected = np.asarray(f[where]) + [0, 0, doc[height][side]]
+            j = roles["left" if side == 0 else "right"][joint]
+            assert np.abs(positions[a:b + 1, j] - expected).max() < 2e-4  # BVH text precision.
+            checked += 1
+    assert checked >= len(doc["footsteps"]) - 2
 
 
 def test_walk_cli_errors_name_the_field(tmp_path):

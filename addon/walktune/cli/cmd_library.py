@@ -2,7 +2,7 @@
 
     walktune library build P.json ... | DIR -o LIB.json [--merge-distance D]
     walktune library build-default --mocap DIR -o LIB.json [--budget N] [--seed S] [--threads T]
-                           [--max-cycles-per-clip K] [--max-mpjpe M] [--consistency reference|none] [--neighbour-pass]
+                           [--max-cycles-per-clip K] [--max-mpjpe M] [--consistency reference|none] [--[no-]neighbour-pass]
                            [--log LOG.txt]
     walktune library validate LIB.json [--json] [--mocap DIR ...] [--method barycentric|natural]
     walktune library query LIB.json --step-length L --step-height H [--leg-length M | --relative]
@@ -14,6 +14,7 @@ Lengths on the command line are metres; the library works in leg lengths, so a q
 values are leg lengths already.
 """
 
+import argparse
 import math
 import os
 
@@ -60,11 +61,13 @@ def register(subparsers):
                               % db.DEFAULT_MAX_CYCLES_PER_CLIP)
     default.add_argument("--max-mpjpe", type=float, default=None, metavar="M",
                          help="drop a tuned cycle whose MPJPE is above M metres (default %g)" % db.DEFAULT_MAX_MPJPE_M)
-    default.add_argument("--consistency", choices=db.CONSISTENCY_MODES, default="reference",
-                         help="reference (default): warm-start every cycle from a shared tuned reference set; "
-                              "none: tune each cycle from the defaults")
-    default.add_argument("--neighbour-pass", action="store_true",
-                         help="then re-tune every sample warm from the blend of the other samples at its site")
+    default.add_argument("--consistency", choices=db.CONSISTENCY_MODES, default=db.DEFAULT_CONSISTENCY,
+                         help="reference: warm-start every cycle from a shared tuned reference set; none: tune "
+                              "each cycle from the defaults (default %s)" % db.DEFAULT_CONSISTENCY)
+    default.add_argument("--neighbour-pass", action=argparse.BooleanOptionalAction,
+                         default=db.DEFAULT_NEIGHBOUR_PASS,
+                         help="then re-tune every sample warm from the blend of the other samples at its site "
+                              "(default %s)" % ("on" if db.DEFAULT_NEIGHBOUR_PASS else "off"))
     default.add_argument("--log", default=None, metavar="LOG.txt",
                          help="build log to write (default: beside -o, OUTPUT.log.txt)")
     default.add_argument("--compact", action="store_true", help="write the library without indentation")

@@ -48,6 +48,9 @@ WARM_OPTIONS = {"initial_acceptance": 0.1, "initial_step": 0.05}
 CHAINS = 4
 SIGNIFICANT_DIGITS = 6
 CONSISTENCY_MODES = ("reference", "none")
+# What the shipped library is built with: measured best by leave-one-out (docs/library.md).
+DEFAULT_CONSISTENCY = "none"
+DEFAULT_NEIGHBOUR_PASS = True
 
 
 def list_clips(mocap_dir):
@@ -217,9 +220,9 @@ def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_
     return out
 
 
-def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency="reference",
+def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
                   max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
-                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=False, warm_options=None):
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None):
     """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
 
     ``clip_names`` restricts the build to those file names of the folder (benches, tests).
