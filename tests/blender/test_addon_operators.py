@@ -185,7 +185,12 @@ def test_library_build_save_load_and_reopen(walk_clips, tmp_path):
     expected = sum(len(tuned_sets.load(bpy.data.objects[n])) for n in names)
     assert count == expected
     assert lengths[0] < 0.65 < lengths[1], "the two walks' step lengths should bracket 0.65 m"
-    assert heights[0] < heights[1]
+    # A sample sits at its tuned set's own step length and height (a 300-evaluation tune may leave the
+    # step height at its default, so the two walks need not differ in it).
+    for sample in doc["samples"]:
+        leg = sample["provenance"]["leg_length_m"]
+        assert sample["coordinates"]["step_height_m"] == pytest.approx(sample["parameters"]["step_height"] * leg)
+    assert 0.0 < heights[0] <= heights[1]
 
     out = str(tmp_path / "lib.json")
     assert bpy.ops.walktune.save_library(filepath=out) == {'FINISHED'}
