@@ -125,8 +125,17 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
   return e;
 }
 
-// Library (or default) parameters for one step, with the step's own length and height written in.
-std::vector<double> StepParams(const GaitLibraryIndex* library, double length_rel, double height_rel, bool* outside) {
+// Library (or default) parameters for a step of that length and height (metres), with the step's own
+// length and height written in, in leg lengths and within the parameters' bounds. A length or height
+// that is not a number (which the planner reports) asks for a plain walk.
+std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m, double height_m, double leg,
+                               bool* outside) {
+  double length_rel = std::clamp(length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
+  double height_rel = std::clamp(height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
+  if (!std::isfinite(length_rel) || !std::isfinite(height_rel)) {
+    length_rel = 0.8;
+    height_rel = 0.1;
+  }
   std::vector<double> v = DefaultParams();
   *outside = false;
   if (library != nullptr) {
@@ -189,10 +198,7 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
-    const double length_rel = std::clamp(s.step_length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
-    const double height_rel = std::clamp(s.step_height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
-    const bool finite = std::isfinite(length_rel) && std::isfinite(height_rel);
-    const std::vector<double> p = StepParams(library, finite ? length_rel : 0.8, finite ? height_rel : 0.1, &outside);
+    const std::vector<double> p = StepParams(library, s.step_length_m, s.step_height_m, leg, &outside);
     request.segment_step_widths_m.push_back(p[kStepWidth] * leg);
   }
   return PlanFootsteps(path, request);
@@ -239,9 +245,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
-    const double length_rel = std::clamp(st.step_length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
-    const double height_rel = std::clamp(st.step_height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
-    step_params[size_t(i - 1)] = StepParams(library, length_rel, height_rel, &st.outside_library);
+    step_params[size_t(i - 1)] = StepParams(library, st.step_length_m, st.step_height_m, leg, &st.outside_library);
     if (st.outside_library) ++outside_count;
     contact_time[size_t(i + 1)] = contact_time[size_t(i)] + st.seconds;
     walk.steps.push_back(st);
