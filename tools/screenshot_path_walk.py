@@ -155,10 +155,6 @@ def main():
     state = {"step": "setup", "tabs": 0}
     widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
-    def view3d():
-        window = bpy.context.window_manager.windows[0]
-        return (window,) + sidebar_clicks.largest_view3d(window)
-
     def walk_tab_drawn(ui):
         # Whether the Path Walk panel drew since the last call; the region is redrawn by the event
         # loop before the next timer step.
@@ -175,7 +171,7 @@ def main():
             _fail("failed")
 
     def advance():
-        window, area, region, ui = view3d()
+        window, area, region, ui = sidebar_clicks.main_view3d()
         if state["step"] == "setup":
             scene = bpy.context.scene
             settings = scene.walktune_path_walk

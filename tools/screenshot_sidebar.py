@@ -71,10 +71,6 @@ def main():
     state = {"step": "setup", "tabs": 0}
     widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
-    def view3d():
-        window = bpy.context.window_manager.windows[0]
-        return (window,) + sidebar_clicks.largest_view3d(window)
-
     def walk_tab_drawn(ui):
         # Whether the MoCap panel drew since the last call; the region is redrawn by the event loop
         # before the next timer step (wm.redraw_timer here crashes Blender 3.4 after a tab click).
@@ -92,7 +88,7 @@ def main():
             os._exit(1)
 
     def advance():
-        window, area, region, ui = view3d()
+        window, area, region, ui = sidebar_clicks.main_view3d()
         if state["step"] == "setup":
             for obj in list(bpy.data.objects):
                 bpy.data.objects.remove(obj)

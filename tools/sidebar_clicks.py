@@ -30,6 +30,14 @@ def largest_view3d(window):
     return area, region, ui
 
 
+def main_view3d():
+    """(window, area, WINDOW region, UI region) of the first window's largest 3D Viewport."""
+    import bpy
+
+    window = bpy.context.window_manager.windows[0]
+    return (window,) + largest_view3d(window)
+
+
 def close_splash(window):
     """Esc, for the splash screen --factory-startup shows, which would swallow the clicks."""
     window.event_simulate(type='ESC', value='PRESS', x=10, y=10)

@@ -66,16 +66,10 @@ def _run_in_window(result_path, clip_path):
             json.dump(report, f, indent=1)
         bpy.ops.wm.quit_blender()
 
-    def view3d():
-        window = bpy.context.window_manager.windows[0]
-        area, region, _ = sidebar_clicks.largest_view3d(window)
-        return window, area, region
-
     def redraw():
         # Asks for a sidebar redraw, which the event loop does before the next timer step.
         # (wm.redraw_timer right after a simulated tab click crashes Blender 3.4.)
-        _, area, _ = view3d()
-        next(r for r in area.regions if r.type == 'UI').tag_redraw()
+        sidebar_clicks.main_view3d()[3].tag_redraw()
 
     state = {"step": "import", "tabs": 0, "wait": 0}
 
@@ -87,7 +81,7 @@ def _run_in_window(result_path, clip_path):
             return None
 
     def advance():
-        window, area, region = view3d()
+        window, area, region, ui = sidebar_clicks.main_view3d()
         s = state["step"]
         report["steps"].append(s)
         if s == "import":
@@ -106,7 +100,6 @@ def _run_in_window(result_path, clip_path):
             draws.clear()
             redraw()
             # Until the Walk tab (the last one) is hit.
-            ui = next(r for r in area.regions if r.type == 'UI')
             sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1

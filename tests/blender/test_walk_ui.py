@@ -96,13 +96,8 @@ def _run_in_window(result_path):
             json.dump(report, f, indent=1)
         bpy.ops.wm.quit_blender()
 
-    def view3d():
-        window = bpy.context.window_manager.windows[0]
-        area, region, _ = sidebar_clicks.largest_view3d(window)
-        return window, area, region
-
     def redraw():
-        _, area, _ = view3d()
+        area = sidebar_clicks.main_view3d()[1]
         for region in area.regions:
             region.tag_redraw()
 
@@ -110,7 +105,7 @@ def _run_in_window(result_path):
         return bpy.context.temp_override(window=window, area=area, region=region)
 
     def advance():
-        window, area, region = view3d()
+        window, area, region, ui = sidebar_clicks.main_view3d()
         s = state["step"]
         report["steps"].append(s)
         if s == "setup":
@@ -127,7 +122,6 @@ def _run_in_window(result_path):
                 state["step"] = "segments"
                 return 0.1
             redraw()
-            ui = next(r for r in area.regions if r.type == 'UI')
             sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
