@@ -216,6 +216,24 @@ def _some(names, limit=8):
     return shown + (" and %d more" % (len(names) - limit) if len(names) > limit else "")
 
 
+def check_walk_fits(obj, walk_clip, rig, what, skeleton_name, made_by, error=RigError):
+    """Raises `error` unless `walk_clip` is a walk on `rig`'s skeleton, with frames, and every bone of
+    `rig` is still on `obj`. `what` names the object ("armature 'x'"), `skeleton_name` the skeleton
+    ("skeleton", "ORG- skeleton") and `made_by` the call that made `rig` (said when to call it again).
+    """
+    if list(walk_clip.joint_names) != list(rig.clip.joint_names) or list(walk_clip.parents) != list(rig.clip.parents):
+        raise error("%s: the walk is not on this rig's %s (%d joints, first %s; the rig has %d, first %s); "
+                    "generate it on %s(obj).clip" % (
+                        what, skeleton_name, walk_clip.joint_count, list(walk_clip.joint_names[:3]),
+                        rig.clip.joint_count, list(rig.clip.joint_names[:3]), made_by))
+    if walk_clip.frame_count < 1:
+        raise error("%s: the walk has no frames" % what)
+    missing = [n for n in rig.bone_names if obj.pose.bones.get(n) is None]
+    if missing:
+        raise error("%s has no bone %s (the rig changed since %s; call it again)" % (
+            what, ", ".join("'%s'" % n for n in missing[:5]), made_by))
+
+
 def rig_clip(obj, preset="auto"):
     """The walk skeleton of armature object `obj`: a RigSkeleton (clip, bone_names, roles, preset).
 

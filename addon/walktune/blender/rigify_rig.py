@@ -35,7 +35,8 @@ from ..native import _native
 from .fcurves import bone_path_prefix
 from .pose_channels import (continuous_quaternions, matrices_to_eulers, matrices_to_quaternions,
                             quaternions_to_matrices)
-from .rig_skeleton import KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object, map_roles_or_fail
+from .rig_skeleton import (KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object, check_walk_fits,
+                           map_roles_or_fail)
 
 PRESET = "rigify_generated"
 ORG_PREFIX = "ORG-"
@@ -586,16 +587,7 @@ def _check_walk(obj, walk_clip, rig):
     if not isinstance(rig, RigSkeleton) or rig.kind != KIND_RIGIFY_GENERATED:
         raise RigError("generated Rigify rig '%s': expected the skeleton from rigify_rig.walk_skeleton, got %r" % (
             obj.name, rig))
-    if list(walk_clip.joint_names) != list(rig.clip.joint_names) or list(walk_clip.parents) != list(rig.clip.parents):
-        raise RigError("generated Rigify rig '%s': the walk is not on this rig's ORG- skeleton (%d joints; the "
-                       "rig has %d); generate it on walk_skeleton(obj).clip" % (
-                           obj.name, walk_clip.joint_count, rig.clip.joint_count))
-    if walk_clip.frame_count < 1:
-        raise RigError("generated Rigify rig '%s': the walk has no frames" % obj.name)
-    missing = [n for n in rig.bone_names if obj.pose.bones.get(n) is None]
-    if missing:
-        raise RigError("generated Rigify rig '%s' has no bone %s (it changed since walk_skeleton; call it again)" % (
-            obj.name, ", ".join("'%s'" % n for n in missing[:5])))
+    check_walk_fits(obj, walk_clip, rig, "generated Rigify rig '%s'" % obj.name, "ORG- skeleton", "walk_skeleton")
     anim = obj.animation_data
     if anim is not None and anim.use_tweak_mode:
         raise RigError("generated Rigify rig '%s' is in NLA tweak mode; leave it (Tab in the NLA editor) first" %

@@ -23,7 +23,8 @@ import numpy as np
 
 from ..native import _native
 from . import fcurves, pose_channels
-from .rig_skeleton import KIND_ARMATURE, KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object
+from .rig_skeleton import (KIND_ARMATURE, KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object,
+                           check_walk_fits)
 
 # On the Action: what the last bake wrote (JSON). On the rig object: the walk Action, the action it
 # replaced and whether that one had a fake user before (so remove_walk can put things back).
@@ -121,17 +122,7 @@ def _check_walk(obj, walk_clip, rig):
     if not isinstance(rig, RigSkeleton):
         raise BakeError("armature '%s': expected the RigSkeleton from rig_clip, got %s" % (
             obj.name, type(rig).__name__))
-    if list(walk_clip.joint_names) != list(rig.clip.joint_names) or list(walk_clip.parents) != list(rig.clip.parents):
-        raise BakeError("armature '%s': the walk is not on this rig's skeleton (%d joints, first %s; the rig "
-                        "has %d, first %s); generate it on rig_clip(obj).clip" % (
-                            obj.name, walk_clip.joint_count, list(walk_clip.joint_names[:3]),
-                            rig.clip.joint_count, list(rig.clip.joint_names[:3])))
-    if walk_clip.frame_count < 1:
-        raise BakeError("armature '%s': the walk has no frames" % obj.name)
-    missing = [n for n in rig.bone_names if obj.pose.bones.get(n) is None]
-    if missing:
-        raise BakeError("armature '%s' has no bone %s (the rig changed since rig_clip; call it again)" % (
-            obj.name, ", ".join("'%s'" % n for n in missing[:5])))
+    check_walk_fits(obj, walk_clip, rig, "armature '%s'" % obj.name, "skeleton", "rig_clip", BakeError)
     for label, values in (("translations", walk_clip.translations), ("rotations", walk_clip.rotations)):
         if not np.all(np.isfinite(values)):
             raise BakeError("armature '%s': the walk's %s are not all finite" % (obj.name, label))
