@@ -38,8 +38,9 @@ that shape the motion between two keys. `walktune params` prints the same table;
 - **In-betweens.** Between two keys a channel follows a monotone cubic (Fritsch-Butland slopes, so it
   never leaves the range of its two keys), reparametrised by the interval's timing curve: a cubic
   Hermite on [0, 1] with end slopes `1 - ease_out` and `1 - ease_in`. Ease 0 (the default) is linear
-  timing, which leaves the motion free of velocity jumps at the keys; ease 1 stops at the key; ease -1
-  leaves or arrives at twice the mean rate. Every ease in [-1, 1] keeps the timing monotone.
+  timing, which leaves the motion free of velocity jumps at the keys; ease 1 stops at the key; ease -2
+  leaves or arrives at three times the mean rate. Every ease in [-2, 1] keeps the timing monotone (end
+  slopes in [0, 3], the square where a cubic Hermite on a unit rise is monotone).
 - **Feet.** The feet are planned, not rotated: the left heel strikes at phase 0 on a footprint, stays
   there (exactly) until phase 0.5 and swings to the next footprint, `2 * step_length` ahead, lifting by
   `foot_lift`, whose apex at `left_passing` is `step_height`. While the foot pitches toes down it rolls
@@ -47,6 +48,9 @@ that shape the motion between two keys. `walktune params` prints the same table;
   out as the foot lifts into its swing. Legs are solved by analytic two-bone IK, and
   the pelvis is lowered smoothly wherever a planned foot would otherwise be out of reach. The gait
   analysis that measures MoCap measures `step_length` and `step_height` back from the generated walk.
+- **Body.** The pelvis advances steadily, `pelvis_lead` ahead of the stance ankle at mid-stance, plus
+  the pelvis channels' offsets. The head keeps facing the walking direction: its yaw channel turns it
+  back by the chest's yaw (`spine_twist` minus `pelvis_yaw` at the contacts), with its own timings.
 - **Units.** `leg_length` values are multiples of the skeleton's rest leg length (hip to knee plus knee
   to ankle, mean of both sides), so a parameter set fits every character; `deg` are degrees;
   `fraction` is a fraction of the stride; `ease` is the dimensionless ease above.
@@ -69,7 +73,7 @@ that shape the motion between two keys. `walktune params` prints the same table;
 ## Timing parameters
 
 Named `<channel>_ease_out_<key>` (leaving `<key>`) and `<channel>_ease_in_<key>` (arriving at `<key>`).
-All have unit `ease`, bounds [-1, 1] and default 0.
+All have unit `ease`, bounds [{ease_lower}, {ease_upper}] and default 0.
 
 | # | name | channel | interval | ease |
 |---|---|---|---|---|
@@ -82,7 +86,7 @@ CHANNEL_DRIVES = {
     "foot_lateral": "outward swing of the ankle (legs by IK)",
     "foot_pitch": "ankle joint (foot orientation)",
     "toe_pitch": "toe joint",
-    "pelvis_surge": "pelvis forward offset (root translation)",
+    "pelvis_surge": "pelvis forward offset (root translation), added to `pelvis_lead`",
     "pelvis_height": "pelvis height (root translation), lowered further to keep the feet in reach",
     "pelvis_sway": "pelvis lateral offset (root translation)",
     "pelvis_yaw": "pelvis rotation about the vertical",
@@ -92,7 +96,7 @@ CHANNEL_DRIVES = {
     "spine_twist": "spine chain, shared evenly",
     "spine_side_bend": "spine chain, shared evenly",
     "head_pitch": "neck chain and head, shared evenly (head relative to chest)",
-    "head_yaw": "neck chain and head, shared evenly",
+    "head_yaw": "neck chain and head, shared evenly; keys from `spine_twist` and `pelvis_yaw`",
     "shoulder_swing": "upper arm (and with it forearm and hand)",
     "shoulder_abduction": "upper arm",
     "elbow_flex": "forearm",
@@ -115,7 +119,8 @@ def render(table, channels, keys):
         r["index"], r["name"], r["channel"], keys[r["interval"]], keys[(r["interval"] + 1) % len(keys)], r["ease"])
         for r in timing_rows)
     return INTRO.format(count=len(table), keys=len(key_rows), timing=len(timing_rows), channels=len(channels),
-                        channel_rows=channel_rows, key_rows=key_text, timing_rows=timing_text)
+                        channel_rows=channel_rows, key_rows=key_text, timing_rows=timing_text,
+                        ease_lower=num(timing_rows[0]["lower"]), ease_upper=num(timing_rows[0]["upper"]))
 
 
 def generate():

@@ -95,7 +95,7 @@ def _write_raw(tmp_path, doc, name="bad.json"):
     (lambda d: d["parameters"].update(step_height=float("nan")), "parameters.step_height", "finite"),
     (lambda d: d["parameters"].update(step_height="tall"), "parameters.step_height", "number"),
     (lambda d: d["parameters"].update(step_length=9.0), "parameters.step_length", "bounds"),
-    (lambda d: d["parameters"].update(elbow_flex_ease_in_right_passing=-1.5),
+    (lambda d: d["parameters"].update(elbow_flex_ease_in_right_passing=-2.5),
      "parameters.elbow_flex_ease_in_right_passing", "bounds"),
     (lambda d: d.pop("coordinates"), "coordinates", "missing"),
     (lambda d: d["coordinates"].update(step_height_m=-0.1), "coordinates.step_height_m", "> 0"),

@@ -380,7 +380,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       }
     }
 
-    // Body: carried along the path between the two footprints of the step, at their mean ground height.
+    // Body: carried along the path between the two footprints of the step (the pelvis lead ahead of
+    // their midpoint), at their mean ground height.
     const double mid_a = 0.5 * (F[size_t(step - 1)].arc_m + F[size_t(step)].arc_m);
     const double mid_b = 0.5 * (F[size_t(step)].arc_m + F[size_t(step + 1)].arc_m);
     const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
@@ -392,7 +393,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
     const Eigen::Vector2d centre = path.At(arc).position.head<2>() +
                                    LeftOf(heading) * (curves.Value(kChPelvisSway, phase) * leg) +
-                                   DirectionOf(heading) * (curves.Value(kChPelvisSurge, phase) * leg);
+                                   DirectionOf(heading) * ((curves.Value(kChPelvisSurge, phase) + params[kPelvisLead]) * leg);
     Eigen::Vector3d pelvis(centre.x(), centre.y(),
                            ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +
                                curves.Value(kChPelvisHeight, phase) * leg);

@@ -119,7 +119,14 @@ void ChannelKeys(const double* p, int channel, double out[kKeyCount]) {
       set(a, b, a, b);
       break;
     }
-    case kChHeadYaw: set(p[kHeadYaw], 0, -p[kHeadYaw], 0); break;
+    // The head keeps facing the walking direction: it turns back by the chest's yaw (pelvis yaw plus
+    // spine twist, which turns the other way). Fits of the 22 CMU clips gained nothing from a free head
+    // yaw amplitude, and a head that swings with the shoulders looks wrong.
+    case kChHeadYaw: {
+      const double facing = p[kSpineTwist] - p[kPelvisYaw];
+      set(facing, 0, -facing, 0);
+      break;
+    }
     case kChShoulderSwing:
       set(p[kArmForward] - p[kArmSwing], p[kArmForward], p[kArmForward] + p[kArmSwing], p[kArmForward]);
       break;

@@ -62,6 +62,8 @@ constexpr KeyRow kKeyRows[kKeyParamCount] = {
      "Pelvis rise from contact to passing."},
     {"pelvis_surge", ParamUnit::kLegLength, -0.06, 0.06, 0.01,
      "Pelvis ahead of steady progression at contact and behind it at passing."},
+    {"pelvis_lead", ParamUnit::kLegLength, -0.10, 0.15, 0.01,
+     "Pelvis ahead of the stance ankle at mid-stance: the trunk carried forward over the feet."},
     {"pelvis_sway", ParamUnit::kLegLength, -0.02, 0.10, 0.025,
      "Lateral pelvis shift toward the stance foot at passing."},
     {"pelvis_yaw", ParamUnit::kDegrees, -8.0, 20.0, 5.0,
@@ -78,8 +80,6 @@ constexpr KeyRow kKeyRows[kKeyParamCount] = {
      "Chest bend toward the stance side at passing."},
     {"head_pitch", ParamUnit::kDegrees, -45.0, 25.0, 0.0,
      "Mean head pitch relative to the chest, nose down positive."},
-    {"head_yaw", ParamUnit::kDegrees, -15.0, 15.0, 3.0,
-     "Head yaw relative to the chest at contact, positive brings the leading-leg side forward."},
     {"arm_swing", ParamUnit::kDegrees, 0.0, 60.0, 18.0,
      "Arm swing amplitude about the shoulder; each arm swings opposite to its leg."},
     {"arm_forward", ParamUnit::kDegrees, -20.0, 30.0, 5.0,
@@ -110,7 +110,7 @@ std::vector<ParamSpec> BuildTable() {
         descriptions.push_back(std::string("Ease of ") + kChannelNames[c] +
                                (in ? " arriving at " : " leaving ") + key + " (interval " +
                                kKeyNames[i] + " to " + kKeyNames[(i + 1) % kKeyCount] +
-                               "); 0 linear, 1 stops at the key, -1 twice the mean rate.");
+                               "); 0 linear, 1 stops at the key, -2 three times the mean rate.");
         table.push_back({names.back().c_str(), ParamKind::kTiming, ParamUnit::kEase, kEaseMin, kEaseMax,
                          0.0, descriptions.back().c_str(), c, i, in == 1});
       }
@@ -135,15 +135,16 @@ uint32_t KeyParamChannels(int k) {
     case kPelvisDrop:
     case kPelvisBob: return bit(kChPelvisHeight);
     case kPelvisSurge: return bit(kChPelvisSurge);
+    // A constant added to the pelvis progression where the surge channel is read.
+    case kPelvisLead: return bit(kChPelvisSurge);
     case kPelvisSway: return bit(kChPelvisSway);
-    case kPelvisYaw: return bit(kChPelvisYaw);
+    case kPelvisYaw: return bit(kChPelvisYaw) | bit(kChHeadYaw);
     case kPelvisRoll: return bit(kChPelvisRoll) | bit(kChShoulderAbduction);
     case kPelvisTilt: return bit(kChPelvisTilt) | bit(kChSpinePitch) | bit(kChHeadPitch);
     case kSpineLean: return bit(kChSpinePitch);
-    case kSpineTwist: return bit(kChSpineTwist);
+    case kSpineTwist: return bit(kChSpineTwist) | bit(kChHeadYaw);
     case kSpineSideBend: return bit(kChSpineSideBend) | bit(kChShoulderAbduction);
     case kHeadPitch: return bit(kChHeadPitch);
-    case kHeadYaw: return bit(kChHeadYaw);
     case kArmSwing: return bit(kChShoulderSwing) | bit(kChClavicleSwing);
     case kArmForward: return bit(kChShoulderSwing);
     case kArmAbduction: return bit(kChShoulderAbduction);

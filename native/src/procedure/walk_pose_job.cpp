@@ -113,11 +113,12 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
     procedure_internal::SetArmTargets(left, s, f);
   }
 
-  // Pelvis: steady progression (over the left ankle at left mid-stance) plus the channel offsets.
+  // Pelvis: steady progression (the lead ahead of the left ankle at left mid-stance) plus the channel
+  // offsets.
   Eigen::Quaterniond yaw_rotation;
   f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation);
   Eigen::Vector3d pelvis(-v.centre[kChPelvisSway] * leg,
-                         2.0 * L * time - 0.5 * L + v.centre[kChPelvisSurge] * leg,
+                         2.0 * L * time - 0.5 * L + (v.centre[kChPelvisSurge] + p[kPelvisLead]) * leg,
                          rig.rest_pelvis_height_m + v.centre[kChPelvisHeight] * leg);
   procedure_internal::LimitPelvisReach(rig, f->pelvis_delta, f->ankle, &pelvis);
   f->pelvis = pelvis;

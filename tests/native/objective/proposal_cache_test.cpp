@@ -80,7 +80,7 @@ TEST(ProposalCache, ARejectedProposalLeavesNoTrace) {
   const int sets[][3] = {{TimingParamIndex(kChElbowFlex, 0, false), -1, -1},
                          {TimingParamIndex(kChFootPitch, 3, true), TimingParamIndex(kChShoulderSwing, 1, true), -1},
                          {TimingParamIndex(kChPelvisSway, 2, false), kArmSwing, -1},
-                         {kStepLength, kHeadYaw, TimingParamIndex(kChWristFlex, 2, true)}};
+                         {kStepLength, kPelvisLead, TimingParamIndex(kChWristFlex, 2, true)}};
   for (const auto& set : sets) {
     int indices[3], count = 0;
     double values[3];

@@ -49,6 +49,7 @@ enum KeyParam : int {
   kPelvisDrop,          // Pelvis lowered from its rest height at contact (leg lengths).
   kPelvisBob,           // Pelvis rise from contact to passing (leg lengths).
   kPelvisSurge,         // Pelvis ahead of steady progression at contact, behind at passing (leg lengths).
+  kPelvisLead,          // Pelvis ahead of the stance ankle at mid-stance (leg lengths).
   kPelvisSway,          // Pelvis shift toward the stance foot at passing (leg lengths).
   kPelvisYaw,           // Pelvis rotation bringing the leading hip forward at contact (degrees).
   kPelvisRoll,          // Pelvis drop on the swing side at passing (degrees).
@@ -57,7 +58,6 @@ enum KeyParam : int {
   kSpineTwist,          // Chest counter-rotation against the pelvis at contact (degrees).
   kSpineSideBend,       // Chest bend toward the stance side at passing (degrees).
   kHeadPitch,           // Head pitch relative to the chest, nose down positive (degrees).
-  kHeadYaw,             // Head yaw relative to the chest at contact, leading side forward (degrees).
   kArmSwing,            // Arm swing amplitude about the shoulder (degrees).
   kArmForward,          // Mean forward angle of the swinging arm (degrees).
   kArmAbduction,        // Arm held out from the trunk (degrees).
