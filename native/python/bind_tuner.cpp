@@ -205,6 +205,17 @@ void BindTuner(py::module_& m) {
           py::arg("indices"), py::arg("values"),
           "Value with a few parameters changed, re-evaluating only what they influence; the state is kept.")
       .def("accept", &WalkObjective::Accept, "Makes the last proposal the current state.")
+      .def(
+          "hold",
+          [](WalkObjective& o, const std::string& name, double value) {
+            const int i = FindParam(name);
+            if (i < 0) throw py::value_error("hold: no parameter named '" + name + "'");
+            py::gil_scoped_release release;
+            o.Hold(i, value);
+          },
+          py::arg("name"), py::arg("value"),
+          "Holds a parameter at a value: its lower and upper bounds become the value (anneal leaves it "
+          "there; clones keep it) and the state is reset with it.")
       .def("report", [](const WalkObjective& o) { return ReportDict(o); },
            "Fit of the current state: objective, mpjpe_m, max_joint_error_m, worst_joint, peak_error_m, "
            "joint_errors_m.")
@@ -313,8 +324,8 @@ void BindTuner(py::module_& m) {
       py::arg("feet") = 3.0, py::arg("hands") = 2.0, py::arg("per_joint") = std::vector<double>(),
       "The objective of one cycle of a ClipFit, its state at the default parameters.");
 
-  m.def("default_cycle", [](const ClipFit& f) { return int(f.gait.cycles.size()) / 2; },
-        "The cycle tuned when none is named: the middle one, away from gait initiation and termination.");
+  m.def("default_cycle", [](const ClipFit& f) { return SteadiestCycle(f); },
+        "The cycle tuned when none is named: the steadiest, whose last pose repeats its first most closely.");
 
   py::class_<CancelFlag, std::shared_ptr<CancelFlag>>(m, "CancelFlag", "Set it to stop a running anneal.")
       .def(py::init<>())

@@ -100,3 +100,22 @@ def test_a_failing_progress_callback_stops_the_run_and_raises(objective):
     with pytest.raises(RuntimeError, match="callback failed"):
         _native.anneal(objective, objective.state.copy(), max_evaluations=100000, progress=progress,
                        progress_hz=1000.0, options={"exchange_interval": 100})
+
+
+def test_hold_keeps_a_parameter_through_an_anneal_and_names_bad_input():
+    from walktune.cli.common import load_clip
+    from walktune.native import _native
+
+    fit = _native.prepare_clip_fit(load_clip(shared_clip_path("cmu_02_01_walk.bvh")))
+    objective = _native.make_cycle_objective(fit, _native.default_cycle(fit))
+    names = objective.parameter_names
+    i = names.index("pelvis_lead")
+    objective.hold("pelvis_lead", 0.05)
+    assert objective.lower[i] == objective.upper[i] == objective.state[i] == 0.05
+    result = _native.anneal(objective, objective.state.copy(), seed=3, threads=1, max_evaluations=3000)
+    assert result["best_x"][i] == 0.05
+    assert result["best_f"] < objective(np.asarray(_native.default_params()))
+    with pytest.raises(ValueError, match="no parameter named 'pelvis_leed'"):
+        objective.hold("pelvis_leed", 0.0)
+    with pytest.raises(_native.Error, match="pelvis_lead"):
+        objective.hold("pelvis_lead", 1.0)

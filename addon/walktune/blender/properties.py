@@ -41,7 +41,7 @@ def _cycle_items(_self, context):
     obj = getattr(context, "active_object", None) if context is not None else None
     info = clip_info.load(obj) if obj is not None and obj.type == 'ARMATURE' else None
     cycles = ((info or {}).get("gait") or {}).get("cycles") or []
-    items = [("-1", "Middle Cycle", "The middle gait cycle of the clip, away from starting and stopping", 0)]
+    items = [("-1", "Steadiest Cycle", "The gait cycle whose last pose repeats its first most closely (not starting, stopping or turning)", 0)]
     for index, cycle in enumerate(cycles):
         start = clip_info.scene_frame(info, cycle["start_frame"])
         end = clip_info.scene_frame(info, cycle["end_frame"])

@@ -69,7 +69,7 @@ class WALKTUNE_OT_tune(bpy.types.Operator):
     bl_options = {'REGISTER', 'UNDO'}
 
     armature: StringProperty(name="Armature", description="Armature to tune (empty: the active object)")
-    cycle: IntProperty(name="Cycle", description="Gait cycle to tune; -1 tunes the middle one", default=-1, min=-1)
+    cycle: IntProperty(name="Cycle", description="Gait cycle to tune; -1 tunes the steadiest one", default=-1, min=-1)
     all_cycles: BoolProperty(name="All Cycles", description="Tune every gait cycle of the clip", default=False)
     budget: IntProperty(name="Budget", description="Evaluations per cycle; 0 uses the add-on preference",
                         default=0, min=0)

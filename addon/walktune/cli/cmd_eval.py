@@ -2,7 +2,7 @@
 
 Reports eq. 1's objective, the MPJPE (mean per-joint position error) and the worst joint, for the
 parameter set and for the default parameters, on the cycle the set was tuned on when the file's
-provenance names this clip (same file name and cycle frames), else on --cycle or the middle cycle.
+provenance names this clip (same file name and cycle frames), else on --cycle or the steadiest cycle.
 """
 
 import os
@@ -22,7 +22,7 @@ def register(subparsers):
     parser.add_argument("clip", metavar="CLIP.bvh", help="BVH clip")
     parser.add_argument("--cycle", type=int, default=None, metavar="K",
                         help="gait cycle to compare with (default: the file's own cycle when it comes from "
-                             "this clip, else the middle cycle)")
+                             "this clip, else the steadiest cycle)")
     parser.add_argument("--frames-per-cycle", type=int, default=DEFAULT_FRAMES_PER_CYCLE, metavar="K",
                         help="frames the cycle is resampled to (default %d)" % DEFAULT_FRAMES_PER_CYCLE)
     parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default auto)")

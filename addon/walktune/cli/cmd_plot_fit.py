@@ -26,7 +26,7 @@ def register(subparsers):
     parser.add_argument("clip", metavar="CLIP.bvh", help="BVH clip the set was tuned on")
     parser.add_argument("-o", "--output", required=True, metavar="FIG.png", help="image to write (PNG, SVG, PDF)")
     parser.add_argument("--cycle", type=int, default=None, metavar="K",
-                        help="gait cycle (default: the file's own cycle, else the middle one)")
+                        help="gait cycle (default: the file's own cycle, else the steadiest one)")
     parser.add_argument("--frames-per-cycle", type=int, default=DEFAULT_FRAMES_PER_CYCLE, metavar="K")
     parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default auto)")
     parser.add_argument("--dpi", type=int, default=120)

@@ -1,5 +1,8 @@
 #include "walktune/objective/clip_fit.h"
 
+#include <cmath>
+#include <limits>
+
 #include "walktune/anim/local_to_model_job.h"
 #include "walktune/error.h"
 
@@ -24,6 +27,38 @@ ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset,
   if (fit.gait.cycles.empty())
     throw Error(clip.source, 0, "no complete gait cycle (heel strike to heel strike of one foot) was found");
   return fit;
+}
+
+int SteadiestCycle(const ClipFit& fit) {
+  const int J = fit.skeleton.joint_count();
+  const int n = int(fit.gait.cycles.size());
+  int best = -1;
+  double best_defect = std::numeric_limits<double>::infinity();
+  int best_offset = 0;
+  for (int c = 0; c < n; ++c) {
+    const GaitCycle& cycle = fit.gait.cycles[size_t(c)];
+    if (cycle.start_frame < 0 || cycle.end_frame >= fit.frame_count || cycle.end_frame <= cycle.start_frame) continue;
+    bool other_foot = false;
+    for (const FootContact& contact : fit.gait.contacts)
+      other_foot = other_foot || (contact.foot != cycle.foot && contact.start_frame > cycle.start_frame &&
+                                  contact.start_frame < cycle.end_frame);
+    if (!other_foot) continue;
+    const Eigen::Vector3d* a = &fit.world_positions[size_t(cycle.start_frame) * J];
+    const Eigen::Vector3d* b = &fit.world_positions[size_t(cycle.end_frame) * J];
+    const int ankle = fit.roles.limb(cycle.foot).ankle;
+    const Eigen::Vector3d stride = b[ankle] - a[ankle];
+    double defect = 0.0;
+    for (int j = 0; j < J; ++j) defect += (b[j] - a[j] - stride).norm();
+    defect /= J;
+    // Within a tenth of a millimetre counts as a tie: then the cycle nearer the middle wins.
+    const int offset = std::abs(c - n / 2);
+    if (defect < best_defect - 1e-4 || (std::abs(defect - best_defect) <= 1e-4 && offset < best_offset)) {
+      best = c;
+      best_defect = defect;
+      best_offset = offset;
+    }
+  }
+  return best >= 0 ? best : n / 2;
 }
 
 std::unique_ptr<WalkObjective> MakeCycleObjective(const ClipFit& fit, int cycle_index,

@@ -76,9 +76,19 @@ CycleTarget PrepareCycleTarget(const Skeleton& skeleton, const RoleMap& roles,
   t.leg_length_m = gait.leg_length_m > 0 ? gait.leg_length_m : LegLength(skeleton, roles);
   t.heading_rad = std::atan2(-forward.x(), forward.y());
 
-  // Lateral origin between the footprints; forward origin and ground at the starting footprint.
+  // The origin is where the procedure's footprints put it, with the two feet weighed equally. The
+  // procedure's feet are symmetric: the left footprint at y = 0, the right half a stride ahead, both on
+  // z = 0, midway laterally. A subject's are not quite: one step is a little longer than the other, one
+  // ankle sits a little higher. Anchoring the frame on the cycle foot alone would hand all of that to
+  // the other foot, and a cycle of the right foot and one of the left cut from the same walk would see
+  // the body in different places relative to their origins. So each coordinate is split between the
+  // feet: laterally the midpoint, forward the mean of the cycle foot's footprint and the other foot's
+  // moved back half a stride, and the ground the mean of the two.
   const double lateral_mid = 0.5 * (right.dot(first->position) + right.dot(other->position));
-  t.origin = first->position + right * (lateral_mid - right.dot(first->position));
+  const double forward_mid = 0.5 * (forward.dot(first->position) + forward.dot(other->position) - 0.5 * stride_m);
+  const double ground = 0.5 * (first->position.z() + other->position.z());
+  t.origin = Eigen::Vector3d(right.x() * lateral_mid + forward.x() * forward_mid,
+                             right.y() * lateral_mid + forward.y() * forward_mid, ground);
 
   int steps = 0;
   for (const Step& s : gait.steps)

@@ -163,6 +163,8 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
   // The step length also moves the walking frame's progression, which every joint is measured in.
   d->groups_of[kStepLength] = kAllGroups;
   d->intervals_of[kStepLength] = (1u << kIntervalCount) - 1;
+  lower_ = d->lower;
+  upper_ = d->upper;
   data_ = std::move(d);
   fk_ = &BestFkKernel();
 
@@ -177,8 +179,19 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
   Reset(DefaultParams());
 }
 
-const std::vector<double>& WalkObjective::lower() const { return data_->lower; }
-const std::vector<double>& WalkObjective::upper() const { return data_->upper; }
+const std::vector<double>& WalkObjective::lower() const { return lower_; }
+const std::vector<double>& WalkObjective::upper() const { return upper_; }
+
+void WalkObjective::Hold(int index, double value) {
+  const ParamSpec& p = Param(index);
+  if (!(value >= p.lower && value <= p.upper))
+    throw Error(std::string("hold: parameter '") + p.name + "' = " + std::to_string(value) +
+                " is outside its bounds [" + std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]");
+  lower_[size_t(index)] = upper_[size_t(index)] = value;
+  std::vector<double> x = x_;
+  x[size_t(index)] = value;
+  Reset(x);
+}
 const CycleTarget& WalkObjective::target() const { return data_->target; }
 const Skeleton& WalkObjective::skeleton() const { return data_->skeleton; }
 const std::vector<double>& WalkObjective::weights() const { return data_->weights; }

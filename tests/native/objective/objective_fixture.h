@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "test_paths.h"
 #include "walktune/bvh/bvh_reader.h"
+#include "../procedure/procedure_fixtures.h"
+#include "walktune/gait/gait_analysis.h"
 #include "walktune/objective/clip_fit.h"
+#include "walktune/procedure/walk_procedure.h"
 
 namespace walktune::testing {
 
@@ -25,5 +29,26 @@ inline const ClipFit& SharedClipFit(const std::string& name = "cmu_02_01_walk.bv
 }
 
 inline int MiddleCycle(const ClipFit& fit) { return int(fit.gait.cycles.size()) / 2; }
+
+// A generated walk on the CMU-named fixture (exactly periodic: `cycles` cycles of `frames_per_cycle`
+// frames at 120 fps) prepared for fitting; `edit` may change its world positions before the gait
+// analysis runs.
+inline ClipFit GeneratedWalkFit(int cycles, int frames_per_cycle,
+                                const std::function<void(ClipFit&)>& edit = nullptr) {
+  const auto s = LoadBvhSkeleton(FixtureSkeleton("cmu_like.bvh"));
+  const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
+  const Motion m = SynthesizeWalk(rig, DefaultParams(), cycles, frames_per_cycle, 120.0);
+  ClipFit fit;
+  fit.skeleton = s.clip.skeleton;
+  fit.roles = s.roles;
+  fit.frame_count = m.frame_count;
+  fit.fps = m.fps;
+  fit.world_positions = WorldPositions(fit.skeleton, m);
+  if (edit) edit(fit);
+  GaitOptions options;
+  options.first_frame = 0;
+  fit.gait = AnalyzeGait(fit.skeleton, fit.roles, fit.world_positions, fit.frame_count, fit.fps, options);
+  return fit;
+}
 
 }  // namespace walktune::testing

@@ -15,7 +15,7 @@ def add_arguments(parser):
     which.add_argument("--all", action="store_true", help="tune every armature imported with walktune")
     cycles = parser.add_mutually_exclusive_group()
     cycles.add_argument("--cycle", type=int, default=-1, metavar="K",
-                        help="gait cycle to tune (0-based; default: the middle one)")
+                        help="gait cycle to tune (0-based; default: the steadiest one)")
     cycles.add_argument("--all-cycles", action="store_true", help="tune every gait cycle of each clip")
     parser.add_argument("--budget", type=int, default=0, metavar="EVALS",
                         help="objective evaluations per cycle (default: the add-on preference)")

@@ -30,6 +30,15 @@ struct ClipFit {
 ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset = "auto",
                        const GaitOptions& gait_options = {});
 
+// The cycle tuned when none is named: the steadiest one, whose last pose repeats its first most
+// closely. A cycle is compared with its own ends because the procedure is periodic: whatever differs
+// between the two ends (gait initiation, speeding up, a turn, a change of ground) is error no parameter
+// set can remove, and a cycle with little of it is the most representative sample of the walk. The
+// defect is the mean over joints of |p(end) - p(start) - (a(end) - a(start))|, a the cycle foot's ankle
+// (so the stride itself is not counted); ties go to the cycle nearest the middle one (index n / 2). Only
+// cycles whose target can be prepared (both feet's heel strikes inside) are candidates.
+int SteadiestCycle(const ClipFit& fit);
+
 // The objective of one cycle of a prepared clip.
 std::unique_ptr<WalkObjective> MakeCycleObjective(const ClipFit& fit, int cycle_index,
                                                   const CycleTargetOptions& target_options = {},

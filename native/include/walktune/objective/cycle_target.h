@@ -13,9 +13,10 @@
 // Walking frame. Heading: the cycle's stride (from the heel strike that starts it to the one that ends
 // it) points along +Y, Z up, so the character's left is -X as in the procedure. Progression: the steady
 // forward advance (one stride per cycle) is subtracted, so what remains is the motion about the
-// footprints: the cycle foot's starting footprint is the forward origin, the midpoint between the left
-// and right footprints the lateral origin and the ground under the starting footprint z = 0. The
-// procedure puts the left footprint at y = 0 at phase 0 and advances 2 L per cycle, so its frame k gets
+// footprints. The origin splits the two feet's footprints as the symmetric procedure would: laterally
+// their midpoint; forward the mean of the cycle foot's starting footprint and the other foot's moved
+// back half a stride; vertically the mean of their ground heights. The procedure puts the left
+// footprint at y = 0 at phase 0 and advances 2 L per cycle, so its frame k gets
 // y -= 2 L k / K and the two sides meet in the same coordinates (see WalkObjective).
 //
 // Phase. Target frame k has the procedure's phase k / K (phase 0 = left heel strike). A cycle of the

@@ -55,6 +55,12 @@ class WalkObjective final : public IncrementalObjective {
   const std::vector<double>& state() const override { return x_; }
   std::unique_ptr<IncrementalObjective> Clone() const override;
 
+  // Holds parameter `index` at `value` for whoever optimises this objective (and its clones): its lower
+  // and upper bounds both become `value`, so the annealer leaves it there. The current state is reset
+  // with the parameter at that value. Throws walktune::Error naming the parameter when the index or the
+  // value is outside the parameter table.
+  void Hold(int index, double value);
+
   // Full evaluation at x without changing the current state (uses a scratch copy).
   double Evaluate(const std::vector<double>& x) const;
   // Value of the current state.
@@ -132,6 +138,7 @@ class WalkObjective final : public IncrementalObjective {
   void RestorePending();
 
   std::shared_ptr<const Data> data_;
+  std::vector<double> lower_, upper_;  // The table's bounds, narrowed by Hold().
   const objective_internal::FkKernel* fk_ = nullptr;  // Static lifetime.
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
