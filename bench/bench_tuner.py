@@ -4,8 +4,8 @@ Run from the repository root:
     PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [CLIP.bvh ...]
 
 Every method starts from the default parameters, works in the same bounded box of 194 parameters and
-gets the same number of objective evaluations (--budget, default 24000, the CLI's default) on the
-middle gait cycle of each clip (default: two shared clips). The objective is the native WalkObjective:
+gets the same number of objective evaluations (--budget, default 24000, a quarter of the CLI's) on the
+default (steadiest) gait cycle of each clip (default: two shared clips). The objective is the native WalkObjective:
 the peers call it as a Python callable (a full evaluation each call, GIL released); the annealer uses
 its cheap one-parameter re-evaluation, so its wall time per evaluation is lower by design.
 

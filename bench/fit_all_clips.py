@@ -1,4 +1,4 @@
-"""Tunes the middle gait cycle of every shared clip with the CLI's default settings and prints the fit.
+"""Tunes the default (steadiest) gait cycle of every shared clip with the CLI's default settings and prints the fit.
 
     PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--threads 2] [--budget N] [--mocap ../shared/mocap]
 

@@ -253,7 +253,7 @@ def stepping_stones():
 
 def obstacle():
     segments = [{"start_m": 0.0, "step_length_m": 0.68, "step_height_m": 0.13, "rise_m": 0.0},
-                {"start_m": 2.04, "step_length_m": 0.80, "step_height_m": 0.40, "rise_m": 0.0},
+                {"start_m": 2.04, "step_length_m": 0.80, "step_height_m": 0.44, "rise_m": 0.0},
                 {"start_m": 4.44, "step_length_m": 0.68, "step_height_m": 0.13, "rise_m": 0.0}]
     rig, path = _setup("bvh", [(0, 0, 0), (0, 4.44 + 4 * 0.68, 0)], segments)
     steps, result, skeleton = planned_footsteps(rig, path)

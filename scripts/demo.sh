@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job so far, headless: installs and builds as needed, then in one Blender batch run imports a
-# walking clip with the add-on (printing its gait analysis), tunes the procedural walk to its middle
+# walking clip with the add-on (printing its gait analysis), tunes the procedural walk to its steadiest
 # gait cycle, adds the tuned set to the scene's gait library, and saves the .blend. Then it queries the
 # shipped default library for a longer, higher step and writes that walk as BVH on the clip's skeleton.
 # Then the walk along a path (the paper's Fig. 3), headless: it generates the stepping-stone sample

@@ -37,17 +37,24 @@ def built(mocap, tmp_path_factory):
     return out, r.stdout
 
 
-def test_build_default_by_default_retunes_every_sample_from_its_neighbours(mocap, tmp_path):
-    # The shipped library's settings: cycles tuned from the defaults, then a neighbour pass.
+def test_build_default_by_default_warm_starts_from_the_reference_and_holds_the_pelvis_lead(mocap, tmp_path):
+    # The shipped library's settings: one reference tuned from the defaults, every other cycle warm from
+    # it, no neighbour pass, the pelvis lead held at its default in every sample.
+    from walktune.native import _native
+
     out = tmp_path / "lib.json"
     r = run_cli("library", "build-default", "--mocap", str(mocap), "-o", str(out), "--budget", "600",
                 "--max-cycles-per-clip", "2", "--max-mpjpe", "0.5", "--threads", "1")
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
     assert len(doc["samples"]) == 6
-    assert {s["fit"]["start"] for s in doc["samples"]} == {"neighbours"}
+    starts = sorted(s["fit"]["start"] for s in doc["samples"])
+    assert starts == ["defaults"] + ["reference"] * 5
+    lead = next(p["default"] for p in _native.param_table() if p["name"] == "pelvis_lead")
+    assert {s["parameters"]["pelvis_lead"] for s in doc["samples"]} == {lead}
     log = (tmp_path / "lib.log.txt").read_text()
-    assert "--consistency none --neighbour-pass" in log
+    assert "--consistency reference " in log and "--neighbour-pass" not in log
+    assert "held at their defaults: pelvis_lead %g" % lead in log
 
 
 def test_build_default_writes_library_and_log(built):

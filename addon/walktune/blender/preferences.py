@@ -16,7 +16,7 @@ from bpy.props import IntProperty, StringProperty
 # be exactly that name.
 ADDON_PACKAGE = __package__.rsplit(".", 1)[0]
 
-DEFAULT_BUDGET = 24000  # As the CLI's `walktune tune` (cli/cmd_tune.py): a few seconds a cycle.
+DEFAULT_BUDGET = 96000  # As the CLI's `walktune tune` (cli/cmd_tune.py): a few seconds a cycle.
 DEFAULT_THREADS = max(1, min(4, os.cpu_count() or 1))
 
 

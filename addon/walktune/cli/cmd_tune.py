@@ -18,7 +18,7 @@ from .common import CliError, ProgressBar, add_clip_options, load_clip, print_js
 
 # The default evaluation budget: on two cores it tunes a cycle in a few seconds (see bench/bench_tuner.py
 # and the per-clip table in the tuner's report), well inside the 10 s target.
-DEFAULT_BUDGET = 24000
+DEFAULT_BUDGET = 96000
 DEFAULT_FRAMES_PER_CYCLE = 60
 
 
@@ -46,7 +46,7 @@ def register(subparsers):
                              "none; a run stopped by the clock is not reproducible)")
     which = parser.add_mutually_exclusive_group()
     which.add_argument("--cycle", type=int, default=None, metavar="K",
-                       help="gait cycle to tune (0-based; default: the middle cycle of the clip)")
+                       help="gait cycle to tune (0-based; default: the steadiest cycle of the clip, whose last pose repeats its first most closely)")
     which.add_argument("--all-cycles", action="store_true", help="tune every gait cycle, one file each")
     parser.add_argument("--init", default=None, metavar="P.json",
                         help="start from this parameter set instead of the defaults")

@@ -46,11 +46,17 @@ REFERENCE_BUDGET_FACTOR = 3
 # recover from a reference unlike it (docs/library.md, "Consistent samples").
 WARM_OPTIONS = {"initial_acceptance": 0.1, "initial_step": 0.05}
 CHAINS = 4
+# Parameters every sample holds at its table default instead of tuning. The pelvis lead is a style of
+# the walker more than a function of step length and height (free fits of the 17 flat CMU walks range
+# from -0.06 to +0.09 leg lengths, while the cycles of one take agree), so a sample's own value
+# misleads every blend it takes part in (leave-one-out, docs/library.md "Held parameters"). Its
+# default, 0.01, is about the median of the free fits of the library's cycles.
+HELD_PARAMETERS = ("pelvis_lead",)
 SIGNIFICANT_DIGITS = 6
 CONSISTENCY_MODES = ("reference", "none")
 # What the shipped library is built with: measured best by leave-one-out (docs/library.md).
-DEFAULT_CONSISTENCY = "none"
-DEFAULT_NEIGHBOUR_PASS = True
+DEFAULT_CONSISTENCY = "reference"
+DEFAULT_NEIGHBOUR_PASS = False
 
 
 def list_clips(mocap_dir):
@@ -152,6 +158,12 @@ def tune_cycle(objective, start, budget, seed, threads, warm_options=None):
 
     return _native.anneal(objective, start, seed=seed, threads=threads, chains=CHAINS,
                           max_evaluations=budget, options=dict(warm_options or {}))
+
+
+def _default_value(name):
+    from ..native import _native
+
+    return next(p["default"] for p in _native.param_table() if p["name"] == name)
 
 
 def _vector(objective, doc):
@@ -263,6 +275,8 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
     for entry in order:
         fit = fits[entry["clip"]]
         objective = _native.make_cycle_objective(fit["fit"], entry["fit_cycle"], frames_per_cycle=frames_per_cycle)
+        for name in HELD_PARAMETERS:
+            objective.hold(name, _default_value(name))
         if neighbour_pass:
             objectives[id(entry)] = objective  # The second pass re-tunes on the same objective.
         is_reference = entry is reference
@@ -307,11 +321,13 @@ def format_log(outcome, command=None):
     if command:
         lines.append("command: %s" % command)
     lines.append("settings: budget %d evaluations per cycle (reference x%d), seed %d, %d chains, "
-                 "consistency %s%s (warm starts %s), at most %d cycles per clip, poor fit above %.1f cm MPJPE"
+                 "consistency %s%s (warm starts %s), at most %d cycles per clip, poor fit above %.1f cm MPJPE, "
+                 "held at their defaults: %s"
                  % (s["budget"], REFERENCE_BUDGET_FACTOR if s["consistency"] == "reference" else 1,
                     s["seed"], CHAINS, s["consistency"], " + neighbour pass" if s["neighbour_pass"] else "",
                     ", ".join("%s %g" % kv for kv in sorted(s["warm_options"].items())),
-                    s["max_cycles_per_clip"], 100 * s["max_mpjpe_m"]))
+                    s["max_cycles_per_clip"], 100 * s["max_mpjpe_m"],
+                    ", ".join("%s %g" % (name, _default_value(name)) for name in HELD_PARAMETERS) or "none"))
     lines.append("reference cycle: %s" % s["reference"])
     lines.append("clips %d, cycles %d: %d dropped by the screen, %d not tuned (cap), %d tuned, %d dropped "
                  "for a poor fit, %d kept as samples; %.0f s (%d threads)"
