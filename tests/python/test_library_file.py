@@ -46,6 +46,17 @@ def test_build_records_coordinates_provenance_and_normalisation(lf, library_doc)
     assert library_doc["merges"] == []
 
 
+def test_a_sample_sits_at_its_parameters_step_not_at_the_measured_coordinates(lf):
+    names = parameter_names()
+    doc = params_doc(names, 0.70, 0.11, 0.85)
+    # A tuned set's coordinates are what the gait analysis measured; its parameters may differ.
+    doc["coordinates"] = {"step_length_m": 0.74, "step_height_m": 0.13}
+    s = lf.sample_from_params(doc, 0)
+    assert s["coordinates"]["step_length_m"] == pytest.approx(0.70)
+    assert s["coordinates"]["step_height_m"] == pytest.approx(0.11)
+    assert s["coordinates"]["step_length_rel"] == pytest.approx(0.70 / 0.85)
+
+
 def test_round_trip_through_an_atomic_write(lf, library_doc, tmp_path):
     path = tmp_path / "lib.json"
     lf.save_library(path, library_doc)

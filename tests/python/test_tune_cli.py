@@ -37,6 +37,14 @@ def test_tune_writes_a_valid_parameter_set_and_is_deterministic(tmp_path, shared
     assert doc_a["provenance"]["clip"] == "cmu_02_01_walk.bvh"
     assert doc_a["provenance"]["cycle_end_frame"] > doc_a["provenance"]["cycle_start_frame"]
     assert 0 < doc_a["fit"]["mpjpe_m"] <= doc_a["fit"]["max_joint_error_m"]
+    # The coordinates are the cycle's step length and height as the gait analysis measured them.
+    from walktune.cli.common import load_clip
+    from walktune.native import _native
+
+    fit = _native.prepare_clip_fit(load_clip(shared_walk))
+    cycle = next(i for i, c in enumerate(fit.cycles) if c["start_frame"] == doc_a["provenance"]["cycle_start_frame"])
+    info = _native.make_cycle_objective(fit, cycle).target_info
+    assert doc_a["coordinates"] == {"step_length_m": info["step_length_m"], "step_height_m": info["step_height_m"]}
     # Another seed explores differently.
     c = str(tmp_path / "c.json")
     assert run_cli("tune", shared_walk, "-o", c, "--seed", "8", "--budget", BUDGET, "--quiet").returncode == 0

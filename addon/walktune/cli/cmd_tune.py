@@ -151,8 +151,11 @@ def param_set_document(objective, x, result, seed, threads, clip_path):
     info = objective.target_info
     from ..io import params_file
 
-    # The coordinates (the sample's place in a gait library) are the tuned step length and height in
-    # metres, which the procedure realises exactly: they are geometric truths of the generated walk.
+    # The coordinates are the cycle's step length and height as the gait analysis measured them (a
+    # cycle without a measured step height keeps the tuned one); the tuned values are in the parameters.
+    measured = {"step_length_m": float(info["step_length_m"]), "step_height_m": float(info["step_height_m"])}
+    if not all(v > 0 for v in measured.values()):
+        measured = None
     return params_file.make_params_document(
         x, objective.leg_length_m,
         fit={
@@ -169,7 +172,7 @@ def param_set_document(objective, x, result, seed, threads, clip_path):
             "cycle_start_frame": int(info["start_frame"]),
             "cycle_end_frame": int(info["end_frame"]),
             "leg_length_m": objective.leg_length_m,
-        })
+        }, coordinates=measured)
 
 
 def output_path(output, cycle, all_cycles):

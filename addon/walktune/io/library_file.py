@@ -182,11 +182,18 @@ def find_params_files(inputs):
 
 
 def sample_from_params(doc, sample_id, params_file=None):
-    """A library sample from a validated parameter-set document."""
+    """A library sample from a validated parameter-set document.
+
+    The sample sits at the step length and height of its own parameters (in metres on the provenance's
+    skeleton), not at the file's coordinates, which for a tuned set are what the gait analysis measured
+    on the MoCap cycle: a query sets those two parameters to the site it asks for, so the other
+    parameters must be the ones tuned together with them. Measured sites made the default library's
+    leave-one-out error worse (docs/library.md).
+    """
     prov = doc["provenance"]
     leg = float(prov["leg_length_m"])
-    length_m = float(doc["coordinates"]["step_length_m"])
-    height_m = float(doc["coordinates"]["step_height_m"])
+    length_m = float(doc["parameters"]["step_length"]) * leg
+    height_m = float(doc["parameters"]["step_height"]) * leg
     provenance = {
         "clip": prov["clip"],
         "cycle_start_frame": int(prov["cycle_start_frame"]),

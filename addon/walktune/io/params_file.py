@@ -7,9 +7,11 @@
      "provenance": {"clip", "cycle_start_frame", "cycle_end_frame", "leg_length_m"}}
 
 ``fit`` and ``provenance`` are optional. Parameters whose unit is ``leg_length`` are stored as those
-relative values (multiples of the skeleton's rest leg length), so one file fits every character; the
-``coordinates`` are the step length and height in metres of the skeleton it was made for, which is
-where the sample sits in a gait library.
+relative values (multiples of the skeleton's rest leg length), so one file fits every character. The
+``coordinates`` are a step length and height in metres on the skeleton it was made for: those the gait
+analysis measured on the MoCap cycle for a tuned set, else (a set from a library query, or written by
+hand) those the parameters make. A gait library places a sample by its parameters' own step length and
+height, which the procedure realises exactly (see library_file.sample_from_params).
 
 Reading validates field by field and names the file and the field in every complaint. Writing checks
 the same rules first and is atomic (temporary file, then rename). The parameter table comes from the
@@ -190,10 +192,11 @@ def params_vector(doc):
     return np.array([float(params[name]) for name in parameter_names()], dtype=float)
 
 
-def make_params_document(values, leg_length_m, fit=None, provenance=None):
+def make_params_document(values, leg_length_m, fit=None, provenance=None, coordinates=None):
     """A walktune.params document from a vector in table order, for a skeleton of ``leg_length_m``.
 
-    The coordinates are the step length and height in metres on that skeleton.
+    ``coordinates`` ({"step_length_m", "step_height_m"}, metres, e.g. measured on a MoCap cycle)
+    default to the step length and height the parameters make on that skeleton.
     """
     names = parameter_names()
     values = [float(v) for v in values]
@@ -206,7 +209,7 @@ def make_params_document(values, leg_length_m, fit=None, provenance=None):
         "format": FORMAT,
         "version": VERSION,
         "parameters": params,
-        "coordinates": {
+        "coordinates": dict(coordinates) if coordinates is not None else {
             "step_length_m": params["step_length"] * leg_length_m,
             "step_height_m": params["step_height"] * leg_length_m,
         },

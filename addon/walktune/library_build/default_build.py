@@ -19,8 +19,8 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
    does), for the comparison in docs/library.md and bench/bench_library_loo.py. ``neighbour_pass``
    (``--neighbour-pass``) then re-tunes every kept sample, warm, from the blend the other samples give
    at its site (measured: a small further gain for twice the time, so not the default).
-5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"), as is one whose
-   tuned step length or height is not positive (a library site must be).
+5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"). A sample sits at
+   its tuned step length and height (always positive: the parameter bounds are).
 
 All cycles use the same seed and a fixed chain count, so a build is reproducible whatever --threads.
 Parameters are rounded to ``SIGNIFICANT_DIGITS`` significant digits before the fit is measured (the
@@ -188,14 +188,10 @@ def _judge(entry, doc, max_mpjpe_m, stats):
     """Sets the entry's decision from a tuned document; True when the cycle becomes a sample."""
     entry["mpjpe_m"] = float(doc["fit"]["mpjpe_m"])
     entry["seconds"] = float(doc["fit"]["seconds"])
-    coords = doc["coordinates"]
     if entry["mpjpe_m"] > max_mpjpe_m:
         entry["decision"], entry["reason"] = "dropped", "poor fit: MPJPE %.1f cm > %.1f cm" % (
             100 * entry["mpjpe_m"], 100 * max_mpjpe_m)
         stats["poor_fit"] += 1
-        return False
-    if not (coords["step_length_m"] > 0 and coords["step_height_m"] > 0):
-        entry["decision"], entry["reason"] = "dropped", "tuned step length or height is not positive"
         return False
     entry["decision"], entry["reason"] = "kept", ""
     return True
