@@ -18,7 +18,9 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
    every cycle from the defaults at the annealer's usual temperature (what ``tune --all-cycles``
    does), for the comparison in docs/library.md and bench/bench_library_loo.py. ``neighbour_pass``
    (``--neighbour-pass``) then re-tunes every kept sample, warm, from the blend the other samples give
-   at its site (measured: a small further gain for twice the time, so not the default).
+   at its site (measured on the full build: closer own fits, a worse left-out error, twice the time;
+   so not the default). In every tune the ``HELD_PARAMETERS`` stay at their table defaults (a
+   walker's style that the library's two coordinates do not predict).
 5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"). A sample sits at
    its tuned step length and height (always positive: the parameter bounds are).
 
