@@ -77,6 +77,22 @@ def world_heads(objects, frames, bone_names):
     return out
 
 
+def armature(name, bones):
+    """An armature object linked to the scene from (name, head, tail, parent name) tuples, in Object Mode."""
+    data = bpy.data.armatures.new(name)
+    obj = bpy.data.objects.new(name, data)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode='EDIT')
+    for bone_name, head, tail, parent in bones:
+        edit = data.edit_bones.new(bone_name)
+        edit.head, edit.tail = head, tail
+        if parent:
+            edit.parent = data.edit_bones[parent]
+    bpy.ops.object.mode_set(mode='OBJECT')
+    return obj
+
+
 def scene_state():
     """A comparable snapshot of what an import may touch."""
     scene = bpy.context.scene

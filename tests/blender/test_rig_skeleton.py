@@ -23,22 +23,6 @@ def _metarig():
     return bpy.context.active_object
 
 
-def _armature(name, bones):
-    """An armature object from (name, head, tail, parent name) tuples, in Object Mode."""
-    data = bpy.data.armatures.new(name)
-    obj = bpy.data.objects.new(name, data)
-    bpy.context.scene.collection.objects.link(obj)
-    bpy.context.view_layer.objects.active = obj
-    bpy.ops.object.mode_set(mode='EDIT')
-    for bone_name, head, tail, parent in bones:
-        edit = data.edit_bones.new(bone_name)
-        edit.head, edit.tail = head, tail
-        if parent:
-            edit.parent = data.edit_bones[parent]
-    bpy.ops.object.mode_set(mode='OBJECT')
-    return obj
-
-
 def _assert_rest_matches_bones(obj, rig):
     positions, rotations = rig.clip.model_transforms()
     for j, name in enumerate(rig.bone_names):
@@ -143,7 +127,7 @@ def test_non_uniform_and_mirroring_scales_are_refused():
 
 
 def test_incomplete_roles_list_what_is_missing_and_the_presets_tried():
-    obj = _armature("Stick", [("hips", (0, 0, 1), (0, 0, 1.2), None),
+    obj = support.armature("Stick", [("hips", (0, 0, 1), (0, 0, 1.2), None),
                               ("thigh_l", (0.1, 0, 1), (0.1, 0, 0.5), "hips")])
     with pytest.raises(RigError) as caught:
         rig_skeleton.rig_clip(obj)

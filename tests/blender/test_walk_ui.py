@@ -439,12 +439,7 @@ else:
         from walktune.blender import walk_bake
 
         rig, path = build_scene()
-        unmapped = bpy.data.objects.new("unmapped", bpy.data.armatures.new("unmapped"))
-        bpy.context.scene.collection.objects.link(unmapped)
-        bpy.context.view_layer.objects.active = unmapped
-        bpy.ops.object.mode_set(mode='EDIT')
-        unmapped.data.edit_bones.new("bone").tail = (0.0, 0.0, 1.0)
-        bpy.ops.object.mode_set(mode='OBJECT')
+        unmapped = support.armature("unmapped", [("bone", (0, 0, 0), (0, 0, 1), None)])
         bpy.context.scene.walktune_path_walk.rig = unmapped
         for operator in (bpy.ops.walktune.walk_plan, bpy.ops.walktune.walk_bake):
             with pytest.raises(RuntimeError, match="armature 'unmapped': the walk needs a pelvis") as raised:
