@@ -38,11 +38,7 @@ int SteadiestCycle(const ClipFit& fit) {
   for (int c = 0; c < n; ++c) {
     const GaitCycle& cycle = fit.gait.cycles[size_t(c)];
     if (cycle.start_frame < 0 || cycle.end_frame >= fit.frame_count || cycle.end_frame <= cycle.start_frame) continue;
-    bool other_foot = false;
-    for (const FootContact& contact : fit.gait.contacts)
-      other_foot = other_foot || (contact.foot != cycle.foot && contact.start_frame > cycle.start_frame &&
-                                  contact.start_frame < cycle.end_frame);
-    if (!other_foot) continue;
+    if (!FindCycleFootprints(fit.gait, cycle).complete()) continue;
     const Eigen::Vector3d* a = &fit.world_positions[size_t(cycle.start_frame) * J];
     const Eigen::Vector3d* b = &fit.world_positions[size_t(cycle.end_frame) * J];
     const int ankle = fit.roles.limb(cycle.foot).ankle;

@@ -25,6 +25,14 @@ const FootContact* OtherFootContact(const GaitAnalysis& gait, Side foot, int sta
 
 }  // namespace
 
+CycleFootprints FindCycleFootprints(const GaitAnalysis& gait, const GaitCycle& cycle) {
+  CycleFootprints f;
+  f.first = FindContact(gait, cycle.foot, cycle.start_frame);
+  f.last = FindContact(gait, cycle.foot, cycle.end_frame);
+  f.other = OtherFootContact(gait, cycle.foot, cycle.start_frame, cycle.end_frame);
+  return f;
+}
+
 CycleTarget PrepareCycleTarget(const Skeleton& skeleton, const RoleMap& roles,
                                const std::vector<Eigen::Vector3d>& world_positions, int frame_count,
                                double fps, const GaitAnalysis& gait, int cycle_index,
@@ -48,10 +56,9 @@ CycleTarget PrepareCycleTarget(const Skeleton& skeleton, const RoleMap& roles,
   if (cycle.end_frame - cycle.start_frame < 4 || cycle.start_frame < 0 || cycle.end_frame >= frame_count)
     throw Error("cycle target: " + where + " is too short or outside the clip");
 
-  const FootContact* first = FindContact(gait, cycle.foot, cycle.start_frame);
-  const FootContact* last = FindContact(gait, cycle.foot, cycle.end_frame);
-  const FootContact* other = OtherFootContact(gait, cycle.foot, cycle.start_frame, cycle.end_frame);
-  if (!first || !last || !other)
+  const CycleFootprints footprints = FindCycleFootprints(gait, cycle);
+  const FootContact *first = footprints.first, *last = footprints.last, *other = footprints.other;
+  if (!footprints.complete())
     throw Error("cycle target: " + where + " lacks the footprints that bound it (heel strikes of both feet)");
 
   Eigen::Vector3d stride = last->position - first->position;

@@ -36,7 +36,7 @@ ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset 
 // set can remove, and a cycle with little of it is the most representative sample of the walk. The
 // defect is the mean over joints of |p(end) - p(start) - (a(end) - a(start))|, a the cycle foot's ankle
 // (so the stride itself is not counted); ties go to the cycle nearest the middle one (index n / 2). Only
-// cycles whose target can be prepared (both feet's heel strikes inside) are candidates.
+// cycles with the footprints a target needs (FindCycleFootprints) are candidates.
 int SteadiestCycle(const ClipFit& fit);
 
 // The objective of one cycle of a prepared clip.

@@ -48,6 +48,16 @@ struct CycleTarget {
   double heading_rad = 0.0;         // World yaw of the stride direction from +Y (counter-clockwise).
 };
 
+// The footprints that bound a cycle: the cycle foot's contacts at its two heel strikes and the other
+// foot's last contact in between. A member is null when the gait analysis has no such contact.
+struct CycleFootprints {
+  const FootContact* first = nullptr;
+  const FootContact* other = nullptr;
+  const FootContact* last = nullptr;
+  bool complete() const { return first && other && last; }
+};
+CycleFootprints FindCycleFootprints(const GaitAnalysis& gait, const GaitCycle& cycle);
+
 // Builds the target of cycle `cycle_index` of `gait` from the clip's world positions
 // ([frame * joint_count + joint]). Throws walktune::Error when the index is out of range, the cycle
 // is degenerate (shorter than 4 frames, no forward travel) or its footprints cannot be found.
