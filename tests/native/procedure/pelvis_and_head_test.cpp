@@ -14,20 +14,6 @@ using testing::FixtureSkeleton;
 using testing::LoadBvhSkeleton;
 using testing::WorldPositions;
 
-// World rotations [frame * joint_count + joint] by the same convention as WorldPositions.
-std::vector<Eigen::Quaterniond> WorldRotations(const Skeleton& sk, const Motion& m) {
-  const int n = sk.joint_count();
-  std::vector<Eigen::Quaterniond> out(size_t(m.frame_count) * size_t(n));
-  for (int f = 0; f < m.frame_count; ++f)
-    for (int j = 0; j < n; ++j) {
-      const int p = sk.parents[size_t(j)];
-      const Eigen::Quaterniond local = sk.rest_rotations[size_t(j)] * m.rotation(f, j);
-      const size_t row = size_t(f) * size_t(n);
-      out[row + size_t(j)] = p < 0 ? local : out[row + size_t(p)] * local;
-    }
-  return out;
-}
-
 TEST(PelvisLead, MovesThePelvisForwardByItsValueAndLeavesThePlantedFeet) {
   const auto s = LoadBvhSkeleton(FixtureSkeleton("cmu_like.bvh"));
   const WalkRig rig = BuildWalkRig(s.clip.skeleton, s.roles);
@@ -69,7 +55,8 @@ TEST(HeadYaw, TheHeadKeepsFacingTheWalkingDirectionWhileTheChestTurns) {
   p[kSpineTwist] = 15.0;
   const int K = 48;
   const Motion m = SynthesizeWalk(rig, p, 1, K, 40.0);
-  const auto W = WorldRotations(sk, m);
+  std::vector<Eigen::Quaterniond> W;
+  WorldPositions(sk, m, &W);
   const int n = rig.joint_count, head = rig.roles.head, chest = rig.roles.spine.back();
   const Eigen::Quaterniond head_rest = rig.faced_rest_rotations[size_t(head)];
   const Eigen::Quaterniond chest_rest = rig.faced_rest_rotations[size_t(chest)];

@@ -41,11 +41,14 @@ inline std::vector<std::string> FixtureSkeletonNames() {
   return {"cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"};
 }
 
-// World positions [frame * joint_count + joint] by the skeleton's documented convention.
-inline std::vector<Eigen::Vector3d> WorldPositions(const Skeleton& sk, const Motion& m) {
+// World positions [frame * joint_count + joint] by the skeleton's documented convention; the world
+// rotations too, laid out the same way, when `rotations` is given.
+inline std::vector<Eigen::Vector3d> WorldPositions(const Skeleton& sk, const Motion& m,
+                                                   std::vector<Eigen::Quaterniond>* rotations = nullptr) {
   const int n = sk.joint_count();
   std::vector<Eigen::Vector3d> out(static_cast<size_t>(m.frame_count) * static_cast<size_t>(n));
   std::vector<Eigen::Quaterniond> rot(static_cast<size_t>(n));
+  if (rotations) rotations->resize(out.size());
   for (int f = 0; f < m.frame_count; ++f) {
     for (int j = 0; j < n; ++j) {
       const int p = sk.parents[size_t(j)];
@@ -59,6 +62,7 @@ inline std::vector<Eigen::Vector3d> WorldPositions(const Skeleton& sk, const Mot
         out[row + size_t(j)] = out[row + size_t(p)] + rot[size_t(p)] * t;
         rot[size_t(j)] = rot[size_t(p)] * local;
       }
+      if (rotations) (*rotations)[size_t(f) * size_t(n) + size_t(j)] = rot[size_t(j)];
     }
   }
   return out;
