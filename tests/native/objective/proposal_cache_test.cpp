@@ -6,8 +6,7 @@
 
 #include <random>
 
-#include "../procedure/procedure_fixtures.h"
-#include "walktune/objective/joint_weights.h"
+#include "objective_fixture.h"
 #include "walktune/objective/walk_objective.h"
 
 namespace walktune {
@@ -15,25 +14,7 @@ namespace {
 
 using testing::FixtureSkeleton;
 using testing::LoadBvhSkeleton;
-
-// Target: the procedure's own positions at a random parameter set, jittered, so that every joint's
-// distance is far from zero and its derivative smooth.
-std::unique_ptr<WalkObjective> ObjectiveOn(const testing::LoadedSkeleton& s, int frames, std::mt19937_64& rng) {
-  const Skeleton& sk = s.clip.skeleton;
-  CycleTarget t;
-  t.frames_per_cycle = frames;
-  t.joint_count = sk.joint_count();
-  t.positions.assign(size_t(frames) * sk.joint_count(), Eigen::Vector3d::Zero());
-  auto probe = std::make_unique<WalkObjective>(sk, s.roles, t, JointWeights(sk, s.roles));
-  std::vector<double> x = DefaultParams();
-  std::uniform_real_distribution<double> u(0.2, 0.8);
-  for (int i = 0; i < kParamCount; ++i) x[i] = Param(i).lower + u(rng) * (Param(i).upper - Param(i).lower);
-  probe->Reset(x);
-  t.positions = probe->ProcedurePositions();
-  std::normal_distribution<double> n(0.0, 0.03);
-  for (auto& p : t.positions) p += Eigen::Vector3d(n(rng), n(rng), n(rng));
-  return std::make_unique<WalkObjective>(sk, s.roles, t, JointWeights(sk, s.roles));
-}
+using testing::ObjectiveOn;
 
 TEST(ProposalCache, EveryParameterProposedAloneEqualsAFullEvaluation) {
   std::mt19937_64 rng(31);
