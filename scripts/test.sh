@@ -35,7 +35,8 @@ count_pytest() {  # Adds the counts from a pytest summary line in file $1.
 echo "=== GoogleTest (ctest)"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)" 2>&1 | tee "$LOG_DIR/ctest.log"
 [ "${PIPESTATUS[0]}" -eq 0 ] || failed_suites+=(ctest)
-line="$(grep -E 'tests passed, [0-9]+ tests failed out of' "$LOG_DIR/ctest.log" | tail -1)"
+# CMake 3.x says "100% tests passed, 0 tests failed out of N", 4.x drops the failed count when it is 0.
+line="$(grep -E 'tests passed.* out of [0-9]+' "$LOG_DIR/ctest.log" | tail -1)"
 total="$(echo "$line" | grep -oE 'out of [0-9]+' | grep -oE '[0-9]+' || echo 0)"
 nfail="$(echo "$line" | grep -oE '[0-9]+ tests failed' | grep -oE '^[0-9]+' || echo 0)"
 nskip="$(grep -cE '\*\*\*Skipped|Not Run' "$LOG_DIR/ctest.log" || true)"
