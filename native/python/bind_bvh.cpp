@@ -1,10 +1,11 @@
 // BVH files: walktune::bvh::RawClip and the reader/writer, as walktune._native.RawClip,
-// read_bvh, parse_bvh, write_bvh and detect_unit_scale.
+// read_bvh, parse_bvh, write_bvh and format_bvh.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "walktune/bvh/bvh_reader.h"
 #include "walktune/bvh/bvh_writer.h"
 #include "walktune/bvh/raw_clip.h"
+#include "walktune/bvh/raw_clip_validate.h"
 #include "walktune/skeleton/clip_import.h"
 
 namespace py = pybind11;
@@ -73,6 +75,42 @@ py::array_t<double> ValuesView(const py::object& self) {
   py::array_t<double> out({rows, cols}, {cols * py::ssize_t(sizeof(double)), py::ssize_t(sizeof(double))},
                           clip.values.data(), self);
   out.attr("setflags")(py::arg("write") = false);
+  return out;
+}
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+void CheckShape(const Array& a, py::ssize_t rows, py::ssize_t cols, const char* what) {
+  if (a.ndim() != 2 || a.shape(0) != rows || a.shape(1) != cols)
+    throw py::value_error(std::string("RawClip.replaced: ") + what + " must be a (" + std::to_string(rows) +
+                          ", " + std::to_string(cols) + ") array");
+}
+
+// A copy of the clip with new offsets, end sites, motion values (any number of frames) or frame time,
+// with the same joints and channels, checked as a clip the BVH writer can write: tools and tests
+// re-express a file's units, axes or rest pose with it.
+std::shared_ptr<RawClip> Replaced(const RawClip& clip, const std::optional<Array>& offsets,
+                                  const std::optional<Array>& end_sites, const std::optional<Array>& values,
+                                  std::optional<double> frame_time) {
+  auto out = std::make_shared<RawClip>(clip);
+  const py::ssize_t n = py::ssize_t(clip.joints.size());
+  if (offsets) {
+    CheckShape(*offsets, n, 3, "offsets");
+    auto v = offsets->unchecked<2>();
+    for (py::ssize_t j = 0; j < n; ++j) out->joints[size_t(j)].offset = {v(j, 0), v(j, 1), v(j, 2)};
+  }
+  if (end_sites) {
+    CheckShape(*end_sites, n, 3, "end_sites");
+    auto v = end_sites->unchecked<2>();
+    for (py::ssize_t j = 0; j < n; ++j) out->joints[size_t(j)].end_site = {v(j, 0), v(j, 1), v(j, 2)};
+  }
+  if (values) {
+    CheckShape(*values, values->ndim() == 2 ? values->shape(0) : 0, clip.channel_count, "values");
+    out->frame_count = int(values->shape(0));
+    out->values.assign(values->data(), values->data() + values->size());
+  }
+  if (frame_time) out->frame_time = *frame_time;
+  bvh::ValidateRawClip(*out);
   return out;
 }
 
@@ -140,6 +178,10 @@ void BindBvh(py::module_& m) {
       .def_property_readonly("values", &ValuesView,
                              "(F,C) float64 motion values, a read-only view that keeps the clip alive.")
       .def("find_joint", &RawClip::FindJoint, py::arg("name"), "Index of the named joint, -1 if absent.")
+      .def("replaced", &Replaced, py::arg("offsets") = py::none(), py::arg("end_sites") = py::none(),
+           py::arg("values") = py::none(), py::arg("frame_time") = py::none(),
+           "A copy with new (J,3) offsets, (J,3) end sites, (F,C) values (any F) in file units, or frame "
+           "time; same joints and channels. Raises Error when the result is not a valid clip.")
       .def("__repr__", [](const RawClip& c) {
         return "<walktune RawClip '" + c.source + "': " + std::to_string(c.joints.size()) + " joints, " +
                std::to_string(c.frame_count) + " frames>";
@@ -182,12 +224,6 @@ void BindBvh(py::module_& m) {
         return text;
       },
       py::arg("raw"), "The BVH text of a clip (what write_bvh writes).");
-
-  m.def(
-      "detect_unit_scale",
-      [](const RawClip& clip, const std::string& axis_up) { return DetectUnitScale(clip, axis_up); },
-      py::arg("raw"), py::arg("axis_up") = "Y",
-      "Metres per file unit detected from the rest skeleton's height; 0.0 when nothing fits.");
 }
 
 }  // namespace walktune::python

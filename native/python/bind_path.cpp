@@ -189,6 +189,10 @@ void BindPath(py::module_& m) {
           out->skeleton = c.skeleton;
           out->unit_scale = c.unit_scale;
           out->unit_detected = c.unit_detected;
+          out->units = c.units;
+          out->axis_up = c.axis_up;
+          out->axis_forward = c.axis_forward;
+          out->up = c.up;
           out->axis_conversion = c.axis_conversion;
           out->source = c.source;
           out->motion = std::move(walk.motion);

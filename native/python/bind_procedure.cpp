@@ -142,6 +142,10 @@ void BindProcedure(py::module_& m) {
           out->skeleton = source.skeleton;
           out->unit_scale = source.unit_scale;
           out->unit_detected = source.unit_detected;
+          out->units = source.units;
+          out->axis_up = source.axis_up;
+          out->axis_forward = source.axis_forward;
+          out->up = source.up;
           out->axis_conversion = source.axis_conversion;
           out->source = source.source;
           // The rig points at the source skeleton; the copy in `out` is identical.

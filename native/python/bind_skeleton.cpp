@@ -145,6 +145,34 @@ void CheckHierarchy(const std::vector<std::string>& names, const std::vector<int
   }
 }
 
+py::dict UnitDetectionDict(const UnitDetection& u) {
+  py::dict d;
+  d["metres_per_unit"] = u.metres_per_unit;
+  d["rule"] = u.rule;
+  d["leg_length_units"] = u.leg_length_units;
+  d["pelvis_height_units"] = u.pelvis_height_units;
+  d["span_units"] = u.span_units;
+  d["warnings"] = u.warnings;
+  return d;
+}
+
+py::dict UpAxisDict(const UpAxisDetection& u) {
+  py::dict d;
+  d["axis"] = u.axis;
+  d["rule"] = u.rule;
+  d["agreement"] = u.agreement;
+  d["warnings"] = u.warnings;
+  return d;
+}
+
+const bvh::RawClip& RawOf(const py::object& raw, const char* what) {
+  if (!py::isinstance<bvh::RawClip>(raw))
+    throw py::type_error(std::string(what) +
+                         ": raw must be a walktune._native.RawClip (from read_bvh or parse_bvh), got " +
+                         std::string(py::str(py::type::of(raw).attr("__name__"))));
+  return raw.cast<const bvh::RawClip&>();
+}
+
 }  // namespace
 
 const ImportedClip& ClipOf(const py::object& clip, const char* what) {
@@ -219,6 +247,17 @@ void BindSkeleton(py::module_& m) {
           "Metres per file unit used on import.")
       .def_property_readonly("unit_detected", [](const ImportedClip& c) { return c.unit_detected; })
       .def_property_readonly(
+          "unit_evidence", [](const ImportedClip& c) { return UnitDetectionDict(c.units); },
+          "How the unit was chosen: rule (leg, pelvis, span or given) and the lengths in file units.")
+      .def_property_readonly("axis_up", [](const ImportedClip& c) { return c.axis_up; })
+      .def_property_readonly("axis_forward", [](const ImportedClip& c) { return c.axis_forward; })
+      .def_property_readonly(
+          "up_evidence", [](const ImportedClip& c) { return UpAxisDict(c.up); },
+          "How the up axis was chosen: rule (motion, given or default) and the agreement over frames.")
+      .def_property_readonly(
+          "warnings", [](const ImportedClip& c) { return c.warnings; },
+          "Doubts of the unit and axis detection, one sentence each.")
+      .def_property_readonly(
           "axis_conversion",
           [](const ImportedClip& c) {
             py::array_t<double> out({3, 3});
@@ -252,13 +291,7 @@ void BindSkeleton(py::module_& m) {
       "import_clip",
       [](const py::object& raw, double unit_scale, const std::string& axis_forward,
          const std::string& axis_up) {
-        if (!py::isinstance<bvh::RawClip>(raw)) {
-          throw py::type_error(
-              "import_clip: raw must be a walktune._native.RawClip (from read_bvh or parse_bvh), "
-              "got " +
-              std::string(py::str(py::type::of(raw).attr("__name__"))));
-        }
-        const auto& clip = raw.cast<const bvh::RawClip&>();
+        const bvh::RawClip& clip = RawOf(raw, "import_clip");
         ImportOptions options;
         options.unit_scale = unit_scale;
         options.axis_forward = axis_forward;
@@ -272,8 +305,36 @@ void BindSkeleton(py::module_& m) {
         out.attr(kRawAttr) = raw;
         return out;
       },
-      py::arg("raw"), py::arg("unit_scale") = 0.0, py::arg("axis_forward") = "-Z", py::arg("axis_up") = "Y",
-      "Converts a RawClip to metres, Z up. unit_scale 0 detects it from the skeleton's height.");
+      py::arg("raw"), py::arg("unit_scale") = 0.0, py::arg("axis_forward") = "", py::arg("axis_up") = "",
+      "Converts a RawClip to metres, Z up. unit_scale 0 detects it from the skeleton and the motion; an "
+      "empty axis_up is detected from the motion and an empty axis_forward follows it.");
+
+  m.def(
+      "detect_units",
+      [](const py::object& raw, const std::string& axis_up) {
+        const bvh::RawClip& clip = RawOf(raw, "detect_units");
+        UnitDetection u;
+        {
+          py::gil_scoped_release release;
+          u = DetectUnits(clip, axis_up);
+        }
+        return UnitDetectionDict(u);
+      },
+      py::arg("raw"), py::arg("axis_up") = "",
+      "The detected unit (metres_per_unit 0.0 when nothing fits) and its evidence, as a dict.");
+
+  m.def(
+      "detect_up_axis",
+      [](const py::object& raw) {
+        const bvh::RawClip& clip = RawOf(raw, "detect_up_axis");
+        UpAxisDetection u;
+        {
+          py::gil_scoped_release release;
+          u = DetectUpAxis(clip);
+        }
+        return UpAxisDict(u);
+      },
+      py::arg("raw"), "The up axis detected from the motion and how, as a dict.");
 
   m.def("role_presets", &RolePresetNames, "Names of the joint-role presets, in auto-detection order.");
 

@@ -118,4 +118,4 @@ def test_undo_step_and_options_are_declared():
     for name in ("scale", "axis_forward", "axis_up", "rotate_mode", "frame_start", "use_fps_scale",
                  "update_scene_fps", "update_scene_duration"):
         assert props[name].description, name
-    assert props["axis_forward"].default == "-Z" and props["axis_up"].default == "Y"
+    assert props["axis_forward"].default == "AUTO" and props["axis_up"].default == "AUTO"

@@ -141,12 +141,18 @@ def test_malformed_fixtures_raise_error_naming_file_and_line(native, path):
         assert (e.line, expected[1] in e.message) == (expected[0], True), str(e)
 
 
-def test_detect_unit_scale_unknown_is_zero(native):
-    # A 5000-unit-tall figure is no human in any unit the detector knows.
+def test_detect_units_unknown_is_zero(native):
+    # A 5000-unit bone path (no legs mapped) is no human in any unit the detector knows.
     raw = _read_fixture(native, "two_joints.bvh")
-    assert native.detect_unit_scale(raw) == 0.0
+    units = native.detect_units(raw)
+    assert units["metres_per_unit"] == 0.0 and units["rule"] == ""
+    assert units["span_units"] == pytest.approx(5000.0)
 
 
-def test_detect_unit_scale_cmu(native, shared_walk):
+def test_detect_units_cmu(native, shared_walk):
     raw = native.read_bvh(shared_walk)
-    assert native.detect_unit_scale(raw, "Y") == pytest.approx(0.056444, rel=1e-6)
+    units = native.detect_units(raw, "Y")
+    assert units["metres_per_unit"] == pytest.approx(0.056444, rel=1e-6)
+    assert units["rule"] == "leg" and units["warnings"] == []
+    assert 0.7 < units["leg_length_units"] * 0.056444 < 0.95
+    assert native.detect_up_axis(raw)["axis"] == "Y"

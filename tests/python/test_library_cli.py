@@ -40,12 +40,12 @@ def test_query_json_reports_samples_weights_and_hull(built):
     assert out["samples"][0]["weight"] == 1.0 and out["samples"][0]["clip"] == SITES[4][3]
     assert out["outside_hull"] is False and out["hull_distance_m"] == 0.0
     # Far outside: flagged, with the distance in metres for the given leg length.
-    r = run_cli("library", "query", str(lib), "--step-length", "2.0", "--step-height", "0.1",
+    r = run_cli("library", "query", str(lib), "--step-length", "1.4", "--step-height", "0.1",
                 "--leg-length", "1.0", "--json", "--method", "natural")
     out = json.loads(r.stdout)
-    assert out["outside_hull"] is True
+    assert out["outside_hull"] is True and out["clamped"] == []
     assert out["hull_distance_m"] == pytest.approx(out["hull_distance_rel"])
-    assert out["hull_distance_m"] > 1.0
+    assert out["hull_distance_m"] > 0.5
 
 
 def test_query_text_and_interpolated_params_file(built, tmp_path):
@@ -76,15 +76,46 @@ def test_query_text_and_interpolated_params_file(built, tmp_path):
     assert params_file.read_params(str(out))["parameters"]["step_length"] == 0.70
 
 
-def test_query_outside_the_parameter_bounds_is_refused_when_writing(built, tmp_path):
-    from walktune.native import _native
+@pytest.mark.parametrize("length, height, expected", [
+    ("3.0", "0.1", (1.45, 0.1)),    # step length above its bound
+    ("0.1", "0.1", (0.25, 0.1)),    # below it
+    ("0.8", "0.9", (0.8, 0.5)),     # step height above its bound
+    ("2.0", "0.001", (1.45, 0.02)),  # both
+])
+def test_query_outside_the_parameter_bounds_is_clamped_and_eval_reads_the_file(built, tmp_path, length, height,
+                                                                            expected):
+    from walktune.io import params_file
 
-    if not hasattr(_native, "param_table"):
-        pytest.skip("the native parameter table is not bound yet; bounds cannot be checked")
-    r = run_cli("library", "query", str(built[0]), "--step-length", "3.0", "--step-height", "0.1",
-                "--relative", "-o", str(tmp_path / "q.json"))
-    assert r.returncode == 2 and "parameters.step_length" in r.stderr and "outside its bounds" in r.stderr
-    assert not (tmp_path / "q.json").exists()
+    out = tmp_path / "q.json"
+    r = run_cli("library", "query", str(built[0]), "--step-length", length, "--step-height", height,
+                "--relative", "-o", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    report = json.loads(r.stdout)
+    clamped_axes = [float(length) != expected[0], float(height) != expected[1]]
+    assert len(report["clamped"]) == sum(clamped_axes)
+    assert r.stderr.count("outside the") == sum(clamped_axes) and "bounds" in r.stderr
+    assert report["query"]["step_length_rel"] == expected[0] and report["query"]["step_height_rel"] == expected[1]
+    assert report["requested"]["step_length_m"] == pytest.approx(float(length) * 0.9)
+    # The file is one the readers of eval and library build accept, at the clamped site.
+    doc = params_file.read_params(str(out))
+    assert (doc["parameters"]["step_length"], doc["parameters"]["step_height"]) == expected
+    assert doc["coordinates"]["step_length_m"] == pytest.approx(expected[0] * 0.9)
+
+
+def test_every_parameter_file_writer_validates_with_the_reader(tmp_path):
+    # tune and query write through params_file.write_params, library build through save_library: each
+    # refuses what its reader would, and leaves nothing behind.
+    from walktune.io import library_file, params_file
+
+    bad = params_file.make_params_document([row["default"] for row in params_file.parameter_table()], 0.9)
+    bad["parameters"]["step_length"] = 3.0
+    with pytest.raises(params_file.FormatError, match="outside its bounds"):
+        params_file.write_params(tmp_path / "p.json", bad)
+    with pytest.raises(params_file.FormatError, match="outside its bounds"):
+        library_file.write_interpolated_params(tmp_path / "q.json", bad)
+    with pytest.raises(library_file.FormatError):
+        library_file.save_library(tmp_path / "lib.json", {"format": "walktune.library", "version": 1})
+    assert os.listdir(tmp_path) == []
 
 
 def test_plot_writes_an_image(built, tmp_path):

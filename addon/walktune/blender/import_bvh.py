@@ -75,13 +75,13 @@ def _remove_datablocks(created):
             pass  # Already gone with its owner.
 
 
-def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up="Y", rotate_mode="NATIVE",
+def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="AUTO", axis_up="AUTO", rotate_mode="NATIVE",
                     frame_start=1, use_fps_scale=False, update_scene_fps=True, update_scene_duration=True,
                     still_channels_one_key=True):
     """Imports one BVH file into the active collection; returns (armature object, info, warnings).
 
     Raises ImportFailed with a one-line message, with the scene unchanged, when the clip cannot be
-    imported.
+    imported. "AUTO" axes (or "") are detected from the motion; the axes used are stored in the info.
     """
     native = _native()
     started = time.perf_counter()
@@ -90,13 +90,15 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
         raise ImportFailed("scale must be 0 (detect) or a positive number of metres per file unit, got %g" % scale)
     try:
         raw = native.read_bvh(filepath)
-        clip = native.import_clip(raw, unit_scale=float(scale), axis_forward=axis_forward, axis_up=axis_up)
+        clip = native.import_clip(raw, unit_scale=float(scale), axis_forward=_native_axis(axis_forward),
+                                  axis_up=_native_axis(axis_up))
     except native.Error as exc:
         raise ImportFailed(str(exc)) from None
     except OSError as exc:
         raise ImportFailed("%s: %s" % (filepath, exc.strerror or exc)) from None
     if clip.frame_count < 1:
         raise ImportFailed("%s: the MOTION section has no frames" % filepath)
+    warnings.extend(clip.warnings)
 
     try:
         gait = native.analyze_gait(clip)
@@ -124,8 +126,10 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
             "name": os.path.basename(filepath),
             "unit_scale": float(clip.unit_scale),
             "unit_detected": bool(clip.unit_detected),
-            "axis_forward": axis_forward,
-            "axis_up": axis_up,
+            "unit_rule": clip.unit_evidence["rule"],
+            "axis_forward": clip.axis_forward,
+            "axis_up": clip.axis_up,
+            "axis_up_detected": clip.up_evidence["rule"] == "motion",
             "rotate_mode": rotate_mode,
             "joint_count": len(clip.joint_names),
             "frame_count": int(clip.frame_count),
@@ -153,6 +157,7 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
 
 
 _AXES = (
+    ('AUTO', "Detect", "Detect the up axis from the motion (feet to head); forward follows it"),
     ('X', "X", "Positive X axis"),
     ('Y', "Y", "Positive Y axis"),
     ('Z', "Z", "Positive Z axis"),
@@ -162,6 +167,10 @@ _AXES = (
 )
 
 
+def _native_axis(axis):
+    return "" if axis in ("AUTO", "") else axis
+
+
 def _next_axis(axis):
     # Forward and up must differ in their axis letter; move the other one to the next letter.
     letters = "XYZ"
@@ -169,13 +178,17 @@ def _next_axis(axis):
     return sign + letters[(letters.index(axis[-1]) + 1) % 3]
 
 
+def _same_axis(forward, up):
+    return "AUTO" not in (forward, up) and forward[-1] == up[-1]
+
+
 def _forward_changed(self, _context):
-    if self.axis_forward[-1] == self.axis_up[-1]:
+    if _same_axis(self.axis_forward, self.axis_up):
         self.axis_up = _next_axis(self.axis_up)
 
 
 def _up_changed(self, _context):
-    if self.axis_forward[-1] == self.axis_up[-1]:
+    if _same_axis(self.axis_forward, self.axis_up):
         self.axis_forward = _next_axis(self.axis_forward)
 
 
@@ -193,19 +206,20 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
 
     scale: FloatProperty(
         name="Scale",
-        description=("Metres per file unit; 0 detects the unit from the skeleton's height "
-                     "(CMU units, centimetres, inches, millimetres or metres)"),
+        description=("Metres per file unit; 0 detects the unit from the leg bones, checked against the "
+                     "pelvis height over the motion (CMU units, centimetres, inches, millimetres or metres)"),
         default=0.0, min=0.0, soft_max=10.0, precision=6,
     )
     axis_forward: EnumProperty(
         name="Forward",
-        description="Axis of the file that points forward (Blender's bundled BVH importer uses -Z)",
-        items=_AXES, default='-Z', update=_forward_changed,
+        description=("Axis of the file that points forward; Detect uses -Z for a Y-up file (as Blender's "
+                     "bundled BVH importer) and Y for a Z-up one"),
+        items=_AXES, default='AUTO', update=_forward_changed,
     )
     axis_up: EnumProperty(
         name="Up",
-        description="Axis of the file that points up (Y for most BVH files)",
-        items=_AXES, default='Y', update=_up_changed,
+        description="Axis of the file that points up; Detect finds it from the motion (Y for most BVH files)",
+        items=_AXES, default='AUTO', update=_up_changed,
     )
     rotate_mode: EnumProperty(
         name="Rotation",

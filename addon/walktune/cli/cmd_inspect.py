@@ -1,7 +1,7 @@
 """``walktune inspect CLIP.bvh``: what is in a clip, and what the gait analysis finds in it.
 
-Prints the skeleton (joints), the timing (frames, fps), the units (scale, detected or given), the
-subject's height, the joint-role mapping, the steps and gait cycles, and the walking direction and
+Prints the skeleton (joints), the timing (frames, fps), the units (scale, the rule that chose it and
+the lengths it measured), the axes (up detected or given), the subject's height, the joint-role mapping, the steps and gait cycles, and the walking direction and
 speed; with --json the same as one JSON object.
 """
 
@@ -99,6 +99,18 @@ def _role_names(roles, names):
     return out
 
 
+def _unit_report(clip):
+    """Which rule chose the unit and the lengths it measured, in file units and in metres."""
+    e = clip.unit_evidence
+    scale = clip.unit_scale
+    out = {"rule": e["rule"]}
+    for key in ("leg_length", "pelvis_height", "span"):
+        units = e[key + "_units"]
+        out[key + "_units"] = units if units > 0 else None
+        out[key + "_m"] = units * scale if units > 0 else None
+    return out
+
+
 def inspect_clip(clip, preset="auto"):
     """The report of one clip as a dict (what --json prints)."""
     from ..native import _native
@@ -113,6 +125,11 @@ def inspect_clip(clip, preset="auto"):
         "duration_s": clip.frame_count / clip.fps if clip.fps > 0 else 0.0,
         "unit_scale": clip.unit_scale,
         "unit_detected": bool(clip.unit_detected),
+        "units": _unit_report(clip),
+        "axis_up": clip.axis_up,
+        "axis_forward": clip.axis_forward,
+        "up": {key: clip.up_evidence[key] for key in ("rule", "agreement")},
+        "warnings": list(clip.warnings),
         "height_m": rest_height_m(clip),
         "roles": _role_names(roles, names),
         "gait_error": None,
@@ -150,12 +167,27 @@ def _mean(values):
 def format_report(r):
     """Readable text of a report: a summary block, then the roles, steps and cycles tables."""
     lines = []
-    unit = "%.6g m per file unit (%s)" % (r["unit_scale"], "detected" if r["unit_detected"] else "given")
+    units = r["units"]
+    rules = {"leg": "from the leg bones", "pelvis": "from the pelvis height over the motion",
+             "span": "from the longest bone path", "given": "given"}
+    unit = "%.6g m per file unit (%s)" % (r["unit_scale"], rules.get(units["rule"], units["rule"]))
+    evidence = ["%s %.4g (%.3f m)" % (label, units[key + "_units"], units[key + "_m"])
+                for label, key in (("leg", "leg_length"), ("pelvis height", "pelvis_height"),
+                                   ("bone path", "span"))
+                if units[key + "_units"] is not None]
+    up_rules = {"motion": "detected from the motion, agreement %.2f" % r["up"]["agreement"], "given": "given",
+                "default": "not detected, default"}
     summary = [
         ("clip", r["source"]),
         ("joints", "%d" % r["joints"]["count"]),
         ("frames", "%d at %.6g fps (%.2f s)" % (r["frames"], r["fps"], r["duration_s"])),
         ("unit scale", unit),
+    ]
+    if evidence:
+        summary.append(("unit evidence", "file units: " + ", ".join(evidence)))
+    summary += [
+        ("axes", "up %s (%s), forward %s" % (r["axis_up"], up_rules.get(r["up"]["rule"], r["up"]["rule"]),
+                                             r["axis_forward"])),
         ("height", "%.3f m (rest pose)" % r["height_m"]),
     ]
     if r["gait_error"] is None:
@@ -169,6 +201,7 @@ def format_report(r):
         ]
     width = max(len(k) for k, _ in summary)
     lines += ["%-*s  %s" % (width, k, v) for k, v in summary]
+    lines += ["warning: " + w for w in r["warnings"]]
 
     lines += ["", "joint names: " + ", ".join(r["joints"]["names"])]
 
@@ -213,7 +246,8 @@ def run(args):
     presets = ["auto"] + list(_native.role_presets())
     if args.preset not in presets:
         raise CliError("--preset: unknown preset %r; use one of %s" % (args.preset, ", ".join(presets)))
-    clip = load_clip(args.clip, args.unit_scale, args.axis_forward, args.axis_up)
+    # The warnings are part of the report (text and JSON), so they are not printed twice.
+    clip = load_clip(args.clip, args.unit_scale, args.axis_forward, args.axis_up, warn=lambda text: None)
     report = inspect_clip(clip, args.preset)
     if args.json:
         print_json(report)

@@ -17,6 +17,7 @@ values are leg lengths already.
 import argparse
 import math
 import os
+import sys
 
 from .common import CliError, format_table, print_json
 
@@ -206,9 +207,9 @@ def run_build_default(args):
     except ValueError as exc:
         raise CliError(str(exc))
     lf = _library_file()
-    from ..io.atomic import write_json_atomic, write_text_atomic
+    from ..io.atomic import write_text_atomic
 
-    write_json_atomic(args.output, outcome["doc"], indent=None if args.compact else 2)
+    lf.save_library(args.output, outcome["doc"], indent=None if args.compact else 2)
     command = "walktune library build-default --mocap %s -o %s --budget %d --seed %d --consistency %s%s " \
               "--max-cycles-per-clip %d --max-mpjpe %g" % (args.mocap, os.path.basename(args.output), budget,
                                                            args.seed, args.consistency,
@@ -281,6 +282,25 @@ def run_validate(args):
     return 0
 
 
+def _clamp_to_bounds(rel, leg):
+    """The query site (leg lengths) inside the bounds of the step_length and step_height parameters,
+    and a sentence per axis that had to move: a parameter file outside them is one eval refuses."""
+    from ..io.params_file import parameter_table
+
+    rows = {row["name"]: row for row in parameter_table()}
+    out = list(rel)
+    said = []
+    for i, (name, option) in enumerate((("step_length", "--step-length"), ("step_height", "--step-height"))):
+        row = rows[name]
+        value = min(max(rel[i], row["lower"]), row["upper"])
+        if value != rel[i]:
+            said.append("%s %.4g m (%.4g leg lengths) is outside the %s parameter's bounds [%.4g, %.4g] leg "
+                        "lengths; queried at %.4g leg lengths (%.4g m)"
+                        % (option, rel[i] * leg, rel[i], name, row["lower"], row["upper"], value, value * leg))
+            out[i] = value
+    return tuple(out), said
+
+
 def run_query(args):
     lf = _library_file()
     library = lf.load_library(args.library)
@@ -296,6 +316,12 @@ def run_query(args):
         metres = (args.step_length, args.step_height)
     if args.output:
         _check_output_folder(args.output)
+    requested = {"step_length_m": metres[0], "step_height_m": metres[1]}
+    rel, clamped = _clamp_to_bounds(rel, leg)
+    if clamped:
+        metres = (rel[0] * leg, rel[1] * leg)
+        for text in clamped:
+            print("walktune library: warning: %s" % text, file=sys.stderr)
     answer = library.query(rel[0], rel[1], args.method)
     blend = [{"sample_id": int(i), "weight": float(w),
               "clip": library.sample_by_id(int(i))["provenance"]["clip"],
@@ -307,6 +333,8 @@ def run_query(args):
         "method": args.method,
         "query": {"step_length_m": metres[0], "step_height_m": metres[1], "leg_length_m": leg,
                   "step_length_rel": rel[0], "step_height_rel": rel[1]},
+        "requested": requested,
+        "clamped": clamped,
         "samples": blend,
         "outside_hull": bool(answer["outside_hull"]),
         "hull_distance_rel": float(answer["hull_distance"]),
@@ -321,8 +349,9 @@ def run_query(args):
     if args.json:
         print_json(report)
         return 0
-    print("query: step length %.4g m, step height %.4g m (leg length %.4g m: %.4g, %.4g leg lengths), %s"
-          % (metres[0], metres[1], leg, rel[0], rel[1], args.method))
+    print("query: step length %.4g m, step height %.4g m (leg length %.4g m: %.4g, %.4g leg lengths), %s%s"
+          % (metres[0], metres[1], leg, rel[0], rel[1], args.method,
+             " (clamped to the parameters' bounds)" if clamped else ""))
     print(format_table(["sample", "weight", "clip", "cycle frames"],
                        [[b["sample_id"], "%.6f" % b["weight"], b["clip"], "%d-%d" % tuple(b["cycle"])]
                         for b in blend]))

@@ -75,8 +75,10 @@ def _axis_arg(text):
     import argparse
 
     axis = text.strip().upper()
+    if axis in ("", "AUTO", "DETECT"):
+        return ""
     if axis not in AXES:
-        raise argparse.ArgumentTypeError("%r is not an axis; use one of %s" % (text, " ".join(AXES)))
+        raise argparse.ArgumentTypeError("%r is not an axis; use one of %s or auto" % (text, " ".join(AXES)))
     return axis
 
 
@@ -85,18 +87,20 @@ def add_clip_options(parser):
     group = parser.add_argument_group("clip import")
     group.add_argument("--unit-scale", type=_unit_scale_arg, default=0.0, metavar="S",
                        help="metres per file unit, or cmu, cm, mm, m, inch; default: detect from the "
-                            "skeleton's height")
-    group.add_argument("--axis-forward", type=_axis_arg, default="-Z", metavar="AXIS",
-                       help="file axis pointing forward (%s; default -Z, as Blender's BVH importer)"
-                            % " ".join(AXES))
-    group.add_argument("--axis-up", type=_axis_arg, default="Y", metavar="AXIS",
-                       help="file axis pointing up (default Y)")
+                            "leg bones, checked against the pelvis height over the motion")
+    group.add_argument("--axis-forward", type=_axis_arg, default="", metavar="AXIS",
+                       help="file axis pointing forward (%s); default: -Z for a Y-up file, as Blender's BVH "
+                            "importer, Y for Z up" % " ".join(AXES))
+    group.add_argument("--axis-up", type=_axis_arg, default="", metavar="AXIS",
+                       help="file axis pointing up; default: detected from the motion (feet to head)")
     return group
 
 
-def load_clip(path, unit_scale=0.0, axis_forward="-Z", axis_up="Y"):
+def load_clip(path, unit_scale=0.0, axis_forward="", axis_up="", warn=None):
     """Reads a BVH file and imports it (metres, Z up). Returns a walktune._native.Clip.
 
+    A zero unit_scale and empty axes are detected (the clip's unit_evidence and up_evidence say how);
+    the detection's doubts are printed as "PATH: warning: ..." on stderr (or passed to ``warn``).
     A missing file raises FileNotFoundError; bad content raises _native.Error naming file and line; a
     unit scale that cannot be detected raises CliError saying to pass --unit-scale.
     """
@@ -109,10 +113,19 @@ def load_clip(path, unit_scale=0.0, axis_forward="-Z", axis_up="Y"):
         raise IsADirectoryError(21, "Is a directory (expected a BVH file)", path)
     raw = _native.read_bvh(path)
     if not unit_scale:
-        if _native.detect_unit_scale(raw, axis_up) == 0.0:
-            raise CliError("%s: cannot detect the unit scale from the skeleton's height; pass --unit-scale "
-                           "(metres per file unit, e.g. 0.056444 for CMU, cm, m)" % path)
-    return _native.import_clip(raw, unit_scale, axis_forward, axis_up)
+        units = _native.detect_units(raw, axis_up)
+        if units["metres_per_unit"] == 0.0:
+            raise CliError("%s: cannot detect the unit scale: leg %.4g, pelvis height %.4g, longest bone path "
+                           "%.4g file units fit no human in CMU units, cm, inches, mm or m; pass --unit-scale "
+                           "(metres per file unit, e.g. 0.056444 for CMU, cm, m)"
+                           % (path, units["leg_length_units"], units["pelvis_height_units"], units["span_units"]))
+    clip = _native.import_clip(raw, unit_scale, axis_forward, axis_up)
+    for text in clip.warnings:
+        if warn is not None:
+            warn(text)
+        else:
+            print("%s: warning: %s" % (path, text), file=sys.stderr)
+    return clip
 
 
 def print_json(obj, stream=None):

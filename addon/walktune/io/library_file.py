@@ -147,13 +147,11 @@ def load_params(path):
 
 
 def write_interpolated_params(path, doc):
-    """Writes an interpolated parameter set atomically, validated as a parameter set when the native
-    table is bound (so a query whose step lies outside the parameters' bounds is refused, named)."""
-    if _table_available():
-        from .params_file import write_params
+    """Writes an interpolated parameter set atomically, validated first by the parameter-set reader
+    (walktune.io.params_file), so that nothing is written that ``eval`` would refuse."""
+    from .params_file import write_params
 
-        return write_params(path, doc)
-    return write_json_atomic(path, doc)
+    return write_params(path, doc)
 
 
 def find_params_files(inputs):
@@ -355,9 +353,11 @@ def load_default_library():
     return load_library(default_library_path())
 
 
-def save_library(path, doc):
-    """Writes a library document atomically."""
-    return write_json_atomic(path, doc)
+def save_library(path, doc, indent=2):
+    """Validates a library document as load_library does, then writes it atomically; an invalid
+    document raises FormatError and nothing is written."""
+    validate_library(doc, str(path))
+    return write_json_atomic(path, doc, indent=indent)
 
 
 class GaitLibrary:

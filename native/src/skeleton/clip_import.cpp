@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "axis_name.h"
+#include "file_space_clip.h"
 #include "raw_clip_checks.h"
 #include "walktune/error.h"
 
@@ -12,24 +14,11 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-double ResolveUnitScale(const bvh::RawClip& clip, const ImportOptions& options, bool* detected) {
-  *detected = false;
-  if (options.unit_scale != 0.0) {
-    if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0.0))
-      throw Error(clip.source, 0,
-                  "unit_scale is " + std::to_string(options.unit_scale) +
-                      "; give metres per file unit (> 0), or 0 to detect it");
-    return options.unit_scale;
-  }
-  const double s = DetectUnitScale(clip, options.axis_up);
-  if (s == 0.0)
+void CheckGivenUnitScale(const bvh::RawClip& clip, double unit_scale) {
+  if (!(std::isfinite(unit_scale) && unit_scale > 0.0))
     throw Error(clip.source, 0,
-                "cannot detect the unit scale: the rest skeleton's height along axis_up '" +
-                    options.axis_up +
-                    "' fits no known unit (CMU 0.056444 m, cm, inch, mm, m) for a 0.6-3 m human; "
-                    "check axis_up or give unit_scale explicitly");
-  *detected = true;
-  return s;
+                "unit_scale is " + std::to_string(unit_scale) +
+                    "; give metres per file unit (> 0), or 0 to detect it");
 }
 
 }  // namespace
@@ -37,17 +26,49 @@ double ResolveUnitScale(const bvh::RawClip& clip, const ImportOptions& options, 
 ImportedClip ImportClip(const bvh::RawClip& clip, const ImportOptions& options) {
   const std::vector<detail::JointChannelLayout> layouts = detail::CheckRawClipLayout(clip, false);
   detail::CheckRawClipValues(clip);
-  Eigen::Matrix3d conversion;
-  try {
-    conversion = AxisConversion(options.axis_forward, options.axis_up);
-  } catch (const Error& e) {
-    throw Error(clip.source, 0, e.message());  // Say which clip the bad options were given for.
-  }
-
   ImportedClip out;
   out.source = clip.source;
+  if (options.unit_scale != 0.0) CheckGivenUnitScale(clip, options.unit_scale);
+  // Posing the clip in its own axes and units is needed only for what is to be detected.
+  const bool detect_up = options.axis_up.empty(), detect_unit = options.unit_scale == 0.0;
+  detail::FileSpaceClip posed;
+  if (detect_up || detect_unit) posed = detail::PoseInFileSpace(clip);
+  if (detect_up) {
+    out.up = detail::DetectUpAxis(posed);
+    out.warnings = out.up.warnings;
+  } else {
+    out.up.axis = options.axis_up;
+    out.up.rule = "given";
+  }
+  out.axis_up = out.up.axis;
+  Eigen::Matrix3d conversion;
+  try {
+    out.axis_forward = options.axis_forward.empty() ? DefaultForwardAxis(out.axis_up) : options.axis_forward;
+    conversion = AxisConversion(out.axis_forward, out.axis_up);
+  } catch (const Error& e) {
+    // Say which clip the bad options were given for, and when the up axis was not given, what it is.
+    throw Error(clip.source, 0,
+                e.message() + (detect_up ? " (axis_up " + out.axis_up + " was detected from the motion)" : ""));
+  }
   out.axis_conversion = conversion;
-  out.unit_scale = ResolveUnitScale(clip, options, &out.unit_detected);
+  if (detect_unit) {
+    out.units = detail::DetectUnits(posed, detail::ParseAxisName(out.axis_up, "axis_up"));
+    if (out.units.metres_per_unit == 0.0) {
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "cannot detect the unit scale: leg (thigh + shin) %.4g, pelvis height %.4g and "
+                    "longest bone path %.4g file units fit no known unit (CMU 0.056444 m, cm, inch, mm, "
+                    "m) for a human; give the unit scale explicitly",
+                    out.units.leg_length_units, out.units.pelvis_height_units, out.units.span_units);
+      throw Error(clip.source, 0, text);
+    }
+    out.warnings.insert(out.warnings.end(), out.units.warnings.begin(), out.units.warnings.end());
+    out.unit_scale = out.units.metres_per_unit;
+    out.unit_detected = true;
+  } else {
+    out.units.metres_per_unit = out.unit_scale = options.unit_scale;
+    out.units.rule = "given";
+  }
   const Eigen::Matrix3d to_core = conversion * out.unit_scale;
 
   const int n = int(clip.joints.size());

@@ -2,67 +2,150 @@
 
 #include <filesystem>
 
-#include "synthetic_clips.h"
+#include "humanoid_clip.h"
 #include "test_paths.h"
 #include "walktune/bvh/bvh_reader.h"
+#include "walktune/error.h"
 #include "walktune/skeleton/clip_import.h"
 
 namespace walktune {
 namespace {
 
-// A stick figure of the given height in file units, standing along `up`.
-bvh::RawClip StickFigure(double height_units, const Eigen::Vector3d& up, const std::string& root_name) {
-  bvh::RawClip clip;
-  testing::AddJoint(&clip, root_name, -1, Eigen::Vector3d::Zero(), {});
-  testing::AddJoint(&clip, "Leg", 0, -0.5 * height_units * up, {});
-  clip.joints.back().has_end_site = true;
-  clip.joints.back().end_site = -0.05 * height_units * up;
-  testing::AddJoint(&clip, "Neck", 0, 0.35 * height_units * up, {});
-  clip.joints.back().has_end_site = true;
-  clip.joints.back().end_site = 0.1 * height_units * up;
-  return clip;
+using testing::Humanoid;
+using testing::HumanoidLayout;
+
+constexpr double kUnits[] = {kCmuUnitMetres, kCentimetreMetres, kInchMetres, 0.001, 1.0};
+
+std::string Layout(double unit, bool z_up, bool folded) {
+  return std::to_string(unit) + " m per unit, " + (z_up ? "Z" : "Y") + " up, " + (folded ? "folded" : "standing") +
+         " rest";
 }
 
-TEST(UnitDetectionTest, PicksTheUnitThatMakesAHuman) {
-  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
-  EXPECT_EQ(DetectUnitScale(StickFigure(1.75 / kCmuUnitMetres, y, "Hips")), kCmuUnitMetres);
-  EXPECT_EQ(DetectUnitScale(StickFigure(175, y, "Hips")), kCentimetreMetres);
-  EXPECT_EQ(DetectUnitScale(StickFigure(69, y, "Hips")), kInchMetres);
-  EXPECT_EQ(DetectUnitScale(StickFigure(1750, y, "Hips")), 0.001);
-  EXPECT_EQ(DetectUnitScale(StickFigure(1.75, y, "Hips")), 1.0);
+TEST(UnitDetectionTest, EveryUnitAxisAndRestPoseFromTheLegs) {
+  const testing::HumanoidPose walk = Humanoid(40, 25.0);
+  for (double unit : kUnits)
+    for (bool z_up : {false, true})
+      for (bool folded : {false, true}) {
+        const bvh::RawClip clip =
+            HumanoidLayout(walk, unit, z_up ? testing::YToZ() : Eigen::Matrix3d::Identity(), folded);
+        const UnitDetection u = DetectUnits(clip);
+        EXPECT_EQ(u.metres_per_unit, unit) << Layout(unit, z_up, folded);
+        EXPECT_EQ(u.rule, "leg") << Layout(unit, z_up, folded);
+        EXPECT_NEAR(u.leg_length_units * unit, 0.84, 1e-9) << Layout(unit, z_up, folded);
+        // Pelvis 0.95 m above the toe tips standing; the swing lowers it a little.
+        EXPECT_GT(u.pelvis_height_units * unit, 0.85) << Layout(unit, z_up, folded);
+        EXPECT_LT(u.pelvis_height_units * unit, 0.96) << Layout(unit, z_up, folded);
+        EXPECT_TRUE(u.warnings.empty()) << Layout(unit, z_up, folded) << ": " << u.warnings.front();
+
+        const UpAxisDetection up = DetectUpAxis(clip);
+        EXPECT_EQ(up.axis, z_up ? "Z" : "Y") << Layout(unit, z_up, folded);
+        EXPECT_EQ(up.rule, "motion");
+        EXPECT_GT(up.agreement, 0.95);
+
+        const ImportedClip imported = ImportClip(clip);
+        EXPECT_EQ(imported.unit_scale, unit);
+        EXPECT_TRUE(imported.unit_detected);
+        EXPECT_EQ(imported.axis_up, z_up ? "Z" : "Y");
+        EXPECT_EQ(imported.axis_forward, z_up ? "Y" : "-Z");
+        EXPECT_TRUE(imported.warnings.empty());
+      }
 }
 
-TEST(UnitDetectionTest, MeasuresAlongTheGivenUpAxis) {
-  const bvh::RawClip z_up = StickFigure(175, Eigen::Vector3d::UnitZ(), "Hips");
-  EXPECT_EQ(DetectUnitScale(z_up, "Z"), kCentimetreMetres);
-  EXPECT_EQ(DetectUnitScale(z_up, "-Z"), kCentimetreMetres);
-  // Along Y the figure has no height at all.
-  EXPECT_EQ(DetectUnitScale(z_up, "Y"), 0.0);
+TEST(UnitDetectionTest, WithoutRolesTheLongestBonePathDecides) {
+  const testing::HumanoidPose walk = Humanoid(40, 25.0, 0.0, /*named=*/false);
+  for (double unit : kUnits)
+    for (bool folded : {false, true}) {
+      const UnitDetection u = DetectUnits(HumanoidLayout(walk, unit, Eigen::Matrix3d::Identity(), folded), "Y");
+      EXPECT_EQ(u.metres_per_unit, unit) << Layout(unit, false, folded);
+      EXPECT_EQ(u.rule, "span");
+      EXPECT_EQ(u.leg_length_units, 0.0);
+      // Toe tip to the other side's fingertip: toe (end site and bone), shin, thigh, hip, spine, chest,
+      // shoulder, arm, forearm, hand and its end site.
+      const double toe_to_hip = 0.05 + std::hypot(0.06, 0.12) + 0.42 + 0.42 + std::hypot(0.1, 0.05);
+      const double hips_to_fingertip = 0.1 + 0.2 + std::hypot(0.05, 0.15) + 0.12 + 0.28 + 0.25 + 0.08;
+      EXPECT_NEAR(u.span_units * unit, toe_to_hip + hips_to_fingertip, 1e-9);
+    }
+  // And the up axis is not guessed silently: without roles it says so and keeps Y.
+  const UpAxisDetection up = DetectUpAxis(HumanoidLayout(walk, 0.01, testing::YToZ(), true));
+  EXPECT_EQ(up.rule, "default");
+  EXPECT_EQ(up.axis, "Y");
+  ASSERT_EQ(up.warnings.size(), 1u);
+  EXPECT_NE(up.warnings[0].find("up axis not detected"), std::string::npos) << up.warnings[0];
 }
 
-TEST(UnitDetectionTest, CmuNamesPreferCmuUnitsWhenTheStrictRangesMiss) {
-  // 46 units is 2.60 m in CMU units and 1.17 m in inches: neither is in 1.2-2.2 m, and inches is the
-  // nearer to a typical height. With cgspeed's joint names the file is read in CMU units.
-  bvh::RawClip clip = StickFigure(46, Eigen::Vector3d::UnitY(), "Hips");
-  EXPECT_EQ(DetectUnitScale(clip), kInchMetres);
-  clip.joints[1].name = "LHipJoint";
-  clip.joints[2].name = "LowerBack";
-  EXPECT_EQ(DetectUnitScale(clip), kCmuUnitMetres);
+TEST(UnitDetectionTest, DisagreeingEvidenceIsAWarningNamingBoth) {
+  // A deep crouch over the whole clip: the legs say centimetres, the pelvis (0.53 m above the toes in
+  // cm) fits inches better. The legs win, and the doubt is said.
+  const bvh::RawClip clip = HumanoidLayout(Humanoid(20, 0.0, 90.0), 0.01, Eigen::Matrix3d::Identity(), true);
+  const UnitDetection u = DetectUnits(clip);
+  EXPECT_EQ(u.metres_per_unit, kCentimetreMetres);
+  EXPECT_EQ(u.rule, "leg");
+  ASSERT_EQ(u.warnings.size(), 1u);
+  EXPECT_NE(u.warnings[0].find("unit evidence disagrees"), std::string::npos) << u.warnings[0];
+  EXPECT_NE(u.warnings[0].find("inches"), std::string::npos) << u.warnings[0];
+  EXPECT_NE(u.warnings[0].find("cm"), std::string::npos) << u.warnings[0];
+  const ImportedClip imported = ImportClip(clip);
+  EXPECT_EQ(imported.warnings, u.warnings);
 }
 
-TEST(UnitDetectionTest, NothingFitsGivesZero) {
-  EXPECT_EQ(DetectUnitScale(StickFigure(9000, Eigen::Vector3d::UnitY(), "Hips")), 0.0);
-  EXPECT_EQ(DetectUnitScale(bvh::RawClip()), 0.0);
-  EXPECT_THROW(DetectUnitScale(StickFigure(175, Eigen::Vector3d::UnitY(), "Hips"), "Q"), Error);
+TEST(UnitDetectionTest, AFigureOfNoHumanSizeIsAnError) {
+  // Legs of 84 km in metres fit no unit; nor do the pelvis or the bone paths.
+  const bvh::RawClip clip = HumanoidLayout(Humanoid(10, 10.0), 1e-5, Eigen::Matrix3d::Identity(), false);
+  EXPECT_EQ(DetectUnits(clip).metres_per_unit, 0.0);
+  try {
+    ImportClip(clip);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot detect the unit scale"), std::string::npos) << e.what();
+  }
+  ImportOptions given;
+  given.unit_scale = 1e-5;
+  EXPECT_EQ(ImportClip(clip, given).unit_scale, 1e-5);
+  EXPECT_EQ(ImportClip(clip, given).units.rule, "given");
 }
 
-TEST(UnitDetectionTest, AllSharedCmuClipsDetectCmuUnits) {
+TEST(UnitDetectionTest, AnAmbiguousUpAxisIsAWarningAndAGivenOneWins) {
+  // Half the frames standing along Y, half lying along Z: the mean direction is between the two.
+  testing::HumanoidPose h = Humanoid(40, 0.0);
+  const Eigen::Quaterniond lie(Eigen::AngleAxisd(0.5 * 3.14159265358979323846, Eigen::Vector3d::UnitX()));
+  for (size_t f = 20; f < h.rotations.size(); ++f) h.rotations[f][0] = lie;
+  const bvh::RawClip clip = HumanoidLayout(h, 0.01, Eigen::Matrix3d::Identity(), false);
+  const UpAxisDetection up = DetectUpAxis(clip);
+  EXPECT_EQ(up.rule, "default");
+  EXPECT_EQ(up.axis, "Y");
+  ASSERT_EQ(up.warnings.size(), 1u);
+  EXPECT_NE(up.warnings[0].find("up axis ambiguous"), std::string::npos) << up.warnings[0];
+  ImportOptions given;
+  given.axis_up = "Z";
+  const ImportedClip imported = ImportClip(clip, given);
+  EXPECT_EQ(imported.axis_up, "Z");
+  EXPECT_EQ(imported.up.rule, "given");
+  EXPECT_EQ(imported.axis_forward, "Y");
+  given.axis_forward = "X";
+  EXPECT_EQ(ImportClip(clip, given).axis_forward, "X");
+}
+
+TEST(UnitDetectionTest, DefaultForwardKeepsTheConversionARotationFromBlendersDefault) {
+  EXPECT_EQ(DefaultForwardAxis("Y"), "-Z");
+  EXPECT_EQ(DefaultForwardAxis("Z"), "Y");
+  EXPECT_EQ(DefaultForwardAxis("-Y"), "Z");
+  EXPECT_EQ(DefaultForwardAxis("-Z"), "-Y");
+  EXPECT_EQ(DefaultForwardAxis("X"), "-Z");
+  EXPECT_TRUE(AxisConversion(DefaultForwardAxis("Z"), "Z").isIdentity(1e-12));
+  EXPECT_THROW(DefaultForwardAxis("Q"), Error);
+}
+
+TEST(UnitDetectionTest, AllSharedCmuClipsDetectCmuUnitsAndYUp) {
   WALKTUNE_REQUIRE_SHARED_MOCAP();
   int clips = 0;
   for (const auto& entry : std::filesystem::directory_iterator(testing::SharedMocapDir())) {
     if (entry.path().extension() != ".bvh") continue;
     const bvh::RawClip clip = bvh::ReadBvhFile(entry.path().string());
-    EXPECT_EQ(DetectUnitScale(clip), kCmuUnitMetres) << entry.path().filename();
+    const UnitDetection u = DetectUnits(clip);
+    EXPECT_EQ(u.metres_per_unit, kCmuUnitMetres) << entry.path().filename();
+    EXPECT_EQ(u.rule, "leg") << entry.path().filename();
+    EXPECT_TRUE(u.warnings.empty()) << entry.path().filename() << ": " << u.warnings.front();
+    EXPECT_EQ(DetectUpAxis(clip).axis, "Y") << entry.path().filename();
     ++clips;
   }
   EXPECT_EQ(clips, 22);

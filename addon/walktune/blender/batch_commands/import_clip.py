@@ -14,11 +14,11 @@ HELP = "Import a BVH clip as an animated armature and print its gait analysis"
 def add_arguments(parser):
     parser.add_argument("clip", metavar="CLIP.bvh", help="BVH file to import")
     parser.add_argument("--scale", type=float, default=0.0,
-                        help="metres per file unit (default 0: detect from the skeleton's height)")
-    parser.add_argument("--axis-forward", default="-Z", choices=("X", "Y", "Z", "-X", "-Y", "-Z"),
-                        help="file axis pointing forward (default -Z)")
-    parser.add_argument("--axis-up", default="Y", choices=("X", "Y", "Z", "-X", "-Y", "-Z"),
-                        help="file axis pointing up (default Y)")
+                        help="metres per file unit (default 0: detect from the leg bones and the motion)")
+    parser.add_argument("--axis-forward", default="AUTO", choices=("AUTO", "X", "Y", "Z", "-X", "-Y", "-Z"),
+                        help="file axis pointing forward (default AUTO: -Z for Y up, Y for Z up)")
+    parser.add_argument("--axis-up", default="AUTO", choices=("AUTO", "X", "Y", "Z", "-X", "-Y", "-Z"),
+                        help="file axis pointing up (default AUTO: detected from the motion)")
     parser.add_argument("--rotate-mode", default="NATIVE",
                         choices=("QUATERNION", "NATIVE", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"),
                         help="pose bone rotation mode (default NATIVE: each joint's order from the file)")
@@ -36,7 +36,7 @@ def check_arguments(args):
         raise ArgumentError("walktune batch import: CLIP.bvh %r is not a file" % args.clip)
     if not args.scale >= 0.0:
         raise ArgumentError("walktune batch import: --scale must be 0 (detect) or positive, got %r" % args.scale)
-    if args.axis_forward[-1] == args.axis_up[-1]:
+    if "AUTO" not in (args.axis_forward, args.axis_up) and args.axis_forward[-1] == args.axis_up[-1]:
         raise ArgumentError("walktune batch import: --axis-forward %s and --axis-up %s use the same axis"
                             % (args.axis_forward, args.axis_up))
     if args.save is not None:
