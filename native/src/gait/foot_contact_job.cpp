@@ -114,6 +114,67 @@ bool FootContactJob::Run() const {
     i = j + 1;
   }
 
+  // A planted foot is still vertically too. A slow run in which the foot stands still at two levels
+  // more than contact_height_m apart holds two plants: a short plant on a block and the step off it
+  // that moves the foot mostly down, or the step up to it mostly up, are slow horizontally all along.
+  // Left whole, the run's local ground would be the lower level and the plant above it lost; so the
+  // run is split between the two levels.
+  {
+    std::vector<double> rise(size_t(m), 0.0), climb;
+    for (int i = 0; i < m; ++i) {
+      const int a = std::max(0, i - 1), b = std::min(m - 1, i + 1);
+      if (b > a) rise[size_t(i)] = std::abs(sole[size_t(b)] - sole[size_t(a)]) * fps / double(b - a);
+    }
+    climb.assign(size_t(m), 0.0);
+    for (int i = 0; i < m; ++i) {
+      const int a = std::max(0, i - h), b = std::min(m - 1, i + h);
+      double sum = 0.0;
+      for (int j = a; j <= b; ++j) sum += rise[size_t(j)];
+      climb[size_t(i)] = sum / double(b - a + 1);
+    }
+    std::vector<Run> split;
+    for (const Run& run : runs) {
+      // Levels: stretches of a plant's length at least where the foot is still vertically.
+      struct Level {
+        int a, b;
+        double sole;
+      };
+      std::vector<Level> levels;
+      for (int i = run.a; i <= run.b;) {
+        if (climb[size_t(i)] >= slow) {
+          ++i;
+          continue;
+        }
+        int j = i;
+        while (j + 1 <= run.b && climb[size_t(j + 1)] < slow) ++j;
+        if (j - i + 1 >= min_frames) {
+          double low_sole = sole[size_t(i)];
+          for (int k = i; k <= j; ++k) low_sole = std::min(low_sole, sole[size_t(k)]);
+          // The apex of a swing that hardly moves forward is still too; but the foot comes up to it
+          // and goes down from it, where a foot lands on a plant from above.
+          auto lower_within = [&](int from, int to) {
+            for (int k = std::max(0, from); k <= std::min(m - 1, to); ++k)
+              if (sole[size_t(k)] < low_sole - kStrikeHeightFactor * options.contact_height_m) return true;
+            return false;
+          };
+          if (!(lower_within(i - settle_frames, i - 1) && lower_within(j + 1, j + settle_frames)))
+            levels.push_back({i, j, low_sole});
+        }
+        i = j + 1;
+      }
+      // Each part keeps its own level and not the frames of the move between: they would be the
+      // part's lowest frames and set its ground between the two levels.
+      int from = run.a;
+      for (size_t l = 1; l < levels.size(); ++l) {
+        if (std::abs(levels[l].sole - levels[l - 1].sole) <= options.contact_height_m) continue;
+        split.push_back({from, levels[l - 1].b});
+        from = levels[l].a;
+      }
+      split.push_back({from, run.b});
+    }
+    runs = std::move(split);
+  }
+
   std::vector<FootContact> found;
   int previous_end = -1;  // Last frame (relative) of the previous plant; plants never overlap.
   for (size_t r = 0; r < runs.size(); ++r) {

@@ -22,7 +22,11 @@ namespace walktune {
 //    lower of (ankle z - rest ankle height) and (toe z - rest toe height), the local ground of a
 //    candidate is its lowest sole height, and only the frames around it within contact_height_m of
 //    that ground belong to the plant. A foot that is slow on its way up or down a stair is cut off
-//    where it leaves that level.
+//    where it leaves that level. A run in which the foot also stands still vertically (smoothed
+//    vertical sole speed below contact_speed_mps for a plant's length) at two levels more than
+//    contact_height_m apart is split between them: a short plant on a block followed by a step off it
+//    that mostly drops (or preceded by one that mostly rises) is slow horizontally throughout, and the
+//    run's lowest point would otherwise hide the plant above it.
 //  - Heel strike (start_frame) is the first frame at which the foot has stopped AND is down. Down
 //    means it will not come lower by more than a quarter of contact_height_m within the next 0.1 s
 //    (stepping down, a foot often stops a few centimetres above the lower block and is then lowered
