@@ -94,3 +94,42 @@ def folded(raw):
         elif rotation:
             raise ValueError("joint %s has %d rotation channels; folding needs 3" % (raw.joint_names[j], len(rotation)))
     return raw.replaced(offsets=new_offsets, end_sites=new_ends, values=values)
+
+
+def main(argv=None):
+    """Writes a re-expressed copy of a BVH file: the example and fixture files are made with this."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("source")
+    parser.add_argument("output")
+    parser.add_argument("--scale", type=float, default=1.0, help="multiply every length by this")
+    parser.add_argument("--z-up", action="store_true", help="turn the clip from Y up to Z up")
+    parser.add_argument("--fold", action="store_true", help="fold the rest pose (bones along +X)")
+    parser.add_argument("--every", type=int, default=1, help="keep every n-th frame")
+    parser.add_argument("--frames", type=int, default=0, help="keep at most this many frames (0: all)")
+    parser.add_argument("--decimals", type=int, default=-1, help="round the motion values (-1: exact)")
+    args = parser.parse_args(argv)
+
+    from walktune.native import _native
+
+    raw = _native.read_bvh(args.source)
+    raw = scaled(raw, args.scale)
+    if args.z_up:
+        raw = turned(raw, Rotation.from_euler("x", 90, degrees=True))
+    if args.fold:
+        raw = folded(raw)
+    values = np.array(raw.values)[::args.every]
+    if args.frames:
+        values = values[:args.frames]
+    if args.decimals >= 0:
+        values = np.round(values, args.decimals)
+    offsets, ends = np.asarray(raw.offsets), np.asarray(raw.end_sites)
+    if args.decimals >= 0:
+        offsets, ends = np.round(offsets, args.decimals), np.round(ends, args.decimals)
+    raw = raw.replaced(offsets=offsets, end_sites=ends, values=values, frame_time=raw.frame_time * args.every)
+    _native.write_bvh(raw, args.output)
+
+
+if __name__ == "__main__":
+    main()

@@ -78,3 +78,25 @@ def test_explicit_preset(native, clip_path, report):
     result = run_cli("inspect", clip_path, "--json", "--preset", preset)
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout)["roles"] == report["roles"]
+
+
+def test_a_non_cmu_layout_is_detected_from_its_bones_and_motion():
+    # Centimetres, Z up, folded rest (tests/data/bvh/layouts/README.md): nothing of it is in the rest pose.
+    import os
+
+    from conftest import TEST_DATA_DIR
+
+    path = os.path.join(TEST_DATA_DIR, "bvh", "layouts", "walk_cm_z_up_folded.bvh")
+    result = run_cli("inspect", path, "--json")
+    assert result.returncode == 0, result.stderr
+    r = json.loads(result.stdout)
+    assert (r["unit_scale"], r["units"]["rule"], r["axis_up"], r["axis_forward"]) == (0.01, "leg", "Z", "Y")
+    assert r["up"]["rule"] == "motion" and r["up"]["agreement"] > 0.99 and r["warnings"] == []
+    # The skeleton the walk was made on has 0.889 m legs; the walk's steps are 0.71 m.
+    assert r["units"]["leg_length_m"] == pytest.approx(0.889, abs=0.001)
+    assert len(r["steps"]) == 4
+    assert all(s["step_length_m"] == pytest.approx(0.711, abs=0.002) for s in r["steps"])
+    # An explicit choice wins over the detection, and is reported as given.
+    given = json.loads(run_cli("inspect", path, "--json", "--axis-up", "Z", "--unit-scale", "cm").stdout)
+    assert (given["units"]["rule"], given["up"]["rule"]) == ("given", "given")
+    assert [s["contact_frame"] for s in given["steps"]] == [s["contact_frame"] for s in r["steps"]]
