@@ -119,3 +119,18 @@ def test_undo_step_and_options_are_declared():
                  "update_scene_fps", "update_scene_duration"):
         assert props[name].description, name
     assert props["axis_forward"].default == "AUTO" and props["axis_up"].default == "AUTO"
+
+
+def test_a_z_up_centimetre_file_with_a_folded_rest_imports_with_the_detected_axes():
+    import os
+
+    path = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "layouts", "walk_cm_z_up_folded.bvh")
+    obj = support.walktune_import(path)
+    info = clip_info.load(obj)
+    assert (info["unit_scale"], info["unit_rule"], info["axis_up"], info["axis_forward"]) == (0.01, "leg", "Z", "Y")
+    assert info["unit_detected"] is True and info["axis_up_detected"] is True
+    assert len(info["gait"]["steps"]) == 4
+    # An explicit up axis wins (here a wrong one: the gait is then not that of a walk).
+    obj = support.walktune_import(path, axis_up="Y", axis_forward="-Z")
+    info = clip_info.load(obj)
+    assert (info["axis_up"], info["axis_forward"], info["axis_up_detected"]) == ("Y", "-Z", False)

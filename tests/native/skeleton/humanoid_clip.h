@@ -79,9 +79,11 @@ inline HumanoidPose Humanoid(int frames, double swing_deg, double crouch_deg = 0
 // The pose as a BVH clip: lengths divided by metres_per_unit, the figure turned by `axes` (e.g. Y up
 // to Z up), the root with 6 channels and every other joint with 3 (Z X Y), and, when `folded`, each
 // joint's rest frame R_j turned so that its first bone lies along +X: the same world motion stored
-// as q''_j = R_p^-1 q_j R_j, t''_j = R_p^-1 t_j, end sites R_j^-1 e_j.
+// as q''_j = R_p^-1 q_j R_j, t''_j = R_p^-1 t_j, end sites R_j^-1 e_j. `studio` writes another studio's
+// layout: a static placeholder root "joint_Root" at the origin above the hips, and 6 channels
+// (X Y Z position, Z X Y rotation) on every joint, the position channels restating the OFFSET.
 inline bvh::RawClip HumanoidLayout(const HumanoidPose& h, double metres_per_unit, const Eigen::Matrix3d& axes,
-                                   bool folded) {
+                                   bool folded, bool studio = false) {
   const size_t n = h.names.size();
   const Eigen::Quaterniond turn(axes);
   std::vector<Eigen::Quaterniond> rest(n, Eigen::Quaterniond::Identity());
@@ -100,22 +102,28 @@ inline bvh::RawClip HumanoidLayout(const HumanoidPose& h, double metres_per_unit
   clip.source = "humanoid";
   const std::vector<bvh::Channel> zxy = {bvh::Channel::kZrotation, bvh::Channel::kXrotation,
                                          bvh::Channel::kYrotation};
+  const std::vector<bvh::Channel> six = {bvh::Channel::kXposition, bvh::Channel::kYposition,
+                                         bvh::Channel::kZposition, bvh::Channel::kZrotation,
+                                         bvh::Channel::kXrotation, bvh::Channel::kYrotation};
+  const int shift = studio ? 1 : 0;
+  if (studio) AddJoint(&clip, "joint_Root", -1, Eigen::Vector3d::Zero(), six);
+  std::vector<Eigen::Vector3d> offsets(n);
   for (size_t j = 0; j < n; ++j) {
-    std::vector<bvh::Channel> channels = zxy;
-    if (j == 0)
-      channels.insert(channels.begin(),
-                      {bvh::Channel::kXposition, bvh::Channel::kYposition, bvh::Channel::kZposition});
-    const Eigen::Vector3d offset = parent_rest(j).inverse() * (axes * h.offsets[j]) / metres_per_unit;
-    AddJoint(&clip, h.names[j], h.parents[j], offset, channels);
+    offsets[j] = parent_rest(j).inverse() * (axes * h.offsets[j]) / metres_per_unit;
+    AddJoint(&clip, h.names[j], h.parents[j] + shift, offsets[j],
+             studio || j == 0 ? six : zxy);
     clip.joints.back().has_end_site = h.has_end_site[j];
     clip.joints.back().end_site = rest[j].inverse() * (axes * h.end_sites[j]) / metres_per_unit;
   }
   clip.frame_count = int(h.rotations.size());
   clip.frame_time = 1.0 / 30.0;
   for (int f = 0; f < clip.frame_count; ++f) {
-    const Eigen::Vector3d root = axes * h.root[size_t(f)] / metres_per_unit;
-    clip.values.insert(clip.values.end(), {root.x(), root.y(), root.z()});
+    if (studio) clip.values.insert(clip.values.end(), 6, 0.0);
     for (size_t j = 0; j < n; ++j) {
+      if (j == 0 || studio) {
+        const Eigen::Vector3d t = j == 0 ? Eigen::Vector3d(axes * h.root[size_t(f)] / metres_per_unit) : offsets[j];
+        clip.values.insert(clip.values.end(), {t.x(), t.y(), t.z()});
+      }
       const Eigen::Quaterniond q = turn * h.rotations[size_t(f)][j] * turn.inverse();
       const Eigen::Vector3d e =
           QuaternionToEuler(RotationOrder::kZXY, parent_rest(j).inverse() * q * rest[j]);

@@ -51,6 +51,25 @@ TEST(UnitDetectionTest, EveryUnitAxisAndRestPoseFromTheLegs) {
       }
 }
 
+TEST(UnitDetectionTest, AnotherStudiosLayoutMeasuresLikeTheStandingOne) {
+  // A static placeholder root above the hips, which carry the travel; 6 channels on every joint with
+  // the positions restating the offsets; centimetres; folded rest.
+  const testing::HumanoidPose walk = Humanoid(40, 25.0);
+  const UnitDetection standing = DetectUnits(HumanoidLayout(walk, 0.01, Eigen::Matrix3d::Identity(), false));
+  for (bool z_up : {false, true}) {
+    const bvh::RawClip clip =
+        HumanoidLayout(walk, 0.01, z_up ? testing::YToZ() : Eigen::Matrix3d::Identity(), true, /*studio=*/true);
+    ASSERT_EQ(clip.joints[0].name, "joint_Root");
+    const ImportedClip imported = ImportClip(clip);
+    EXPECT_EQ(imported.unit_scale, kCentimetreMetres);
+    EXPECT_EQ(imported.units.rule, "leg");
+    EXPECT_NEAR(imported.units.leg_length_units, standing.leg_length_units, 1e-9);
+    EXPECT_NEAR(imported.units.pelvis_height_units, standing.pelvis_height_units, 1e-9);
+    EXPECT_EQ(imported.axis_up, z_up ? "Z" : "Y");
+    EXPECT_TRUE(imported.warnings.empty()) << imported.warnings.front();
+  }
+}
+
 TEST(UnitDetectionTest, WithoutRolesTheLongestBonePathDecides) {
   const testing::HumanoidPose walk = Humanoid(40, 25.0, 0.0, /*named=*/false);
   for (double unit : kUnits)
