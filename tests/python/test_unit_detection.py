@@ -78,3 +78,23 @@ def test_inspect_reports_the_rule_and_the_leg(native, tmp_path):
     assert "0.01 m per file unit (from the leg bones)" in text.stdout
     assert "leg %.4g (%.3f m)" % (leg / 0.01, leg) in text.stdout
     assert "up Y (detected from the motion" in text.stdout
+
+
+def test_disagreeing_evidence_is_a_warning_on_stderr_and_in_inspect(native, tmp_path, capsys):
+    # Legs shrunk to 45 %: thigh + shin fit no human in any unit, the pelvis height still fits CMU units.
+    from walktune.cli.common import load_clip
+
+    raw = native.read_bvh(shared_clip_path("cmu_07_01_walk.bvh"))
+    offsets = np.array(raw.offsets)
+    for name in ("LeftLeg", "LeftFoot", "RightLeg", "RightFoot"):
+        offsets[raw.find_joint(name)] *= 0.45
+    path = tmp_path / "short_legs.bvh"
+    native.write_bvh(raw.replaced(offsets=offsets), str(path))
+    clip = load_clip(str(path))
+    assert clip.unit_scale == CMU and clip.unit_evidence["rule"] == "pelvis"
+    err = capsys.readouterr().err
+    assert "%s: warning: unit evidence disagrees: the pelvis" % path in err and "no human size" in err
+    result = run_cli("inspect", str(path))
+    assert result.returncode == 0 and result.stderr == ""
+    assert "warning: unit evidence disagrees" in result.stdout
+    assert "(from the pelvis height over the motion)" in result.stdout
