@@ -21,7 +21,21 @@ FileSpaceClip PoseInFileSpace(const bvh::RawClip& raw) {
   as_is.unit_scale = 1.0;
   as_is.axis_forward = "Y";  // Forward Y and up Z is the identity conversion.
   as_is.axis_up = "Z";
-  out.clip = ImportClip(raw, as_is);
+  // Only the frames that are posed are converted.
+  const int stride = std::max(1, (raw.frame_count + kMaxPosedFrames - 1) / kMaxPosedFrames);
+  if (stride > 1) {
+    bvh::RawClip sampled;
+    sampled.source = raw.source;
+    sampled.joints = raw.joints;
+    sampled.channel_count = raw.channel_count;
+    sampled.frame_time = raw.frame_time * stride;
+    for (int f = 0; f < raw.frame_count; f += stride, ++sampled.frame_count)
+      sampled.values.insert(sampled.values.end(), raw.values.begin() + ptrdiff_t(size_t(f) * raw.channel_count),
+                            raw.values.begin() + ptrdiff_t(size_t(f + 1) * raw.channel_count));
+    out.clip = ImportClip(sampled, as_is);
+  } else {
+    out.clip = ImportClip(raw, as_is);
+  }
   const Skeleton& sk = out.clip.skeleton;
   const Motion& m = out.clip.motion;
   out.roles = MapRoles(sk.names, sk.parents, "auto");
@@ -29,8 +43,7 @@ FileSpaceClip PoseInFileSpace(const bvh::RawClip& raw) {
 
   std::vector<Eigen::Vector3d> rest_t = sk.rest_translations;
   std::vector<Eigen::Quaterniond> rest_r(size_t(n), Eigen::Quaterniond::Identity());
-  const int stride = std::max(1, (m.frame_count + kMaxPosedFrames - 1) / kMaxPosedFrames);
-  out.posed_frames = m.frame_count > 0 ? (m.frame_count + stride - 1) / stride : 1;
+  out.posed_frames = m.frame_count > 0 ? m.frame_count : 1;
   out.positions.resize(size_t(out.posed_frames) * size_t(n));
   out.foot_tips.assign(size_t(out.posed_frames) * 2, Eigen::Vector3d::Zero());
   std::vector<Eigen::Quaterniond> world_r(static_cast<size_t>(n));
@@ -38,8 +51,8 @@ FileSpaceClip PoseInFileSpace(const bvh::RawClip& raw) {
     LocalToModelJob job;
     job.skeleton = &sk;
     if (m.frame_count > 0) {
-      job.translations = m.translations.data() + size_t(k) * size_t(stride) * size_t(n);
-      job.rotations = m.rotations.data() + size_t(k) * size_t(stride) * size_t(n);
+      job.translations = m.translations.data() + size_t(k) * size_t(n);
+      job.rotations = m.rotations.data() + size_t(k) * size_t(n);
     } else {
       job.translations = rest_t.data();
       job.rotations = rest_r.data();

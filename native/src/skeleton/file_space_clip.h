@@ -10,11 +10,12 @@
 namespace walktune::detail {
 
 // A raw clip posed in its own units and axes (scale 1, no axis conversion), with its roles, for the
-// detections that must not assume either. A clip without frames is posed once at its rest.
+// detections that must not assume either. Long clips are posed on a sample of their frames; a clip
+// without frames is posed once at its rest.
 struct FileSpaceClip {
   ImportedClip clip;
   RoleMap roles;
-  int posed_frames = 0;                   // Frames in `positions` (>= 1).
+  int posed_frames = 0;                   // Frames in `positions` (>= 1), at most 1000 spread over the clip.
   std::vector<Eigen::Vector3d> positions;  // [frame * joint_count + joint] world joint positions.
   std::vector<Eigen::Vector3d> foot_tips;  // [frame * 2 + side] toe (or ankle) end site, if any.
 
