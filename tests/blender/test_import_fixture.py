@@ -130,6 +130,7 @@ def test_a_z_up_centimetre_file_with_a_folded_rest_imports_with_the_detected_axe
     assert (info["unit_scale"], info["unit_rule"], info["axis_up"], info["axis_forward"]) == (0.01, "leg", "Z", "Y")
     assert info["unit_detected"] is True and info["axis_up_detected"] is True
     assert len(info["gait"]["steps"]) == 4
+    assert clip_info.units_summary(info) == "0.01 m per unit (from the leg bones), up Z (detected)"
     # An explicit up axis wins (here a wrong one: the gait is then not that of a walk).
     obj = support.walktune_import(path, axis_up="Y", axis_forward="-Z")
     info = clip_info.load(obj)

@@ -42,6 +42,23 @@ def scene_frame(info, clip_frame):
     return info.get("frame_start", 1) + clip_frame * info.get("time_scale", 1.0)
 
 
+_UNIT_RULES = {"leg": "from the leg bones", "pelvis": "from the pelvis height", "span": "from the bone paths"}
+
+
+def units_summary(info):
+    """How the clip was read, e.g. "0.01 m per unit (from the leg bones), up Z (detected)"; clips
+    imported before the detection was stored say "(detected)" or nothing, as they did."""
+    rule = info.get("unit_rule")
+    if info.get("unit_detected"):
+        how = " (%s)" % _UNIT_RULES.get(rule, "detected")
+    else:
+        how = ""
+    text = "%.6g m per unit%s" % (info.get("unit_scale", 0.0), how)
+    if info.get("axis_up"):
+        text += ", up %s%s" % (info["axis_up"], " (detected)" if info.get("axis_up_detected") else "")
+    return text
+
+
 def step_summary(info):
     """(count, mean step length m, mean step height m) of the stored analysis; zeros when none."""
     gait = info.get("gait") or {}

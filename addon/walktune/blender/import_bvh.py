@@ -282,9 +282,9 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         for warning in warnings:
             self.report({'WARNING'}, warning)
         steps, _, _ = clip_info.step_summary(info)
-        self.report({'INFO'}, "Imported %s: %d joints, %d frames at %g fps, %.6g m per unit%s, %d steps (%.2f s)" % (
-            info["name"], info["joint_count"], info["frame_count"], info["fps"], info["unit_scale"],
-            " (detected)" if info["unit_detected"] else "", steps, info["seconds"]))
+        self.report({'INFO'}, "Imported %s: %d joints, %d frames at %g fps, %s, %d steps (%.2f s)" % (
+            info["name"], info["joint_count"], info["frame_count"], info["fps"], clip_info.units_summary(info),
+            steps, info["seconds"]))
         return {'FINISHED'}
 
     def draw(self, context):

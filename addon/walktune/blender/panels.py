@@ -50,8 +50,7 @@ class WALKTUNE_PT_mocap(bpy.types.Panel):
         col.label(text=info.get("name", "?"), icon='ARMATURE_DATA')
         col.label(text="%d joints, %d frames at %g fps" % (
             info.get("joint_count", 0), info.get("frame_count", 0), info.get("fps", 0.0)))
-        col.label(text="Scale %.6g m per unit%s" % (
-            info.get("unit_scale", 0.0), " (detected)" if info.get("unit_detected") else ""))
+        col.label(text="Scale " + clip_info.units_summary(info))
 
         gait = info.get("gait")
         if not gait:

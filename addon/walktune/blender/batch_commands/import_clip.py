@@ -95,9 +95,9 @@ def run(args):
         print("walktune import: the operator finished but left no walktune clip on the active object",
               file=sys.stderr, flush=True)
         return 1
-    print("walktune import: armature %r, %d joints, %d frames at %g fps, %.6g m per unit%s, in %.2f s" % (
-        obj.name, info["joint_count"], info["frame_count"], info["fps"], info["unit_scale"],
-        " (detected)" if info["unit_detected"] else "", time.perf_counter() - started), file=progress, flush=True)
+    print("walktune import: armature %r, %d joints, %d frames at %g fps, %s, in %.2f s" % (
+        obj.name, info["joint_count"], info["frame_count"], info["fps"], clip_info.units_summary(info),
+        time.perf_counter() - started), file=progress, flush=True)
     if args.save:
         out = os.path.abspath(args.save)
         bpy.ops.wm.save_as_mainfile(filepath=out, check_existing=False)
