@@ -98,3 +98,15 @@ def test_disagreeing_evidence_is_a_warning_on_stderr_and_in_inspect(native, tmp_
     assert result.returncode == 0 and result.stderr == ""
     assert "warning: unit evidence disagrees" in result.stdout
     assert "(from the pelvis height over the motion)" in result.stdout
+
+
+@pytest.mark.parametrize("name, metres", [("cmu_like", CMU), ("mixamo_like", 0.01), ("rigify_metarig", 1.0)])
+def test_the_fixture_skeletons_in_three_units_and_rest_poses(native, name, metres):
+    # tests/data/bvh/skeletons: CMU units and a T-pose, Mixamo names in cm and an A-pose, Rigify names
+    # in metres facing +X; one frame each, so the pelvis is measured on the rest itself.
+    from conftest import TEST_DATA_DIR
+
+    raw = native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", name + ".bvh"))
+    units = native.detect_units(raw)
+    assert (units["metres_per_unit"], units["rule"], units["warnings"]) == (metres, "leg", [])
+    assert native.detect_up_axis(raw)["axis"] == "Y"
