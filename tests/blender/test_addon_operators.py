@@ -10,10 +10,12 @@ import json
 import os
 
 import bpy
+import numpy as np
 import pytest
+from mathutils import Matrix
 
 import support
-from walktune.blender import library_store, preferences, tune_job, tune_ops, tuned_sets
+from walktune.blender import library_store, preferences, preview_place, tune_job, tune_ops, tuned_sets
 
 SKELETON = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
 BUDGET = 600  # Small: each tune takes a fraction of a second, enough to lower the error.
@@ -149,9 +151,15 @@ def test_preview_adds_an_action_beside_the_mocap_one(walk_clips):
     info = json.loads(obj["walktune_clip"])
     entry = tuned_sets.find(obj, 1)
     prov = entry["params"]["provenance"]
-    walk = _native.synthesize(tune_job.load_source_clip(info), params_file.params_vector(entry["params"]), 2,
+    source = tune_job.load_source_clip(info)
+    walk = _native.synthesize(source, params_file.params_vector(entry["params"]), 2,
                               prov["cycle_end_frame"] - prov["cycle_start_frame"], info["fps"])
-    expected = walk.model_positions()
+    # Placed over the MoCap: one turn about Z and one shift for the whole walk.
+    placed = preview_place.placed_walk(walk, source, prov["cycle_start_frame"], prov["cycle_end_frame"])
+    turn = np.array(Matrix.Rotation(placed.yaw_rad, 3, 'Z'))
+    positions = walk.model_positions()
+    shift = placed.translations[0, 0] - turn @ positions[0, 0]
+    expected = positions @ turn.T + shift
     check_frames = [0, walk.frame_count // 3, walk.frame_count - 1]
     heads = support.world_heads([obj], [int(frames[0]) + f for f in check_frames], list(walk.joint_names))[obj.name]
     assert abs(heads - expected[check_frames]).max() < 1e-4
@@ -163,6 +171,37 @@ def test_preview_adds_an_action_beside_the_mocap_one(walk_clips):
     assert obj.animation_data.action == mocap
     assert bpy.ops.walktune.show_action(which='PREVIEW') == {'FINISHED'}
     assert obj.animation_data.action == tune_ops.preview_action(obj)
+
+
+def _hips_travel(obj, action, first, last):
+    """(x, y) the armature's root bone moves, in world space, from frame `first` to `last` of `action`."""
+    tune_ops._assign(obj, action)
+    scene = bpy.context.scene
+    heads = []
+    for frame in (first, last):
+        scene.frame_set(frame)
+        heads.append(obj.matrix_world @ obj.pose.bones[0].head)
+    return np.array((heads[1] - heads[0])[:2]), np.array(heads[0][:2])
+
+
+def test_preview_walks_over_the_mocap_its_way_within_the_scene_range():
+    # CMU 07_01's hips travel towards -Y; the procedure on its own walks from the origin towards +Y.
+    obj = _import(support.shared_clip("cmu_07_01_walk.bvh"))
+    mocap = obj.animation_data.action
+    scene = bpy.context.scene
+    assert bpy.ops.walktune.tune(cycle=-1, budget=200) == {'FINISHED'}
+    assert bpy.ops.walktune.preview(cycles=6) == {'FINISHED'}
+    preview = tune_ops.preview_action(obj)
+    first, last = (int(round(f)) for f in preview.frame_range)
+    assert scene.frame_start <= first and scene.frame_end >= last, (scene.frame_start, scene.frame_end, first, last)
+
+    mocap_first, mocap_last = (int(round(f)) for f in mocap.frame_range)
+    mocap_travel, mocap_start = _hips_travel(obj, mocap, mocap_first, mocap_last)
+    preview_travel, preview_start = _hips_travel(obj, preview, first, last)
+    assert np.linalg.norm(mocap_travel) > 1.0 and np.linalg.norm(preview_travel) > 1.0
+    cosine = mocap_travel @ preview_travel / np.linalg.norm(mocap_travel) / np.linalg.norm(preview_travel)
+    assert cosine > 0.9, (mocap_travel, preview_travel)
+    assert np.linalg.norm(preview_start - mocap_start) < 0.05, "the preview does not start where the MoCap does"
 
 
 def test_preview_without_a_tuned_set_is_refused(walk_clips):

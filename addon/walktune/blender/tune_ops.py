@@ -14,7 +14,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 
-from . import clip_info, preferences, tune_job, tuned_sets
+from . import clip_info, preferences, preview_place, scene_range, tune_job, tuned_sets
 
 # What the running modal tune shows in the panel: {"armature", "cycle", "index", "count", "progress"}.
 # Module state rather than an ID property: it is transient and written many times a second.
@@ -351,6 +351,8 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
             fps = float(info.get("fps") or clip.fps)
             walk = native.synthesize(clip, params_file.params_vector(entry["params"]), self.cycles,
                                      frames_per_cycle, fps)
+            # Over the MoCap and heading its way, so switching MoCap / Procedure compares like with like.
+            walk = preview_place.placed_walk(walk, clip, prov["cycle_start_frame"], prov["cycle_end_frame"])
             built = _built_from_object(obj, clip)
             mocap = mocap_action(obj)
             if mocap is not None:
@@ -365,6 +367,7 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
                 bpy.data.actions.remove(old)
             action.name = "%s_walktune" % obj.name
             obj[PREVIEW_ACTION] = action.name
+            scene_range.cover(context.scene, times[0], times[-1])
         except (OperatorFailed, tune_job.TuneFailed) as exc:
             self._undo(created)
             self.report({'ERROR'}, str(exc))

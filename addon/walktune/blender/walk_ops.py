@@ -13,7 +13,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, StringProperty
 
-from . import curve_path, library_store, walk_props
+from . import curve_path, library_store, scene_range, walk_props
 
 
 class WalkInputError(Exception):
@@ -108,12 +108,6 @@ class Progress:
 
     def end(self):
         self.wm.progress_end()
-
-
-def _show_frames(scene, first, last):
-    # A walk longer than the scene's frame range would be cut off on playback.
-    if scene.frame_start > first or scene.frame_end < last:
-        scene.frame_start, scene.frame_end = min(scene.frame_start, first), max(scene.frame_end, last)
 
 
 def _store_failure(context, operation, rig_name, path_name, message):
@@ -228,7 +222,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             "footsteps": len(result["footsteps"]), "segments": result["segments"], "warnings": warnings,
             "scale": inputs.scale, "nla_track": report.nla_track,
         })
-        _show_frames(context.scene, report.frame_start, report.frame_end)
+        scene_range.cover(context.scene, report.frame_start, report.frame_end)
         if self.print_progress or bpy.app.background:
             for line in _segment_lines(result):
                 print("walktune bake: " + line, flush=True)
