@@ -46,6 +46,28 @@ def scenes(tmp_path_factory):
     return out, manifest["scenes"]
 
 
+def test_sample_scenes_open_with_their_footprints_on_the_ground(scenes):
+    # Before any Plan: what the viewport draws on opening is the stored plan through the rig's matrix.
+    from walktune.blender import curve_path
+
+    out, manifest = scenes
+    for name, entry in sorted(manifest.items()):
+        bpy.ops.wm.open_mainfile(filepath=str(out / entry["blend"]))
+        rig, path = bpy.data.objects[entry["rig"]], bpy.data.objects[entry["path"]]
+        plan = walk_props.stored_plan(path)
+        assert plan is not None and plan["footsteps"], "%s: no stored footprints" % name
+        matrix = np.array(rig.matrix_world)
+        world_path = curve_path.world_points(path)
+        for k, step in enumerate(plan["footsteps"]):
+            rise = plan["requested_segments"][step["segment"]]["rise_m"]
+            for key in ("position", "toe_position"):
+                world = matrix[:3, :3] @ np.array(step[key]) + matrix[:3, 3]
+                nearest = world_path[np.argmin(np.linalg.norm(world_path[:, :2] - world[:2], axis=1))]
+                ground = nearest[2] + rise
+                assert abs(world[2] - ground) < 0.01, "%s: footprint %d's %s is %.3f m above the ground" % (
+                    name, k, key, world[2] - ground)
+
+
 def _bake(blend, rig, path, out, *options):
     run = _blender("--python", BATCH, "--", "bake", "--rig", rig, "--path", path, *options, "--save", str(out),
                    blend=str(blend))

@@ -70,6 +70,9 @@ class WalkInputs:
         from . import rig_skeleton
 
         settings = context.scene.walktune_path_walk
+        # A rig or curve moved by a script has a stale matrix_world until the view layer updates, and
+        # the plan is made in the rig's space through it (footprints would float where it was).
+        context.view_layer.update()
         self.rig = _object(rig_name, 'ARMATURE', settings.rig)
         self.path = _object(path_name, 'CURVE', settings.path)
         self.segments = walk_props.segments_of(self.path)
