@@ -27,10 +27,8 @@ class _Layout:
 
 def _draw(obj):
     log = []
-    panel = types.SimpleNamespace(layout=_Layout(log), _draw_steps=panels.WALKTUNE_PT_mocap._draw_steps,
-                                  _draw_cycles=panels.WALKTUNE_PT_mocap._draw_cycles)
     context = types.SimpleNamespace(active_object=obj, scene=bpy.context.scene)
-    panels.WALKTUNE_PT_mocap.draw(panel, context)
+    panels.draw_mocap(_Layout(log), context)
     return [kwargs.get("text", "") for name, _, kwargs in log if name in ("label", "operator")]
 
 
@@ -43,7 +41,7 @@ def test_panel_shows_the_missing_analysis():
     obj = support.walktune_import(support.data_file("tiny_chain.bvh"), scale=0.1)
     texts = _draw(obj)
     assert "tiny_chain.bvh" in texts
-    assert "No gait analysis" in texts
+    assert "No walk found" in texts
 
 
 def test_panel_lists_steps_and_cycles_of_a_real_clip():
@@ -54,8 +52,9 @@ def test_panel_lists_steps_and_cycles_of_a_real_clip():
     settings.max_rows = 2
     texts = _draw(obj)
     assert any(t.startswith("Speed ") for t in texts)
-    assert any(" steps, mean length " in t for t in texts)
-    assert "Foot" in texts and "Length" in texts and "Start" in texts
+    assert any(t.endswith(" steps, mean:") for t in texts) and any(t.endswith(" m long") for t in texts)
+    assert "Frame" in texts and "Length" in texts and "Start" in texts
+    assert any(t.startswith("Legs found (CMU)") for t in texts)
     steps = len(clip_info.load(obj)["gait"]["steps"])
     if steps > 2:
         assert "... %d more" % (steps - 2) in texts

@@ -12,6 +12,7 @@ for the pytest side to check.
 
 import json
 import math
+import re
 import os
 import shutil
 import subprocess
@@ -298,7 +299,7 @@ else:
         left = np.array(lines[footprint_draw._COLORS[plan["footsteps"][1]["foot"]]])
         assert np.linalg.norm(left[:, :2] - first[:2], axis=1).min() < 0.1
         path.walktune_segments[1].step_height_m = 0.25
-        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
         bpy.context.scene.walktune_path_walk.show_footprints = False
         assert footprint_draw._lines_for(bpy.context.scene) == {}
         footprint_draw.add_handlers()  # No window here: adds nothing.
@@ -323,7 +324,7 @@ else:
         (lambda rig, path: path.walktune_segments.clear(), "has no segments"),
         (lambda rig, path: setattr(path.walktune_segments[1], "start_m", 5.0), "is not before the end of the path"),
         (lambda rig, path: setattr(rig, "scale", (1, 2, 1)), "non-uniform scale"),
-        (lambda rig, path: setattr(bpy.context.scene.walktune_path_walk, "path", None), "pick the path curve"),
+        (lambda rig, path: setattr(bpy.context.scene.walktune_path_walk, "path", None), "Pick the path curve"),
     ])
     def test_bad_inputs_cancel_the_bake_with_a_message(change, message):
         rig, path = build_scene()
@@ -390,11 +391,12 @@ else:
         # Wrapped into lines that fit the sidebar, all of it shown, in the alert colour.
         shown = [item for item in items if item[0] == "label"][labels.index("Plan failed:") + 1:]
         shown = shown[:[item[3] for item in shown].index(False)]
-        assert " ".join(item[1] for item in shown) == error["message"] and len(shown) > 1
-        assert max(len(line) for line in labels) < 45
-        assert "Old plan: the last Plan failed" in labels
-        assert "%d footprints for %s" % (len(old_plan["footsteps"]), rig.name) in labels
-        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+        # (Wrapped at spaces, and inside a word too long for a line.)
+        assert "".join(item[1] for item in shown).replace(" ", "") == error["message"].replace(" ", "")
+        assert len(shown) > 1 and max(len(line) for line in labels) < 30
+        assert "Old plan: Plan failed" in labels
+        assert "%d footprints" % len(old_plan["footsteps"]) in labels
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
 
         # Kept in the file.
         out = str(tmp_path / "failed.blend")
@@ -416,23 +418,65 @@ else:
         labels = _labels(_panel())
         assert "Plan failed:" not in labels and not any(line.startswith("Old plan") for line in labels)
 
-    def test_a_failed_bake_is_kept_too_and_cleared_by_a_bake():
+    def _no_rig(settings):
+        settings.rig = None
+        return "rig"
+
+    def _no_path(settings):
+        settings.path = None
+        return "path"
+
+    def _no_library_file(settings):
+        settings.library = 'FILE'
+        return "library"
+
+    def _no_scene_library(settings):
+        settings.library = 'SCENE'
+        return "library"
+
+    @pytest.mark.parametrize("take_away, message", [
+        (_no_rig, "Pick the rig (an armature) that walks."),
+        (_no_path, "Pick the path curve to walk along."),
+        (_no_library_file, "Library is File but no library file is chosen: choose one."),
+        (_no_scene_library, "The scene has no library yet: build one in the Library panel, or pick Default."),
+    ])
+    def test_bake_without_a_rig_path_or_library_says_so_in_the_panel_beside_that_field(take_away, message):
         rig, path = build_scene()
         settings = bpy.context.scene.walktune_path_walk
-        settings.library = 'FILE'
-        with pytest.raises(RuntimeError, match="Library is File but no library file is chosen"):
+        field = take_away(settings)
+        # As F3 would run it: the panel's buttons are greyed out without a rig or a path.
+        with pytest.raises(RuntimeError, match=re.escape(message)):
             bpy.ops.walktune.walk_bake()
-        error = walk_props.current_error(path, rig)
-        assert error["operation"] == "Bake" and "no library file is chosen" in error["message"]
-        assert "Bake failed:" in _labels(_panel())
-        # Another rig in the panel: the failure was this rig's.
-        other = bpy.data.objects.new("other", bpy.data.armatures.new("other"))
-        bpy.context.scene.collection.objects.link(other)
-        settings.rig = other
+        error = walk_props.current_input_error(bpy.context.scene)
+        assert error["operation"] == "Bake" and error["field"] == field and error["message"] == message
+        items = _panel()
+        labels = _labels(items)
+        # Beside the field that fixes it (the library's file field is part of it), in the alert
+        # colour, all of it, said once.
+        field_at = items.index(("prop", field))
+        fails_at = items.index(("label", "Bake failed:", 'ERROR', True))
+        assert field_at < fails_at
+        assert [item for item in items[field_at + 1:fails_at] if item != ("prop", "library_file")] == []
+        shown = [item for item in items[fails_at + 1:] if item[0] == "label"]
+        shown = shown[:([item[3] for item in shown] + [False]).index(False)]
+        assert " ".join(item[1] for item in shown) == message
+        assert labels.count("Bake failed:") == 1
+        assert "Pick the rig that walks" not in labels and "Pick a curve to walk on" not in labels
+        # Picking again (the fix) takes the message away; a bake then works.
+        settings.rig, settings.path, settings.library = rig, path, 'DEFAULT'
+        assert walk_props.current_input_error(bpy.context.scene) is None
         assert "Bake failed:" not in _labels(_panel())
-        settings.rig, settings.library = rig, 'DEFAULT'
         assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
-        assert walk_props.current_error(path, rig) is None and walk_props.stored_bake(rig) is not None
+        assert walk_props.INPUT_ERROR_PROPERTY not in bpy.context.scene
+
+    def test_a_missing_rig_or_path_is_asked_for_beside_its_field_and_the_buttons_stay():
+        rig, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        settings.rig = settings.path = None
+        items = _panel()
+        assert items.index(("prop", "rig")) < items.index(("label", "Pick the rig that walks", 'INFO', False)) \
+            < items.index(("prop", "path")) < items.index(("label", "Pick a curve to walk on", 'INFO', False))
+        assert ("operator", "walktune.walk_plan") in items and ("operator", "walktune.walk_bake") in items
 
     def test_rig_and_bake_errors_are_the_users_and_bugs_are_said_to_be_bugs(monkeypatch):
         from walktune import path_walk
@@ -485,8 +529,8 @@ else:
         items = _panel()
         at = items.index(("prop", "show_footprints"))
         assert items.index(("operator", "walktune.walk_bake")) < at
-        assert items[at - 1][0] == "label" and "footprints for" in items[at - 1][1]
-        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps of 0.680 m")
+        assert items[at - 1][0] == "label" and items[at - 1][1].endswith(" footprints")
+        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps, 0.680 m")
 
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)

@@ -3,7 +3,8 @@
 The plan stored on the curve (walk_props.stored_plan) holds footprints in the armature space of the
 rig it was planned for; they are drawn through that rig's current matrix_world, so they follow the
 rig when it moves. Each footprint is an outline from behind the ankle to beyond the toe point, blue
-for the left foot and orange for the right, greyed when the segments changed since the plan.
+for the left foot and orange for the right, paler when the segments changed or a Plan or Bake failed
+since the plan.
 
 Nothing is drawn, and no handler is added, in a Blender without a window (blender -b).
 """
@@ -16,7 +17,9 @@ from mathutils import Matrix, Vector
 from . import walk_props
 
 _COLORS = {"L": (0.25, 0.55, 1.0, 0.9), "R": (1.0, 0.55, 0.15, 0.9)}
-_STALE = (0.55, 0.55, 0.55, 0.6)
+# An old plan (segments edited, or a Plan or Bake failed since) in paler colours of the same feet:
+# still plain on the ground, where a failed step's footprints are what the artist looks at.
+_STALE_COLORS = {foot: tuple(0.5 * c + 0.5 for c in rgba[:3]) + (0.9,) for foot, rgba in _COLORS.items()}
 # Outline of a footprint beyond its two planned points (the ankle's and the toe's ground points),
 # in metres of the rig's armature space: the heel sits behind the ankle, the tips of the toes ahead.
 _HEEL_BACK_M = 0.07
@@ -81,7 +84,7 @@ def _lines_for(scene):
         return _cache["lines"]
     lines = {}
     for step in plan.get("footsteps") or []:
-        color = _STALE if stale else _COLORS.get(step.get("foot"), _STALE)
+        color = (_STALE_COLORS if stale else _COLORS).get(step.get("foot"), _STALE_COLORS["L"])
         lines.setdefault(color, []).extend(tuple(matrix @ Vector(p)) for p in footprint_outline(step))
     _cache["key"], _cache["lines"] = key, lines
     return lines

@@ -45,8 +45,9 @@ def _cycle_items(_self, context):
     for index, cycle in enumerate(cycles):
         start = clip_info.scene_frame(info, cycle["start_frame"])
         end = clip_info.scene_frame(info, cycle["end_frame"])
-        items.append((str(index), "Cycle %d (%s, frames %g-%g)" % (index, cycle.get("foot", "?"), start, end),
-                      "Tune gait cycle %d: heel strike to heel strike of the %s foot" % (index, cycle.get("foot", "?")),
+        items.append((str(index), "Cycle %d: %s, %g-%g" % (index, cycle.get("foot", "?"), start, end),
+                      "Tune gait cycle %d: heel strike to heel strike of the %s foot, frames %g to %g"
+                      % (index, cycle.get("foot", "?"), start, end),
                       index + 1))
     _cycle_items.cache = items
     return items

@@ -17,7 +17,13 @@ from . import curve_path, library_store, scene_range, walk_props
 
 
 class WalkInputError(Exception):
-    """The scene does not hold what a path walk needs; the message is one line for the user."""
+    """The scene does not hold what a path walk needs; the message is one line for the user.
+    `field` names the Path Walk panel's field that fixes it (walk_props.INPUT_FIELDS) when a choice
+    there is missing; the panel says it beside that field."""
+
+    def __init__(self, message, field=None):
+        super().__init__(message)
+        self.field = field
 
 
 def _input_errors():
@@ -41,7 +47,9 @@ def _object(name, kind, fallback):
     else:
         obj = fallback
         if obj is None:
-            raise WalkInputError("pick the %s in the Path Walk panel" % ("rig" if kind == 'ARMATURE' else "path curve"))
+            if kind == 'ARMATURE':
+                raise WalkInputError("Pick the rig (an armature) that walks.", field="rig")
+            raise WalkInputError("Pick the path curve to walk along.", field="path")
     if obj.type != kind:
         raise WalkInputError("%r is a %s object, not %s" % (obj.name, obj.type.lower(),
                                                            "an armature" if kind == 'ARMATURE' else "a curve"))
@@ -56,9 +64,12 @@ def _library(context, settings, library_file):
         return None, "default library"
     if settings.library == 'FILE':
         if not settings.library_file:
-            raise WalkInputError("Library is File but no library file is chosen")
+            raise WalkInputError("Library is File but no library file is chosen: choose one.", field="library")
         path = bpy.path.abspath(settings.library_file)
         return path, "file %s" % settings.library_file
+    if library_store.text_of(context.scene) is None:
+        raise WalkInputError("The scene has no library yet: build one in the Library panel, or pick Default.",
+                             field="library")
     return library_store.validated(context.scene).index, "scene library"
 
 
@@ -113,8 +124,13 @@ class Progress:
         self.wm.progress_end()
 
 
-def _store_failure(context, operation, rig_name, path_name, message):
-    # On the path the operator ran on, when there is one (without a path the panel asks for one).
+def _store_failure(context, operation, rig_name, path_name, message, field=None):
+    # A missing choice of the panel's on the scene, beside its field; anything else on the path the
+    # operator ran on, with the segments it failed for.
+    if field is not None and not rig_name and not path_name:
+        walk_props.store_input_error(context.scene, operation, field, message)
+        walk_props.redraw_viewports()
+        return
     settings = context.scene.walktune_path_walk
     path = bpy.data.objects.get(path_name) if path_name else settings.path
     if path is None or path.type != 'CURVE':
@@ -127,16 +143,20 @@ def _store_failure(context, operation, rig_name, path_name, message):
 def _run(operator, context, operation, work):
     """`work()`'s result, or {'CANCELLED'} after reporting and storing why it failed: the message
     of an input error (the user's to fix) as it is, anything else as a bug."""
+    field = None
     try:
-        return work()
+        result = work()
+        walk_props.clear_input_error(context.scene)
+        return result
     except _input_errors() as exc:
         message = str(exc)
+        field = getattr(exc, "field", None)
     except Exception as exc:  # A bug, not the user's input: keep the traceback for the report.
         traceback.print_exc()
         message = "walktune path walk %s failed unexpectedly (%s: %s); the traceback is in the system console" % (
             operation.lower(), type(exc).__name__, exc)
     operator.report({'ERROR'}, message)
-    _store_failure(context, operation, operator.rig, operator.path, message)
+    _store_failure(context, operation, operator.rig, operator.path, message, field)
     return {'CANCELLED'}
 
 

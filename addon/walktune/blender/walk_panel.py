@@ -12,48 +12,22 @@ from . import curve_path, walk_ops, walk_props
 
 _MAX_WARNINGS = 6
 # A failure's message is cut after this many lines (the whole of it is in the Info editor).
-_MAX_ERROR_LINES = 10
-# Share of a segment row the index takes; the four values split the rest evenly.
-_INDEX_FACTOR = 0.12
-_COLUMNS = ("Start", "Length", "Height", "Rise")
-
-
-def _segment_columns(layout):
-    """The index cell and the cells of the four values, the same split for the header and each row."""
-    split = layout.split(factor=_INDEX_FACTOR, align=True)
-    return split.row(), split.row(align=True)
+_MAX_ERROR_LINES = 16
 
 
 def _short(metres):
-    # Number fields too narrow for "0.680 m" draw no text at all (the sidebar's default width), so the
-    # list shows the values as text that fits, and the active segment is edited in full below.
     return ("%.3f" % metres).rstrip("0").rstrip(".")
 
 
 class WALKTUNE_UL_walk_segments(bpy.types.UIList):
-    """The path's segments, one row each: start, step length, step height, rise (metres)"""
+    """The path's segments, one row each, by where they start; the active one is edited below"""
 
     bl_idname = "WALKTUNE_UL_walk_segments"
 
     def draw_item(self, _context, layout, _data, item, _icon, _active_data, _active_prop, index=0):
-        index_cell, values = _segment_columns(layout)
-        index_cell.label(text="%d" % index)
-        for field in walk_props.SEGMENT_FIELDS:
-            cell = values.row()
-            cell.alignment = 'CENTER'
-            cell.label(text=_short(getattr(item, field)))
-
-
-def _segment_header(layout):
-    # Laid out like the list beside its +/- column, so each title sits over its column.
-    row = layout.row()
-    index_cell, values = _segment_columns(row.row())
-    index_cell.label(text="#")
-    for text in _COLUMNS:
-        cell = values.row()
-        cell.alignment = 'CENTER'
-        cell.label(text=text)
-    row.label(text="", icon='BLANK1')
+        # Four number columns do not fit the sidebar's default width (their values were cut), so a
+        # row names the segment and the fields below edit it.
+        layout.label(text="%d: from %s m" % (index, _short(item.start_m)))
 
 
 def _draw_active_segment(layout, path):
@@ -62,36 +36,38 @@ def _draw_active_segment(layout, path):
         return
     segment = path.walktune_segments[index]
     col = layout.column(align=True)
+    col.label(text="Segment %d" % index)
     start = col.row(align=True)
     start.enabled = index > 0  # The first segment starts where the path does.
-    start.prop(segment, "start_m", text="Segment %d Start" % index)
+    start.prop(segment, "start_m")
     col.prop(segment, "step_length_m")
     col.prop(segment, "step_height_m")
     col.prop(segment, "rise_m")
 
 
 def _draw_plan(layout, context, settings, path, plan):
-    box = layout.box()
-    col = box.column(align=True)
+    col = layout.box().column(align=True)
     # As walk_props.plan_is_current, saying what made the plan old: a failure (for these segments)
     # first, since planning again is what failed.
     edited = plan.get("requested_segments") != walk_props.segments_of(path)
     failed = walk_props.current_error(path, bpy.data.objects.get(plan.get("rig", "")))
-    col.label(text="%d footprints for %s" % (len(plan.get("footsteps") or []), plan.get("rig", "?")),
+    col.label(text="%d footprints" % len(plan.get("footsteps") or []),
               icon='ERROR' if edited or failed else 'CHECKMARK')
     if failed:
-        col.label(text="Old plan: the last %s failed" % failed.get("operation", "Plan"), icon='BLANK1')
+        col.label(text="Old plan: %s failed" % failed.get("operation", "Plan"), icon='BLANK1')
     elif edited:
-        col.label(text="Segments changed since: plan again", icon='BLANK1')
+        col.label(text="Segments changed:", icon='BLANK1')
+        col.label(text="plan again", icon='BLANK1')
     col.prop(settings, "show_footprints")
     for seg in plan.get("segments") or []:
         stretch = seg.get("stretch", 1.0)
-        # The stretch is said only where there is one, so the lines fit the sidebar's default width.
         percent = int(round(100.0 * (stretch - 1.0)))
-        col.label(text="%d: %d steps of %.3f m%s" % (
-            seg.get("index", 0), seg.get("step_count", 0), seg.get("step_length_m", 0.0),
-            ", stretched %+d%%" % percent if percent else ""),
-            icon='ERROR' if abs(stretch - 1.0) > 0.1 else 'BLANK1')
+        col.label(text="%d: %d steps, %.3f m" % (seg.get("index", 0), seg.get("step_count", 0),
+                                                 seg.get("step_length_m", 0.0)),
+                  icon='ERROR' if abs(stretch - 1.0) > 0.1 else 'BLANK1')
+        # The stretch only where there is one; its own line, so the lines fit the default width.
+        if percent:
+            col.label(text="stretched %+d%%" % percent, icon='BLANK1')
     _draw_warnings(col, plan.get("warnings") or [], context)
 
 
@@ -99,13 +75,14 @@ def _draw_lines(col, text, context, limit, first_icon='ERROR'):
     """`text` wrapped, at most `limit` lines, the first with `first_icon`."""
     lines = _wrapped(text, context)
     if len(lines) > limit:
-        lines = lines[:limit - 1] + ["... (the whole message is in the Info editor)"]
+        lines = lines[:limit - 1] + ["... (all in Info editor)"]
     for k, line in enumerate(lines):
         col.label(text=line, icon=first_icon if k == 0 else 'BLANK1')
 
 
-def _draw_error(layout, context, error):
-    col = layout.box().column(align=True)
+def _draw_failure(layout, context, error):
+    """Why a Plan or Bake failed, in the alert colour, where `layout` is: beside what fixes it."""
+    col = layout.column(align=True)
     col.alert = True
     col.label(text="%s failed:" % error.get("operation", "Plan"), icon='ERROR')
     _draw_lines(col, error.get("message", "?"), context, _MAX_ERROR_LINES, first_icon='BLANK1')
@@ -123,13 +100,18 @@ def rig_problem(rig):
     return None
 
 
+# About 7 px a character of the interface font at UI scale 1 (a wide estimate: lines cut by Blender
+# lose the part that says what to do), and the region's width the margins, a box's and an icon take.
+_CHAR_PX = 7.0
+_MARGIN_PX = 95
+
+
 def _wrapped(text, context):
-    """`text` in lines that fit the sidebar: labels do not wrap, and a warning cut in the middle
-    (Blender elides there) loses the part that says what to do."""
+    """`text` in lines that fit the sidebar inside a box beside an icon: labels do not wrap."""
     scale = context.preferences.system.ui_scale or 1.0  # 0 in a Blender without a window.
-    width = context.region.width if context.region is not None else 300
-    # About 6.5 px a character in the UI font at scale 1, less the box's margins and the icon.
-    return textwrap.wrap(text, max(24, int((width - 70 * scale) / (6.5 * scale)))) or [""]
+    region = context.region
+    width = region.width if region is not None and region.type == 'UI' else 220 * scale
+    return textwrap.wrap(text, max(16, int((width - _MARGIN_PX * scale) / (_CHAR_PX * scale)))) or [""]
 
 
 def _draw_warnings(col, warnings, context):
@@ -139,18 +121,23 @@ def _draw_warnings(col, warnings, context):
         col.label(text="... %d more warnings" % (len(warnings) - _MAX_WARNINGS))
 
 
-def _draw_bake(layout, context, bake):
-    box = layout.box()
-    col = box.column(align=True)
+def _draw_bake(layout, context, bake, plan):
+    col = layout.box().column(align=True)
     action = bake.get("action", "?")
     present = action in bpy.data.actions
-    col.label(text="Action: %s%s" % (action, "" if present else " (missing)"),
-              icon='ACTION' if present else 'ERROR')
+    col.label(text="Baked Action:" if present else "Baked Action (missing):", icon='ACTION' if present else 'ERROR')
+    col.label(text=action, icon='BLANK1')
     start = int(bake.get("frame_start", 1))
-    col.label(text="Frames %d-%d, %d footprints along %s" % (
-        start, start + int(bake.get("frame_count", 1)) - 1, bake.get("footsteps", 0), bake.get("path", "?")))
-    col.label(text="Library: %s" % bake.get("library", "?"))
-    _draw_warnings(col, bake.get("warnings") or [], context)
+    col.label(text="Frames %d-%d" % (start, start + int(bake.get("frame_count", 1)) - 1), icon='BLANK1')
+    col.label(text="%d footprints" % bake.get("footsteps", 0), icon='BLANK1')
+    col.label(text="Library: %s" % _library_name(bake.get("library", "?")), icon='BLANK1')
+    # The planner's warnings are the plan's too, and said there; these are the bake's own.
+    planned = set((plan or {}).get("warnings") or [])
+    _draw_warnings(col, [w for w in bake.get("warnings") or [] if w not in planned], context)
+
+
+def _library_name(label):
+    return {"default library": "default", "scene library": "scene"}.get(label, label)
 
 
 class WALKTUNE_PT_path_walk(bpy.types.Panel):
@@ -166,63 +153,76 @@ class WALKTUNE_PT_path_walk(bpy.types.Panel):
         draw_path_walk(self.layout, context)
 
 
+def _draw_hint(layout, context, field, missing, hint, input_error):
+    """Under the field `field`: why the last Plan or Bake failed for want of it, or else, while it
+    is missing, what to pick there. Said once, here, and not again by the buttons."""
+    if input_error is not None and input_error.get("field") == field:
+        _draw_failure(layout, context, input_error)
+    elif missing:
+        layout.label(text=hint, icon='INFO')
+
+
 def draw_path_walk(layout, context):
-    """The Path Walk panel's content, into `layout`."""
+    """The Path Walk panel's content, into `layout`; every line fits the sidebar at its default width."""
     settings = context.scene.walktune_path_walk
+    input_error = walk_props.current_input_error(context.scene)
     col = layout.column(align=True)
     col.prop(settings, "rig", icon='ARMATURE_DATA')
+    _draw_hint(col, context, "rig", settings.rig is None, "Pick the rig that walks", input_error)
     problem = rig_problem(settings.rig)
     if problem is not None:
         sub = col.column(align=True)
         sub.alert = True
         _draw_lines(sub, problem, context, _MAX_ERROR_LINES)
+    col = layout.column(align=True)
     col.prop(settings, "path", icon='CURVE_DATA')
+    _draw_hint(col, context, "path", settings.path is None, "Pick a curve to walk on", input_error)
     path = settings.path
-    if path is None:
-        layout.label(text="Pick a path curve to edit its segments.", icon='INFO')
-        return
 
-    layout.label(text="Segments of %s (metres)" % path.name)
-    _segment_header(layout)
-    row = layout.row()
-    row.template_list(WALKTUNE_UL_walk_segments.bl_idname, "", path, "walktune_segments",
-                      path, "walktune_segment_index", rows=3)
-    side = row.column(align=True)
-    side.operator(walk_ops.WALKTUNE_OT_walk_segment_add.bl_idname, text="", icon='ADD')
-    side.operator(walk_ops.WALKTUNE_OT_walk_segment_remove.bl_idname, text="", icon='REMOVE')
-    _draw_active_segment(layout, path)
+    if path is not None:
+        layout.label(text="Segments (metres)")
+        row = layout.row()
+        row.template_list(WALKTUNE_UL_walk_segments.bl_idname, "", path, "walktune_segments",
+                          path, "walktune_segment_index", rows=3)
+        side = row.column(align=True)
+        side.operator(walk_ops.WALKTUNE_OT_walk_segment_add.bl_idname, text="", icon='ADD')
+        side.operator(walk_ops.WALKTUNE_OT_walk_segment_remove.bl_idname, text="", icon='REMOVE')
+        if not path.walktune_segments:
+            layout.label(text="Add a segment (+)", icon='INFO')
+        _draw_active_segment(layout, path)
 
     col = layout.column(align=True)
     col.prop(settings, "library")
     if settings.library == 'FILE':
         col.prop(settings, "library_file", text="File")
+    _draw_hint(col, context, "library", False, "", input_error)
     col = layout.column(align=True)
     col.prop(settings, "frame_start")
     col.prop(settings, "push_to_nla")
-    col.prop(settings, "clamp")
+    col.prop(settings, "clamp", text="Clamp Overlong Steps")
 
-    if settings.rig is None:
-        layout.label(text="Pick the rig to plan or bake.", icon='INFO')
-    elif not path.walktune_segments:
-        layout.label(text="Add a segment (+) to plan or bake.", icon='INFO')
-    ready = settings.rig is not None and len(path.walktune_segments) > 0
-    row = layout.row(align=True)
+    # The buttons stay in place when something is missing; the hint beside that field says what.
+    ready = settings.rig is not None and path is not None and len(path.walktune_segments) > 0
+    col = layout.column(align=True)
+    row = col.row(align=True)
     row.enabled = ready
     row.operator(walk_ops.WALKTUNE_OT_walk_plan.bl_idname, text="Plan", icon='VIEW_PERSPECTIVE')
     row.operator(walk_ops.WALKTUNE_OT_walk_bake.bl_idname, text="Bake", icon='RENDER_ANIMATION')
     bake = walk_props.stored_bake(settings.rig) if settings.rig is not None else None
-    sub = row.row(align=True)
-    sub.enabled = bake is not None
-    sub.operator(walk_ops.WALKTUNE_OT_walk_remove_bake.bl_idname, text="Remove", icon='TRASH')
+    row = col.row(align=True)
+    row.enabled = bake is not None
+    row.operator(walk_ops.WALKTUNE_OT_walk_remove_bake.bl_idname, text="Remove Walk", icon='TRASH')
 
+    if path is None:
+        return
     error = walk_props.current_error(path, settings.rig)
     if error is not None:
-        _draw_error(layout, context, error)
+        _draw_failure(layout.box(), context, error)
     plan = walk_props.stored_plan(path)
     if plan is not None:
         _draw_plan(layout, context, settings, path, plan)
     if bake is not None:
-        _draw_bake(layout, context, bake)
+        _draw_bake(layout, context, bake, plan)
 
 
 CLASSES = (WALKTUNE_UL_walk_segments, WALKTUNE_PT_path_walk)

@@ -9,7 +9,9 @@ the segments it was planned for, so the viewport can draw its footprints and the
 the segments have changed since. What a Bake did is kept on the rig (``["walktune_path_walk"]``).
 Why the last Plan or Bake of the path failed is kept on the curve too (``["walktune_walk_error"]``),
 so the panel keeps saying it, and that the plan it shows is older, after the status bar has moved on
-and after the file is saved and reopened.
+and after the file is saved and reopened. A Plan or Bake that failed for want of a rig, a path or a
+library is kept on the scene (``["walktune_walk_input_error"]``, there may be no path to keep it on),
+with the field that fixes it, so the panel says it beside that field until the field changes.
 """
 
 import json
@@ -24,6 +26,10 @@ BAKE_PROPERTY = "walktune_path_walk"
 BAKE_FORMAT = "walktune.path_walk_bake"
 ERROR_PROPERTY = "walktune_walk_error"
 ERROR_FORMAT = "walktune.path_walk_error"
+INPUT_ERROR_PROPERTY = "walktune_walk_input_error"
+INPUT_ERROR_FORMAT = "walktune.path_walk_input_error"
+# The Path Walk panel's fields a missing input is picked in (walk_ops.WalkInputError.field).
+INPUT_FIELDS = ("rig", "path", "library")
 SEGMENT_FIELDS = ("start_m", "step_length_m", "step_height_m", "rise_m")
 
 
@@ -222,3 +228,32 @@ def store_bake(rig_obj, record):
 def clear_bake(rig_obj):
     if BAKE_PROPERTY in rig_obj:
         del rig_obj[BAKE_PROPERTY]
+
+
+def _input_choice(settings):
+    return {"rig": settings.rig.name if settings.rig is not None else "",
+            "path": settings.path.name if settings.path is not None else "",
+            "library": settings.library, "library_file": settings.library_file}
+
+
+def store_input_error(scene, operation, field, message):
+    """Keeps why `operation` failed for want of the Path Walk panel's `field` (one of INPUT_FIELDS)."""
+    settings = scene.walktune_path_walk
+    scene[INPUT_ERROR_PROPERTY] = json.dumps(dict(
+        _input_choice(settings), format=INPUT_ERROR_FORMAT, version=1, operation=operation, field=field,
+        message=message))
+
+
+def clear_input_error(scene):
+    if INPUT_ERROR_PROPERTY in scene:
+        del scene[INPUT_ERROR_PROPERTY]
+
+
+def current_input_error(scene):
+    """The stored missing-input failure ({"operation", "field", "message"}) while the panel's rig,
+    path and library are still those it failed with (a change may be the fix), else None."""
+    error = _stored_json(scene, INPUT_ERROR_PROPERTY, INPUT_ERROR_FORMAT)
+    if error is None or error.get("field") not in INPUT_FIELDS:
+        return None
+    choice = _input_choice(scene.walktune_path_walk)
+    return error if all(error.get(key) == value for key, value in choice.items()) else None

@@ -39,6 +39,7 @@ __all__ = [
     "GaitLibrary",
     "load_params",
     "find_params_files",
+    "own_step",
     "sample_from_params",
     "build_library",
     "validate_library",
@@ -181,6 +182,13 @@ def find_params_files(inputs):
     return files
 
 
+def own_step(doc):
+    """(step length m, step height m) a parameter-set document's own parameters make on the skeleton
+    of its provenance: where a library places it (not its coordinates, see sample_from_params)."""
+    leg = float(doc["provenance"]["leg_length_m"])
+    return float(doc["parameters"]["step_length"]) * leg, float(doc["parameters"]["step_height"]) * leg
+
+
 def sample_from_params(doc, sample_id, params_file=None):
     """A library sample from a validated parameter-set document.
 
@@ -192,8 +200,7 @@ def sample_from_params(doc, sample_id, params_file=None):
     """
     prov = doc["provenance"]
     leg = float(prov["leg_length_m"])
-    length_m = float(doc["parameters"]["step_length"]) * leg
-    height_m = float(doc["parameters"]["step_height"]) * leg
+    length_m, height_m = own_step(doc)
     provenance = {
         "clip": prov["clip"],
         "cycle_start_frame": int(prov["cycle_start_frame"]),

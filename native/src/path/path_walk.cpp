@@ -254,7 +254,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   contact_time[0] = -walk.steps.front().seconds;
   if (outside_count > 0)
     walk.warnings.push_back(std::to_string(outside_count) + " of " + std::to_string(step_count) +
-                            " steps lie outside the gait library's samples; they use its nearest hull point");
+                            " steps are longer or higher than the gait library's walks; they use its closest walk");
 
   const double total = contact_time[size_t(M - 1)];
   const int frame_count = int(std::floor(total * options.fps + 1e-9)) + 1;
