@@ -58,3 +58,28 @@ def test_panel_lists_steps_and_cycles_of_a_real_clip():
     steps = len(clip_info.load(obj)["gait"]["steps"])
     if steps > 2:
         assert "... %d more" % (steps - 2) in texts
+
+
+def test_redo_panels_hide_the_object_names_and_batch_options():
+    # Set from the panels (or by the batch), not edited after the fact: empty fields in the redo panel.
+    hidden = {"walk_bake": ("rig", "path", "library_file", "print_progress"), "walk_plan": ("rig", "path"),
+              "walk_remove_bake": ("rig",), "tune": ("armature", "print_progress"), "preview": ("armature",),
+              "show_action": ("armature",)}
+    for name, props in hidden.items():
+        rna = getattr(bpy.ops.walktune, name).get_rna_type()
+        for prop in props:
+            assert rna.properties[prop].is_hidden and rna.properties[prop].is_skip_save, (name, prop)
+    assert not bpy.ops.walktune.tune.get_rna_type().properties["budget"].is_hidden  # Worth redoing with another.
+
+
+def test_the_importer_says_a_scale_of_0_is_automatic():
+    from walktune.blender.import_bvh import WALKTUNE_OT_import_bvh
+
+    def field_text(scale):
+        log = []
+        operator = types.SimpleNamespace(layout=_Layout(log), scale=scale, update_scene_fps=True)
+        WALKTUNE_OT_import_bvh.draw(operator, bpy.context)
+        return [kwargs.get("text") for name, args, kwargs in log if name == "prop" and args[1] == "scale"]
+
+    assert field_text(0.0) == ["Scale (Automatic)"]
+    assert field_text(0.01) == ["Scale"]

@@ -277,7 +277,8 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        layout.prop(self, "scale")
+        # 0 is "detect the unit", which the number alone (0.000000) does not say.
+        layout.prop(self, "scale", text="Scale (Automatic)" if self.scale == 0.0 else "Scale")
         layout.prop(self, "axis_forward")
         layout.prop(self, "axis_up")
         layout.prop(self, "rotate_mode")

@@ -68,7 +68,8 @@ class WALKTUNE_OT_tune(bpy.types.Operator):
                       "keeping the best set so far)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature to tune (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature to tune (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     cycle: IntProperty(name="Cycle", description="Gait cycle to tune; -1 tunes the steadiest one", default=-1, min=-1)
     all_cycles: BoolProperty(name="All Cycles", description="Tune every gait cycle of the clip", default=False)
     budget: IntProperty(name="Budget", description="Evaluations per cycle; 0 uses the add-on preference",
@@ -327,7 +328,8 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
                       "Action (the MoCap Action is kept; switch between them with MoCap / Procedure)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature to preview on (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature to preview on (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     cycle: IntProperty(name="Cycle", description="Tuned cycle whose set is used; -1: the last tuned",
                        default=-1, min=-1)
     cycles: IntProperty(name="Cycles", description="Gait cycles of walk to key", default=4, min=1, max=100)
@@ -398,7 +400,8 @@ class WALKTUNE_OT_show_action(bpy.types.Operator):
     bl_description = "Switch the armature between its MoCap Action and the tuned walk's preview Action"
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     which: EnumProperty(
         name="Action",
         items=(('MOCAP', "MoCap", "The imported motion-capture Action"),

@@ -175,8 +175,10 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
                       "the viewport; the panel lists steps per segment and how much they were stretched")
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
-    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)",
+                         options={'HIDDEN', 'SKIP_SAVE'})
 
     def execute(self, context):
         return _run(self, context, "Plan", lambda: self._plan(context))
@@ -206,11 +208,13 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                       "again replaces only what walktune baked)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
-    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
-    library_file: StringProperty(name="Library File", subtype='FILE_PATH',
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)",
+                         options={'HIDDEN', 'SKIP_SAVE'})
+    library_file: StringProperty(name="Library File", subtype='FILE_PATH', options={'HIDDEN', 'SKIP_SAVE'},
                                  description="walktune library JSON (empty: the panel's Library choice)")
-    print_progress: BoolProperty(name="Print Progress", default=False,
+    print_progress: BoolProperty(name="Print Progress", default=False, options={'HIDDEN', 'SKIP_SAVE'},
                                  description="Print progress lines on stdout (batch)")
 
     def execute(self, context):
@@ -266,7 +270,8 @@ class WALKTUNE_OT_walk_remove_bake(bpy.types.Operator):
     bl_description = "Remove the Action (and NLA track) walktune baked onto the rig; the rig's own Action is restored"
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
 
     def execute(self, context):
         from . import walk_bake
