@@ -9,7 +9,9 @@ machine so its event loop runs between steps:
    over the viewport, and checks that the best set so far was stored as "cancelled";
 3. tunes, previews and builds a library, redraws, and checks that every panel drew, in every state,
    without raising;
-then writes what it saw as JSON for the pytest side to check.
+and, on every draw, measures each text the panels put in the sidebar against the width it gets
+(label_fit: the steps and cycles lists are open), so a text Blender would cut fails the test. It then
+writes what it saw as JSON for the pytest side to check.
 """
 
 import json
@@ -29,39 +31,46 @@ def _run_in_window(result_path, clip_path):
     sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
     sys.path.insert(0, HERE)
     import support  # noqa: F401  (puts tools/ on sys.path)
+    import label_fit
     import sidebar_clicks
     from walktune.blender import library_panel, panels, tune_panel, tune_ops, tuned_sets
 
     draws = {}
     errors = []
     running_draws = []
+    # Every text drawn cut at the sidebar's width, with the step it was drawn in.
+    cut = []
+    widths = set()
 
-    def recording(cls):
-        original = cls.draw
-
+    def recording(cls, content):
         def draw(self, context):
             try:
-                original(self, context)
+                for item in label_fit.check_panel(content, context, real_layout=self.layout, where=cls.__name__):
+                    if [state["step"]] + list(item) not in cut:
+                        cut.append([state["step"]] + list(item))
             except Exception:
                 errors.append("%s: %s" % (cls.__name__, traceback.format_exc()))
                 raise
+            widths.add((context.region.width, context.preferences.system.ui_scale))
             draws[cls.__name__] = draws.get(cls.__name__, 0) + 1
             if cls is tune_panel.WALKTUNE_PT_tune and tune_ops.RUNNING:
                 running_draws.append(dict(tune_ops.RUNNING.get("progress") or {}))
         cls.draw = draw
 
-    for cls in (panels.WALKTUNE_PT_mocap, tune_panel.WALKTUNE_PT_tune, library_panel.WALKTUNE_PT_library):
-        recording(cls)
+    for cls, content in ((panels.WALKTUNE_PT_mocap, panels.draw_mocap), (tune_panel.WALKTUNE_PT_tune, tune_panel.draw_tune),
+                         (library_panel.WALKTUNE_PT_library, library_panel.draw_library)):
+        recording(cls, content)
     import walktune
 
     walktune.register()
-    report = {"errors": errors, "steps": []}
+    report = {"errors": errors, "steps": [], "cut": cut}
 
     def finish(ok, message=""):
         report["ok"] = ok
         report["message"] = message
         report["draws"] = draws
         report["running_draws"] = len(running_draws)
+        report["widths"] = sorted(widths)
         with open(result_path, "w") as f:
             json.dump(report, f, indent=1)
         bpy.ops.wm.quit_blender()
@@ -90,6 +99,8 @@ def _run_in_window(result_path, clip_path):
             with bpy.context.temp_override(window=window, area=area, region=region):
                 assert bpy.ops.walktune.import_bvh(filepath=clip_path) == {'FINISHED'}
             area.spaces.active.show_region_ui = True
+            settings = bpy.context.scene.walktune_mocap_panel
+            settings.show_steps = settings.show_cycles = True
             sidebar_clicks.close_splash(window)
             state["step"] = "tab"
             return 0.2
@@ -158,6 +169,7 @@ if __name__ == "__main__":
 else:
     import pytest
 
+    import label_fit
     import support
 
     @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt install xvfb xauth)")
@@ -182,4 +194,9 @@ else:
             assert report["draws"].get(panel, 0) >= 1, "%s never drew: %s" % (panel, report["draws"])
         assert report["running_draws"] >= 1, "the Tune panel never drew a running tune's progress"
         assert report["cancelled_stop"] == "cancelled"
+        # At the sidebar's default width (nothing widened it) every text fits, in every state.
+        assert report["widths"] and all(abs(width - label_fit.DEFAULT_SIDEBAR_PX * scale) <= 2 * scale
+                                        for width, scale in report["widths"]), report["widths"]
+        assert report["cut"] == [], "cut at the default width (step, panel, texts, needed px, given px): %s" % (
+            report["cut"],)
         assert 0 < report["cancelled_evaluations"] < 10_000_000

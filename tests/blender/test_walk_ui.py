@@ -5,9 +5,10 @@ batch bake's argument checks, and (in a second Blender with a window under Xvfb)
 footprint overlay drawing in every state.
 
 The windowed part runs this same file as its script (``__main__`` below): a timer state machine
-builds a small scene, opens the sidebar's Walk tab, plans, fails a plan, scales the rig unevenly,
-bakes and removes the walk, redrawing in between, then writes what drew (and any exception) as JSON
-for the pytest side to check.
+builds a small scene, opens the sidebar's Walk tab, runs Bake with nothing picked, plans, fails a
+plan, scales the rig unevenly, bakes and removes the walk, redrawing in between, and on every draw
+measures each text of the panel and of its segment list against the width it gets (label_fit); then
+writes what drew, what would be cut (and any exception) as JSON for the pytest side to check.
 """
 
 import json
@@ -56,22 +57,43 @@ def _run_in_window(result_path):
     sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
     sys.path.insert(0, HERE)
     import support  # noqa: F401  (puts tools/ on sys.path)
+    import label_fit
     import sidebar_clicks
     from walktune.blender import footprint_draw, walk_panel, walk_props
 
     draws, errors, overlay = {}, [], {"calls": 0, "with_lines": 0}
-    original = walk_panel.WALKTUNE_PT_path_walk.draw
+    # Every text drawn cut at the sidebar's width (label_fit), with the step it was drawn in.
+    cut, widths = [], set()
+
+    def keep_cut(items):
+        for item in items:
+            if [state["step"]] + list(item) not in cut:
+                cut.append([state["step"]] + list(item))
 
     def panel_draw(self, context):
         try:
-            original(self, context)
+            keep_cut(label_fit.check_panel(walk_panel.draw_path_walk, context, real_layout=self.layout,
+                                           where="WALKTUNE_PT_path_walk"))
         except Exception:
             errors.append("WALKTUNE_PT_path_walk: " + traceback.format_exc())
             raise
+        widths.add((context.region.width, context.preferences.system.ui_scale))
         key = state["step"]
         draws[key] = draws.get(key, 0) + 1
 
     walk_panel.WALKTUNE_PT_path_walk.draw = panel_draw
+    draw_item = walk_panel.WALKTUNE_UL_walk_segments.draw_item
+
+    def list_row(self, context, layout, data, item, icon, active_data, active_prop, index=0):
+        # (Blender checks a UIList's draw_item against its own signature when registering it.)
+        draws["list_rows"] = draws.get("list_rows", 0) + 1
+        scale = context.preferences.system.ui_scale
+        width = label_fit.layout_width(context.region.width, scale) - label_fit.LIST_MARGIN_U * 20 * scale
+        keep_cut(label_fit.check_panel(
+            lambda fit, ctx: draw_item(self, ctx, fit, data, item, icon, active_data, active_prop, index), context,
+            real_layout=layout, where="WALKTUNE_UL_walk_segments", width=width))
+
+    walk_panel.WALKTUNE_UL_walk_segments.draw_item = list_row
     draw_footprints = footprint_draw.draw
 
     def counted_draw():
@@ -92,7 +114,7 @@ def _run_in_window(result_path):
     state = {"step": "setup", "tabs": 0, "wait": 0}
 
     def finish(ok, message=""):
-        report.update(ok=ok, message=message, draws=draws, overlay=overlay)
+        report.update(ok=ok, message=message, draws=draws, overlay=overlay, cut=cut, widths=sorted(widths))
         with open(result_path, "w") as f:
             json.dump(report, f, indent=1)
         bpy.ops.wm.quit_blender()
@@ -120,12 +142,32 @@ def _run_in_window(result_path):
             return 0.2
         if s == "tab":
             if draws.get("tab"):
-                state["step"] = "segments"
+                state["step"] = "unpicked"
                 return 0.1
             redraw()
             sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
+        if s == "unpicked":
+            # Nothing picked, Bake run anyway (F3): the message beside the Rig field.
+            settings = bpy.context.scene.walktune_path_walk
+            report["picked"] = (settings.rig.name, settings.path.name)
+            settings.rig = settings.path = None
+            with ops(window, area, region):
+                try:
+                    bpy.ops.walktune.walk_bake()
+                except RuntimeError:  # The operator's error report, raised for a Python caller.
+                    pass
+            report["unpicked_error"] = walk_props.current_input_error(bpy.context.scene)
+            state["step"] = "repicked"
+            redraw()
+            return 0.5
+        if s == "repicked":
+            settings = bpy.context.scene.walktune_path_walk
+            settings.rig, settings.path = (bpy.data.objects[name] for name in report["picked"])
+            state["step"] = "segments"
+            redraw()
+            return 0.3
         if s == "segments":
             path = bpy.context.scene.walktune_path_walk.path
             with ops(window, area, region):
@@ -203,6 +245,7 @@ else:
     import pytest
     from mathutils import Matrix, Vector
 
+    import label_fit
     import support
     from walktune.blender import batch_commands, curve_path, footprint_draw, walk_props
 
@@ -580,10 +623,18 @@ else:
             report = json.load(f)
         assert report["ok"], report["message"]
         assert report["errors"] == []
-        for step in ("tab", "segments", "plan", "planned", "failed", "scaled", "baked", "removed"):
+        for step in ("tab", "unpicked", "repicked", "segments", "plan", "planned", "failed", "scaled", "baked",
+                     "removed"):
             assert report["draws"].get(step, 0) >= 1, "the panel did not draw after %s: %s" % (step, report["draws"])
         assert report["segments_after_edit"] == SEGMENTS
         assert "above what the walk allows" in report["failure"]["message"]
         assert report["overlay_before_plan"]["with_lines"] == 0
         assert report["overlay"]["with_lines"] >= 1, report["overlay"]
         assert report["baked_action"] and report["bake_after_remove"] is None
+        assert report["unpicked_error"]["field"] == "rig"
+        assert report["draws"].get("list_rows", 0) >= 1, "the segment list drew no row"
+        # At the sidebar's default width (nothing widened it) every text fits, in every state.
+        assert report["widths"] and all(abs(width - label_fit.DEFAULT_SIDEBAR_PX * scale) <= 2 * scale
+                                        for width, scale in report["widths"]), report["widths"]
+        assert report["cut"] == [], "cut at the default width (step, where, texts, needed px, given px): %s" % (
+            report["cut"],)
