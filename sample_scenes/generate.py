@@ -192,7 +192,7 @@ def _setup(rig_kind, path_points, segments, bezier_handles=None):
 def planned_footsteps(rig, path):
     """The walk a bake with the default library makes (walktune.path_walk.walk), stored on the path as
     a plan so the viewport draws its footprints; returns (footsteps in world space, with their toe
-    points; the walk result; the rig's skeleton)."""
+    points and ground heights; the walk result; the rig's skeleton)."""
     from walktune import path_walk
     from walktune.blender import walk_ops, walk_props
 
@@ -203,8 +203,9 @@ def planned_footsteps(rig, path):
     matrix = rig.matrix_world
     steps = []
     for step in result["footsteps"]:
+        ground = matrix @ Vector((step["position"][0], step["position"][1], step["ground_z"]))
         steps.append(dict(step, position=tuple(matrix @ Vector(step["position"])),
-                          toe_position=tuple(matrix @ Vector(step["toe_position"]))))
+                          toe_position=tuple(matrix @ Vector(step["toe_position"])), ground_z=ground.z))
     return steps, result, inputs.skeleton
 
 

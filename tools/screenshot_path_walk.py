@@ -38,8 +38,6 @@ VIEW_YAW_DEG = 84.0
 FRAME_MARGIN_M = 0.3
 FRAME_MARGIN_PX = 30
 VIEW_LENS_MM = 35.0
-# The sidebar is dragged wider by this much so the segment list's columns and the plan lines fit.
-SIDEBAR_WIDEN_PX = 110
 
 
 _scratch = []
@@ -153,7 +151,6 @@ def main():
         traceback.print_exc()
         _fail("failed")
     state = {"step": "setup", "tabs": 0}
-    widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
     def walk_tab_drawn(ui):
         # Whether the Path Walk panel drew since the last call; the region is redrawn by the event
@@ -196,15 +193,11 @@ def main():
             space.overlay.show_axis_x = space.overlay.show_axis_y = False
             space.overlay.show_cursor = False
             sidebar_clicks.close_splash(window)
-            state["step"] = "widen"
+            state["step"] = "full"
             return 0.3
-        if state["step"] == "widen":
-            # Wider, so the panel's lines are not cut.
-            wait = widening.step(window, ui)
-            if wait is not None:
-                return wait
-            # The viewport takes the whole window; it keeps its sidebar's width (a drag after this
-            # is not taken in Blender 3.4, hence the order).
+        if state["step"] == "full":
+            # The viewport takes the whole window; the sidebar keeps its default width, as an artist
+            # first sees it.
             with bpy.context.temp_override(window=window, area=area, region=region):
                 bpy.ops.screen.screen_full_area()
             state["step"] = "frame"

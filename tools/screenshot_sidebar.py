@@ -7,9 +7,10 @@ Needs a window, so run it under Xvfb from the repository root:
 
 The clip defaults to ../shared/mocap/cmu_07_01_walk.bvh, or, when that folder is absent, a walk the
 procedure synthesises on tests/data/bvh/skeletons/cmu_like.bvh. The script imports it, tunes every
-gait cycle briefly, previews the middle cycle's set, builds the scene's library, opens the sidebar,
-drags it wider and switches it to the Walk tab (by simulated clicks, tools/sidebar_clicks.py: Blender
-3.4 has no API to choose a sidebar tab or its width) and saves the area screenshot. Exit code 0 on
+gait cycle briefly, previews the middle cycle's set, builds the scene's library, opens the sidebar at
+its default width (as an artist first sees it) and switches it to the Walk tab (by simulated clicks,
+tools/sidebar_clicks.py: Blender 3.4 has no API to choose a sidebar tab) and saves the area
+screenshot. Exit code 0 on
 success, 1 on failure.
 """
 
@@ -26,8 +27,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sidebar_clicks  # noqa: E402  (tools/, on the path above)
 SHARED_CLIP = os.path.join(REPO_ROOT, "..", "shared", "mocap", "cmu_07_01_walk.bvh")
 SKELETON = os.path.join(REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
-# The sidebar is dragged wider by this much so the panels' lines are not cut.
-SIDEBAR_WIDEN_PX = 160
 
 
 def _arguments():
@@ -69,7 +68,6 @@ def main():
     walktune.register()
     clip = args.clip or (SHARED_CLIP if os.path.isfile(SHARED_CLIP) else _fallback_clip())
     state = {"step": "setup", "tabs": 0}
-    widening = sidebar_clicks.SidebarWidening(SIDEBAR_WIDEN_PX)
 
     def walk_tab_drawn(ui):
         # Whether the MoCap panel drew since the last call; the region is redrawn by the event loop
@@ -105,12 +103,9 @@ def main():
             scene.walktune_mocap_panel.show_steps = False
             scene.frame_set((scene.frame_start + scene.frame_end) // 2)
             sidebar_clicks.close_splash(window)
-            state["step"] = "widen"
+            state["step"] = "view"
             return 0.3
-        if state["step"] == "widen":
-            wait = widening.step(window, ui)
-            if wait is not None:
-                return wait
+        if state["step"] == "view":
             with bpy.context.temp_override(window=window, area=area, region=region):
                 bpy.ops.view3d.view_selected()
             state["step"] = "tab"

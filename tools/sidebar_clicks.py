@@ -1,8 +1,8 @@
 """Simulated clicks on the 3D Viewport's sidebar, for the screenshot tools and the windowed UI tests.
 
-Blender 3.4 has no API to choose a sidebar tab or to set the sidebar's width, so both are done as a
-user would, with window.event_simulate (Blender started with --enable-event-simulate, in a window:
-under Xvfb when there is no display). Each function does one step; the caller runs them from a
+Blender 3.4 has no API to choose a sidebar tab, so it is done as a user would, with
+window.event_simulate (Blender started with --enable-event-simulate, in a window: under Xvfb when
+there is no display). Each function does one step; the caller runs them from a
 bpy.app.timers callback so Blender's event loop handles the events (and redraws) in between.
 
 Lives in tools/ rather than in the add-on: nothing here is for users. The tests import it with
@@ -15,11 +15,6 @@ TAB_STRIP_INSET_PX = 9
 # height (its name written upwards), so no tab is skipped.
 TAB_TOP_PX = 8
 TAB_PITCH_PX = 12
-# The sidebar's resize handle is this far inside the region's left edge (the panels overlap the
-# viewport with a margin); a press 2 px inside misses it.
-SIDEBAR_HANDLE_PX = 8
-# A drag that left the sidebar narrower than asked by more than this was not taken.
-WIDTH_SLACK_PX = 10
 
 
 def largest_view3d(window):
@@ -69,50 +64,3 @@ def click_tab(window, ui, index):
     if point is None:
         raise RuntimeError("the tab did not open after %d clicks down the sidebar's tab strip" % index)
     click(window, *point)
-
-
-class SidebarWidening:
-    """Drags the sidebar's left edge `widen_px` to the left, over several timer steps: the pointer
-    rests on the handle first so Blender sees the handle under it when the button goes down; the
-    drag ends at one place whatever the edge's, so a retry after a late first drag cannot widen it
-    twice; a drag that was not taken (often the first one after a file was opened) is retried."""
-
-    def __init__(self, widen_px, tries=5):
-        self.widen_px = widen_px
-        self.tries = tries
-        self.tried = 0
-        self.phase = "hover"
-        self.target = None  # (x where the drag ends, width the sidebar should then have)
-
-    def _handle(self, ui):
-        return ui.x + SIDEBAR_HANDLE_PX, ui.y + ui.height // 2
-
-    def step(self, window, ui):
-        """Does the next part of the drag; returns the seconds to wait before calling again, or None
-        once the sidebar is as wide as asked. RuntimeError after `tries` drags that were not taken."""
-        if self.target is None:
-            self.target = (ui.x + SIDEBAR_HANDLE_PX - self.widen_px, ui.width + self.widen_px)
-        x0, y = self._handle(ui)
-        if self.phase == "hover":
-            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x0, y=y)
-            self.phase = "press"
-            return 0.3
-        if self.phase == "press":
-            window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x0, y=y)
-            self.phase = "drag"
-            return 0.3
-        if self.phase == "drag":
-            x1 = self.target[0]
-            for k in range(1, 11):
-                window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x0 + (x1 - x0) * k // 10, y=y)
-            window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x1, y=y)
-            self.phase = "check"
-            return 0.5
-        if ui.width >= self.target[1] - WIDTH_SLACK_PX:
-            return None
-        self.tried += 1
-        if self.tried >= self.tries:
-            raise RuntimeError("dragging the sidebar's edge did not widen it (%d px wide, %d asked, after %d drags)"
-                               % (ui.width, self.target[1], self.tried))
-        self.phase = "hover"
-        return 0.3
