@@ -46,9 +46,9 @@ def draw_tune(layout, context):
     col.prop(settings, "all_cycles")
     col = layout.column(align=True)
     # The preference a 0 stands for, said in the field's name.
-    col.prop(settings, "budget", text="Budget" if settings.budget else "Budget (%d)" % prefs.budget)
+    col.prop(settings, "budget", text="Budget" if settings.budget else "Budget (0 = %d)" % prefs.budget)
     col.prop(settings, "seed")
-    col.prop(settings, "threads", text="Threads" if settings.threads else "Threads (%d)" % prefs.threads)
+    col.prop(settings, "threads", text="Threads" if settings.threads else "Threads (0 = %d)" % prefs.threads)
 
     running = tune_ops.RUNNING
     if running:
