@@ -44,8 +44,11 @@ def _font_id():
 
     if _font["id"] is None:
         # Loaded from Blender's own data files: in blender -b no font is loaded, and blf measures 0.
-        path = os.path.join(bpy.utils.system_resource('DATAFILES'), "fonts", "DejaVuSans.woff2")
-        loaded = blf.load(path) if os.path.isfile(path) else -1
+        # The interface font: Inter from Blender 4.0, DejaVu Sans before.
+        fonts = os.path.join(bpy.utils.system_resource('DATAFILES'), "fonts")
+        paths = [os.path.join(fonts, name) for name in ("Inter.woff2", "DejaVuSans.woff2")]
+        path = next((p for p in paths if os.path.isfile(p)), None)
+        loaded = blf.load(path) if path is not None else -1
         _font["id"] = loaded if loaded >= 0 else 0
     return _font["id"]
 
@@ -56,7 +59,11 @@ def text_width(text, scale):
 
     font = _font_id()
     blf.size(font, FONT_POINTS * scale)
-    return blf.dimensions(font, text)[0]
+    width = blf.dimensions(font, text)[0]
+    if text.strip() and width <= 0:
+        # A check that measured nothing would pass every panel.
+        raise RuntimeError("blf measured %r as 0 px wide: no interface font is loaded" % text)
+    return width
 
 
 class Leaf:

@@ -565,6 +565,17 @@ else:
         assert "non-uniform scale (1, 2, 1)" in " ".join(item[1] for item in said)
         assert "Apply > Scale" in " ".join(item[1] for item in said)
 
+    def test_a_planner_warning_is_said_once_with_the_plan_not_again_with_the_bake():
+        rig, path = build_scene()
+        assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
+        planner = "2 of 5 steps are longer or higher than the gait library's walks; they use its closest walk"
+        own = "your action 'x' is kept unchanged (with a fake user); Remove Walk restores it"
+        plan = walk_props.stored_plan(path)
+        path[walk_props.PLAN_PROPERTY] = json.dumps(dict(plan, warnings=[planner]))
+        walk_props.store_bake(rig, dict(walk_props.stored_bake(rig), warnings=[planner, own]))
+        text = " ".join(_labels(_panel()))
+        assert text.count(planner) == 1 and text.count(own) == 1
+
     def test_show_footprints_is_with_the_plan_results():
         _, path = build_scene()
         assert ("prop", "show_footprints") not in _panel()  # Nothing to show yet.
