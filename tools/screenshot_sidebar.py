@@ -2,8 +2,8 @@
 
 Needs a window, so run it under Xvfb from the repository root:
 
-    xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
-        -p 0 0 1600 1000 --python tools/screenshot_sidebar.py -- [--clip CLIP.bvh] [-o docs/sidebar.png]
+    xvfb-run -a -s "-screen 0 1600x1200x24" blender --factory-startup --enable-event-simulate \
+        -p 0 0 1600 1200 --python tools/screenshot_sidebar.py -- [--clip CLIP.bvh] [-o docs/sidebar.png]
 
 The clip defaults to ../shared/mocap/cmu_07_01_walk.bvh, or, when that folder is absent, a walk the
 procedure synthesises on tests/data/bvh/skeletons/cmu_like.bvh. The script imports it, tunes every
