@@ -57,7 +57,8 @@ def _run_in_window(result_path, clip_path):
                 running_draws.append(dict(tune_ops.RUNNING.get("progress") or {}))
         cls.draw = draw
 
-    for cls, content in ((panels.WALKTUNE_PT_mocap, panels.draw_mocap), (tune_panel.WALKTUNE_PT_tune, tune_panel.draw_tune),
+    for cls, content in ((panels.WALKTUNE_PT_mocap, panels.draw_mocap),
+                         (tune_panel.WALKTUNE_PT_tune, tune_panel.draw_tune),
                          (library_panel.WALKTUNE_PT_library, library_panel.draw_library)):
         recording(cls, content)
     import walktune
