@@ -10,7 +10,7 @@ import pytest
 
 import label_fit
 import support
-from walktune.blender import library_panel, panels, tune_panel, walk_panel
+from walktune.blender import library_panel, panels, tune_panel, walk_panel, walk_props
 
 WIDTH = label_fit.layout_width(label_fit.DEFAULT_SIDEBAR_PX, 1.0)
 
@@ -119,6 +119,11 @@ def test_every_panel_fits_in_the_states_the_ui_tests_drive(tmp_path):
     assert bpy.ops.walktune.preview(cycles=2) == {'FINISHED'}
     assert bpy.ops.walktune.build_library() == {'FINISHED'}
     _all_fit("tuned, previewed, library of one")
+    # A clip whose file name is longer than the sidebar is wide.
+    long_name = tmp_path / "cmu_03_01_walk_uneven_terrain_take_two.bvh"
+    long_name.write_bytes(open(clip, "rb").read())
+    support.walktune_import(str(long_name), scale=0.0)
+    _all_fit("a clip with a long name")
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     rig, path = build_scene()
@@ -148,3 +153,6 @@ def test_every_panel_fits_in_the_states_the_ui_tests_drive(tmp_path):
     rig.scale = (1.0, 1.0, 1.0)
     assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
     _all_fit("baked")
+    bpy.data.actions[walk_props.stored_bake(rig)["action"]].name = "a_walk_with_a_name_longer_than_the_sidebar"
+    walk_props.store_bake(rig, dict(walk_props.stored_bake(rig), action="a_walk_with_a_name_longer_than_the_sidebar"))
+    _all_fit("baked into an Action with a long name")

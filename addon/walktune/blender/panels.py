@@ -60,7 +60,9 @@ def draw_mocap(layout, context):
         return
 
     col = layout.column(align=True)
-    col.label(text=info.get("name", "?"))
+    # A clip's file name can be longer than the sidebar (cmu_03_01_walk_uneven_terrain.bvh).
+    for line in textwrap.wrap(info.get("name", "?"), _NAME_CHARS, break_on_hyphens=False) or ["?"]:
+        col.label(text=line)
     col.label(text="%d frames at %g fps" % (info.get("frame_count", 0), info.get("fps", 0.0)))
     col.label(text="%d joints" % info.get("joint_count", 0))
     col.label(text="Unit %.4g m%s" % (info.get("unit_scale", 0.0), " (found)" if info.get("unit_detected") else ""))
@@ -108,8 +110,10 @@ def draw_mocap(layout, context):
         _draw_cycles(layout, info, gait.get("cycles") or [], settings.max_rows)
 
 
-# Characters of a wrapped line: the narrowest (a box with an icon) holds about 20 at the default width.
+# Characters of a wrapped line: the narrowest (a box with an icon) holds about 20 at the default
+# width, a line of the panel itself about 24 (of wide characters, as in file names).
 _WRAP_CHARS = 20
+_NAME_CHARS = 22
 
 
 def _draw_steps(layout, info, steps, max_rows):

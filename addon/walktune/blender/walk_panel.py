@@ -106,6 +106,10 @@ _CHAR_PX = 7.0
 _MARGIN_PX = 95
 
 
+# Characters of an object's name on a line of its own in a box, beside an icon's room.
+_NAME_CHARS = 18
+
+
 def _wrapped(text, context):
     """`text` in lines that fit the sidebar inside a box beside an icon: labels do not wrap."""
     scale = context.preferences.system.ui_scale or 1.0  # 0 in a Blender without a window.
@@ -126,7 +130,8 @@ def _draw_bake(layout, context, bake, plan):
     action = bake.get("action", "?")
     present = action in bpy.data.actions
     col.label(text="Baked Action:" if present else "Baked Action (missing):", icon='ACTION' if present else 'ERROR')
-    col.label(text=action, icon='BLANK1')
+    for line in textwrap.wrap(action, _NAME_CHARS, break_on_hyphens=False) or ["?"]:
+        col.label(text=line, icon='BLANK1')
     start = int(bake.get("frame_start", 1))
     col.label(text="Frames %d-%d" % (start, start + int(bake.get("frame_count", 1)) - 1), icon='BLANK1')
     col.label(text="%d footprints" % bake.get("footsteps", 0), icon='BLANK1')
