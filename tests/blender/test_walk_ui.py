@@ -329,7 +329,7 @@ else:
         xs = [p[0] for p in footprint_draw.footprint_outline(turned)]
         assert min(xs) == pytest.approx(-0.18) and max(xs) == pytest.approx(0.07)
 
-    def test_plan_stores_footprints_drawn_through_the_rig_and_greyed_when_stale():
+    def test_plan_stores_footprints_drawn_through_the_rig_and_paler_when_stale():
         rig, path = build_scene()
         assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
         plan = walk_props.stored_plan(path)
@@ -343,6 +343,9 @@ else:
         assert np.linalg.norm(left[:, :2] - first[:2], axis=1).min() < 0.1
         path.walktune_segments[1].step_height_m = 0.25
         assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
+        # An old plan stays plain on the ground: each foot its own colour, as opaque as a current one.
+        stale = footprint_draw._STALE_COLORS
+        assert stale["L"] != stale["R"] and all(c[3] >= footprint_draw._COLORS["L"][3] for c in stale.values())
         bpy.context.scene.walktune_path_walk.show_footprints = False
         assert footprint_draw._lines_for(bpy.context.scene) == {}
         footprint_draw.add_handlers()  # No window here: adds nothing.
