@@ -100,22 +100,53 @@ def rig_problem(rig):
     return None
 
 
-# About 7 px a character of the interface font at UI scale 1 (a wide estimate: lines cut by Blender
-# lose the part that says what to do), and the region's width the margins, a box's and an icon take.
-_CHAR_PX = 7.0
+# The room for a line of text in a box beside an icon: the region's width less the margins (the tab
+# strip, the panel's, the box's, the icon's); a little less than Blender leaves, so no line is cut.
 _MARGIN_PX = 95
-
+# Without a window blf has no font to measure with: about 7 px a character (a wide estimate).
+_CHAR_PX = 7.0
+# The interface font's size in points at UI scale 1.
+_FONT_POINTS = 11.0
 
 # Characters of an object's name on a line of its own in a box, beside an icon's room.
 _NAME_CHARS = 18
 
 
 def _wrapped(text, context):
-    """`text` in lines that fit the sidebar inside a box beside an icon: labels do not wrap."""
+    """`text` in lines that fit the sidebar inside a box beside an icon: labels do not wrap, and a
+    message cut in the middle (Blender elides there) loses the part that says what to do."""
     scale = context.preferences.system.ui_scale or 1.0  # 0 in a Blender without a window.
     region = context.region
     width = region.width if region is not None and region.type == 'UI' else 220 * scale
-    return textwrap.wrap(text, max(16, int((width - _MARGIN_PX * scale) / (_CHAR_PX * scale)))) or [""]
+    room = width - _MARGIN_PX * scale
+    measure = _text_width(scale)
+    if measure is None:
+        return textwrap.wrap(text, max(16, int(room / (_CHAR_PX * scale)))) or [""]
+    lines = [""]
+    for word in text.split():
+        joined = lines[-1] + " " + word if lines[-1] else word
+        if measure(joined) <= room:
+            lines[-1] = joined
+            continue
+        lines.append("")
+        # A word wider than a line (a long field name) goes in pieces, each on a line of its own.
+        while measure(word) > room and len(word) > 1:
+            cut = max([1] + [k for k in range(2, len(word)) if measure(word[:k]) <= room])
+            lines[-1], word = word[:cut], word[cut:]
+            lines.append("")
+        lines[-1] = word
+    return [line for line in lines if line] or [""]
+
+
+def _text_width(scale):
+    """A function giving a text's width in pixels in the interface font, or None without a window
+    (blf then has no font loaded and measures every text 0 wide)."""
+    import blf
+
+    blf.size(0, _FONT_POINTS * scale)
+    if blf.dimensions(0, "walk")[0] <= 0:
+        return None
+    return lambda text: blf.dimensions(0, text)[0]
 
 
 def _draw_warnings(col, warnings, context):
