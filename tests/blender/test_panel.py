@@ -27,10 +27,8 @@ class _Layout:
 
 def _draw(obj):
     log = []
-    panel = types.SimpleNamespace(layout=_Layout(log), _draw_steps=panels.WALKTUNE_PT_mocap._draw_steps,
-                                  _draw_cycles=panels.WALKTUNE_PT_mocap._draw_cycles)
     context = types.SimpleNamespace(active_object=obj, scene=bpy.context.scene)
-    panels.WALKTUNE_PT_mocap.draw(panel, context)
+    panels.draw_mocap(_Layout(log), context)
     return [kwargs.get("text", "") for name, _, kwargs in log if name in ("label", "operator")]
 
 
@@ -43,7 +41,7 @@ def test_panel_shows_the_missing_analysis():
     obj = support.walktune_import(support.data_file("tiny_chain.bvh"), scale=0.1)
     texts = _draw(obj)
     assert "tiny_chain.bvh" in texts
-    assert "No gait analysis" in texts
+    assert "No walk found" in texts
 
 
 def test_panel_lists_steps_and_cycles_of_a_real_clip():
@@ -54,8 +52,34 @@ def test_panel_lists_steps_and_cycles_of_a_real_clip():
     settings.max_rows = 2
     texts = _draw(obj)
     assert any(t.startswith("Speed ") for t in texts)
-    assert any(" steps, mean length " in t for t in texts)
-    assert "Foot" in texts and "Length" in texts and "Start" in texts
+    assert any(t.endswith(" steps, mean:") for t in texts) and any(t.endswith(" m long") for t in texts)
+    assert "Frame" in texts and "Length" in texts and "Start" in texts
+    assert any(t.startswith("Legs found (CMU)") for t in texts)
     steps = len(clip_info.load(obj)["gait"]["steps"])
     if steps > 2:
         assert "... %d more" % (steps - 2) in texts
+
+
+def test_redo_panels_hide_the_object_names_and_batch_options():
+    # Set from the panels (or by the batch), not edited after the fact: empty fields in the redo panel.
+    hidden = {"walk_bake": ("rig", "path", "library_file", "print_progress"), "walk_plan": ("rig", "path"),
+              "walk_remove_bake": ("rig",), "tune": ("armature", "print_progress"), "preview": ("armature",),
+              "show_action": ("armature",)}
+    for name, props in hidden.items():
+        rna = getattr(bpy.ops.walktune, name).get_rna_type()
+        for prop in props:
+            assert rna.properties[prop].is_hidden and rna.properties[prop].is_skip_save, (name, prop)
+    assert not bpy.ops.walktune.tune.get_rna_type().properties["budget"].is_hidden  # Worth redoing with another.
+
+
+def test_the_importer_says_a_scale_of_0_is_automatic():
+    from walktune.blender.import_bvh import WALKTUNE_OT_import_bvh
+
+    def field_text(scale):
+        log = []
+        operator = types.SimpleNamespace(layout=_Layout(log), scale=scale, update_scene_fps=True)
+        WALKTUNE_OT_import_bvh.draw(operator, bpy.context)
+        return [kwargs.get("text") for name, args, kwargs in log if name == "prop" and args[1] == "scale"]
+
+    assert field_text(0.0) == ["Scale (Automatic)"]
+    assert field_text(0.01) == ["Scale"]

@@ -5,13 +5,15 @@ batch bake's argument checks, and (in a second Blender with a window under Xvfb)
 footprint overlay drawing in every state.
 
 The windowed part runs this same file as its script (``__main__`` below): a timer state machine
-builds a small scene, opens the sidebar's Walk tab, plans, fails a plan, scales the rig unevenly,
-bakes and removes the walk, redrawing in between, then writes what drew (and any exception) as JSON
-for the pytest side to check.
+builds a small scene, opens the sidebar's Walk tab, runs Bake with nothing picked, plans, fails a
+plan, scales the rig unevenly, bakes and removes the walk, redrawing in between, and on every draw
+measures each text of the panel and of its segment list against the width it gets (label_fit); then
+writes what drew, what would be cut (and any exception) as JSON for the pytest side to check.
 """
 
 import json
 import math
+import re
 import os
 import shutil
 import subprocess
@@ -55,22 +57,43 @@ def _run_in_window(result_path):
     sys.path.insert(0, os.path.join(REPO_ROOT, "addon"))
     sys.path.insert(0, HERE)
     import support  # noqa: F401  (puts tools/ on sys.path)
+    import label_fit
     import sidebar_clicks
     from walktune.blender import footprint_draw, walk_panel, walk_props
 
     draws, errors, overlay = {}, [], {"calls": 0, "with_lines": 0}
-    original = walk_panel.WALKTUNE_PT_path_walk.draw
+    # Every text drawn cut at the sidebar's width (label_fit), with the step it was drawn in.
+    cut, widths = [], set()
+
+    def keep_cut(items):
+        for item in items:
+            if [state["step"]] + list(item) not in cut:
+                cut.append([state["step"]] + list(item))
 
     def panel_draw(self, context):
         try:
-            original(self, context)
+            keep_cut(label_fit.check_panel(walk_panel.draw_path_walk, context, real_layout=self.layout,
+                                           where="WALKTUNE_PT_path_walk"))
         except Exception:
             errors.append("WALKTUNE_PT_path_walk: " + traceback.format_exc())
             raise
+        widths.add((context.region.width, context.preferences.system.ui_scale))
         key = state["step"]
         draws[key] = draws.get(key, 0) + 1
 
     walk_panel.WALKTUNE_PT_path_walk.draw = panel_draw
+    draw_item = walk_panel.WALKTUNE_UL_walk_segments.draw_item
+
+    def list_row(self, context, layout, data, item, icon, active_data, active_prop, index=0):
+        # (Blender checks a UIList's draw_item against its own signature when registering it.)
+        draws["list_rows"] = draws.get("list_rows", 0) + 1
+        scale = context.preferences.system.ui_scale
+        width = label_fit.layout_width(context.region.width, scale) - label_fit.LIST_MARGIN_U * 20 * scale
+        keep_cut(label_fit.check_panel(
+            lambda fit, ctx: draw_item(self, ctx, fit, data, item, icon, active_data, active_prop, index), context,
+            real_layout=layout, where="WALKTUNE_UL_walk_segments", width=width))
+
+    walk_panel.WALKTUNE_UL_walk_segments.draw_item = list_row
     draw_footprints = footprint_draw.draw
 
     def counted_draw():
@@ -91,7 +114,7 @@ def _run_in_window(result_path):
     state = {"step": "setup", "tabs": 0, "wait": 0}
 
     def finish(ok, message=""):
-        report.update(ok=ok, message=message, draws=draws, overlay=overlay)
+        report.update(ok=ok, message=message, draws=draws, overlay=overlay, cut=cut, widths=sorted(widths))
         with open(result_path, "w") as f:
             json.dump(report, f, indent=1)
         bpy.ops.wm.quit_blender()
@@ -119,12 +142,32 @@ def _run_in_window(result_path):
             return 0.2
         if s == "tab":
             if draws.get("tab"):
-                state["step"] = "segments"
+                state["step"] = "unpicked"
                 return 0.1
             redraw()
             sidebar_clicks.click_tab(window, ui, state["tabs"])
             state["tabs"] += 1
             return 0.1
+        if s == "unpicked":
+            # Nothing picked, Bake run anyway (F3): the message beside the Rig field.
+            settings = bpy.context.scene.walktune_path_walk
+            report["picked"] = (settings.rig.name, settings.path.name)
+            settings.rig = settings.path = None
+            with ops(window, area, region):
+                try:
+                    bpy.ops.walktune.walk_bake()
+                except RuntimeError:  # The operator's error report, raised for a Python caller.
+                    pass
+            report["unpicked_error"] = walk_props.current_input_error(bpy.context.scene)
+            state["step"] = "repicked"
+            redraw()
+            return 0.5
+        if s == "repicked":
+            settings = bpy.context.scene.walktune_path_walk
+            settings.rig, settings.path = (bpy.data.objects[name] for name in report["picked"])
+            state["step"] = "segments"
+            redraw()
+            return 0.3
         if s == "segments":
             path = bpy.context.scene.walktune_path_walk.path
             with ops(window, area, region):
@@ -202,6 +245,7 @@ else:
     import pytest
     from mathutils import Matrix, Vector
 
+    import label_fit
     import support
     from walktune.blender import batch_commands, curve_path, footprint_draw, walk_props
 
@@ -285,7 +329,7 @@ else:
         xs = [p[0] for p in footprint_draw.footprint_outline(turned)]
         assert min(xs) == pytest.approx(-0.18) and max(xs) == pytest.approx(0.07)
 
-    def test_plan_stores_footprints_drawn_through_the_rig_and_greyed_when_stale():
+    def test_plan_stores_footprints_drawn_through_the_rig_and_paler_when_stale():
         rig, path = build_scene()
         assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
         plan = walk_props.stored_plan(path)
@@ -298,7 +342,10 @@ else:
         left = np.array(lines[footprint_draw._COLORS[plan["footsteps"][1]["foot"]]])
         assert np.linalg.norm(left[:, :2] - first[:2], axis=1).min() < 0.1
         path.walktune_segments[1].step_height_m = 0.25
-        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
+        # An old plan stays plain on the ground: each foot its own colour, as opaque as a current one.
+        stale = footprint_draw._STALE_COLORS
+        assert stale["L"] != stale["R"] and all(c[3] >= footprint_draw._COLORS["L"][3] for c in stale.values())
         bpy.context.scene.walktune_path_walk.show_footprints = False
         assert footprint_draw._lines_for(bpy.context.scene) == {}
         footprint_draw.add_handlers()  # No window here: adds nothing.
@@ -323,7 +370,7 @@ else:
         (lambda rig, path: path.walktune_segments.clear(), "has no segments"),
         (lambda rig, path: setattr(path.walktune_segments[1], "start_m", 5.0), "is not before the end of the path"),
         (lambda rig, path: setattr(rig, "scale", (1, 2, 1)), "non-uniform scale"),
-        (lambda rig, path: setattr(bpy.context.scene.walktune_path_walk, "path", None), "pick the path curve"),
+        (lambda rig, path: setattr(bpy.context.scene.walktune_path_walk, "path", None), "Pick the path curve"),
     ])
     def test_bad_inputs_cancel_the_bake_with_a_message(change, message):
         rig, path = build_scene()
@@ -390,11 +437,12 @@ else:
         # Wrapped into lines that fit the sidebar, all of it shown, in the alert colour.
         shown = [item for item in items if item[0] == "label"][labels.index("Plan failed:") + 1:]
         shown = shown[:[item[3] for item in shown].index(False)]
-        assert " ".join(item[1] for item in shown) == error["message"] and len(shown) > 1
-        assert max(len(line) for line in labels) < 45
-        assert "Old plan: the last Plan failed" in labels
-        assert "%d footprints for %s" % (len(old_plan["footsteps"]), rig.name) in labels
-        assert set(footprint_draw._lines_for(bpy.context.scene)) == {footprint_draw._STALE}
+        # (Wrapped at spaces, and inside a word too long for a line.)
+        assert "".join(item[1] for item in shown).replace(" ", "") == error["message"].replace(" ", "")
+        assert len(shown) > 1 and max(len(line) for line in labels) < 30
+        assert "Old plan: Plan failed" in labels
+        assert "%d footprints" % len(old_plan["footsteps"]) in labels
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
 
         # Kept in the file.
         out = str(tmp_path / "failed.blend")
@@ -416,23 +464,65 @@ else:
         labels = _labels(_panel())
         assert "Plan failed:" not in labels and not any(line.startswith("Old plan") for line in labels)
 
-    def test_a_failed_bake_is_kept_too_and_cleared_by_a_bake():
+    def _no_rig(settings):
+        settings.rig = None
+        return "rig"
+
+    def _no_path(settings):
+        settings.path = None
+        return "path"
+
+    def _no_library_file(settings):
+        settings.library = 'FILE'
+        return "library"
+
+    def _no_scene_library(settings):
+        settings.library = 'SCENE'
+        return "library"
+
+    @pytest.mark.parametrize("take_away, message", [
+        (_no_rig, "Pick the rig (an armature) that walks."),
+        (_no_path, "Pick the path curve to walk along."),
+        (_no_library_file, "Library is File but no library file is chosen: choose one."),
+        (_no_scene_library, "The scene has no library yet: build one in the Library panel, or pick Default."),
+    ])
+    def test_bake_without_a_rig_path_or_library_says_so_in_the_panel_beside_that_field(take_away, message):
         rig, path = build_scene()
         settings = bpy.context.scene.walktune_path_walk
-        settings.library = 'FILE'
-        with pytest.raises(RuntimeError, match="Library is File but no library file is chosen"):
+        field = take_away(settings)
+        # As F3 would run it: the panel's buttons are greyed out without a rig or a path.
+        with pytest.raises(RuntimeError, match=re.escape(message)):
             bpy.ops.walktune.walk_bake()
-        error = walk_props.current_error(path, rig)
-        assert error["operation"] == "Bake" and "no library file is chosen" in error["message"]
-        assert "Bake failed:" in _labels(_panel())
-        # Another rig in the panel: the failure was this rig's.
-        other = bpy.data.objects.new("other", bpy.data.armatures.new("other"))
-        bpy.context.scene.collection.objects.link(other)
-        settings.rig = other
+        error = walk_props.current_input_error(bpy.context.scene)
+        assert error["operation"] == "Bake" and error["field"] == field and error["message"] == message
+        items = _panel()
+        labels = _labels(items)
+        # Beside the field that fixes it (the library's file field is part of it), in the alert
+        # colour, all of it, said once.
+        field_at = items.index(("prop", field))
+        fails_at = items.index(("label", "Bake failed:", 'ERROR', True))
+        assert field_at < fails_at
+        assert [item for item in items[field_at + 1:fails_at] if item != ("prop", "library_file")] == []
+        shown = [item for item in items[fails_at + 1:] if item[0] == "label"]
+        shown = shown[:([item[3] for item in shown] + [False]).index(False)]
+        assert " ".join(item[1] for item in shown) == message
+        assert labels.count("Bake failed:") == 1
+        assert "Pick the rig that walks" not in labels and "Pick a curve to walk on" not in labels
+        # Picking again (the fix) takes the message away; a bake then works.
+        settings.rig, settings.path, settings.library = rig, path, 'DEFAULT'
+        assert walk_props.current_input_error(bpy.context.scene) is None
         assert "Bake failed:" not in _labels(_panel())
-        settings.rig, settings.library = rig, 'DEFAULT'
         assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
-        assert walk_props.current_error(path, rig) is None and walk_props.stored_bake(rig) is not None
+        assert walk_props.INPUT_ERROR_PROPERTY not in bpy.context.scene
+
+    def test_a_missing_rig_or_path_is_asked_for_beside_its_field_and_the_buttons_stay():
+        rig, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        settings.rig = settings.path = None
+        items = _panel()
+        assert items.index(("prop", "rig")) < items.index(("label", "Pick the rig that walks", 'INFO', False)) \
+            < items.index(("prop", "path")) < items.index(("label", "Pick a curve to walk on", 'INFO', False))
+        assert ("operator", "walktune.walk_plan") in items and ("operator", "walktune.walk_bake") in items
 
     def test_rig_and_bake_errors_are_the_users_and_bugs_are_said_to_be_bugs(monkeypatch):
         from walktune import path_walk
@@ -478,6 +568,17 @@ else:
         assert "non-uniform scale (1, 2, 1)" in " ".join(item[1] for item in said)
         assert "Apply > Scale" in " ".join(item[1] for item in said)
 
+    def test_a_planner_warning_is_said_once_with_the_plan_not_again_with_the_bake():
+        rig, path = build_scene()
+        assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
+        planner = "2 of 5 steps are longer or higher than the gait library's walks; they use its closest walk"
+        own = "your action 'x' is kept unchanged (with a fake user); Remove Walk restores it"
+        plan = walk_props.stored_plan(path)
+        path[walk_props.PLAN_PROPERTY] = json.dumps(dict(plan, warnings=[planner]))
+        walk_props.store_bake(rig, dict(walk_props.stored_bake(rig), warnings=[planner, own]))
+        text = " ".join(_labels(_panel()))
+        assert text.count(planner) == 1 and text.count(own) == 1
+
     def test_show_footprints_is_with_the_plan_results():
         _, path = build_scene()
         assert ("prop", "show_footprints") not in _panel()  # Nothing to show yet.
@@ -485,8 +586,8 @@ else:
         items = _panel()
         at = items.index(("prop", "show_footprints"))
         assert items.index(("operator", "walktune.walk_bake")) < at
-        assert items[at - 1][0] == "label" and "footprints for" in items[at - 1][1]
-        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps of 0.680 m")
+        assert items[at - 1][0] == "label" and items[at - 1][1].endswith(" footprints")
+        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps, 0.680 m")
 
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)
@@ -536,10 +637,18 @@ else:
             report = json.load(f)
         assert report["ok"], report["message"]
         assert report["errors"] == []
-        for step in ("tab", "segments", "plan", "planned", "failed", "scaled", "baked", "removed"):
+        for step in ("tab", "unpicked", "repicked", "segments", "plan", "planned", "failed", "scaled", "baked",
+                     "removed"):
             assert report["draws"].get(step, 0) >= 1, "the panel did not draw after %s: %s" % (step, report["draws"])
         assert report["segments_after_edit"] == SEGMENTS
         assert "above what the walk allows" in report["failure"]["message"]
         assert report["overlay_before_plan"]["with_lines"] == 0
         assert report["overlay"]["with_lines"] >= 1, report["overlay"]
         assert report["baked_action"] and report["bake_after_remove"] is None
+        assert report["unpicked_error"]["field"] == "rig"
+        assert report["draws"].get("list_rows", 0) >= 1, "the segment list drew no row"
+        # At the sidebar's default width (nothing widened it) every text fits, in every state.
+        assert report["widths"] and all(abs(width - label_fit.DEFAULT_SIDEBAR_PX * scale) <= 2 * scale
+                                        for width, scale in report["widths"]), report["widths"]
+        assert report["cut"] == [], "cut at the default width (step, where, texts, needed px, given px): %s" % (
+            report["cut"],)

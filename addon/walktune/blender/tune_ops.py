@@ -14,7 +14,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 
-from . import clip_info, preferences, tune_job, tuned_sets
+from . import clip_info, preferences, preview_place, scene_range, tune_job, tuned_sets
 
 # What the running modal tune shows in the panel: {"armature", "cycle", "index", "count", "progress"}.
 # Module state rather than an ID property: it is transient and written many times a second.
@@ -68,7 +68,8 @@ class WALKTUNE_OT_tune(bpy.types.Operator):
                       "keeping the best set so far)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature to tune (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature to tune (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     cycle: IntProperty(name="Cycle", description="Gait cycle to tune; -1 tunes the steadiest one", default=-1, min=-1)
     all_cycles: BoolProperty(name="All Cycles", description="Tune every gait cycle of the clip", default=False)
     budget: IntProperty(name="Budget", description="Evaluations per cycle; 0 uses the add-on preference",
@@ -327,7 +328,8 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
                       "Action (the MoCap Action is kept; switch between them with MoCap / Procedure)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature to preview on (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature to preview on (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     cycle: IntProperty(name="Cycle", description="Tuned cycle whose set is used; -1: the last tuned",
                        default=-1, min=-1)
     cycles: IntProperty(name="Cycles", description="Gait cycles of walk to key", default=4, min=1, max=100)
@@ -351,6 +353,8 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
             fps = float(info.get("fps") or clip.fps)
             walk = native.synthesize(clip, params_file.params_vector(entry["params"]), self.cycles,
                                      frames_per_cycle, fps)
+            # Over the MoCap and heading its way, so switching MoCap / Procedure compares like with like.
+            walk = preview_place.placed_walk(walk, clip, prov["cycle_start_frame"], prov["cycle_end_frame"])
             built = _built_from_object(obj, clip)
             mocap = mocap_action(obj)
             if mocap is not None:
@@ -365,6 +369,7 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
                 bpy.data.actions.remove(old)
             action.name = "%s_walktune" % obj.name
             obj[PREVIEW_ACTION] = action.name
+            scene_range.cover(context.scene, times[0], times[-1])
         except (OperatorFailed, tune_job.TuneFailed) as exc:
             self._undo(created)
             self.report({'ERROR'}, str(exc))
@@ -395,7 +400,8 @@ class WALKTUNE_OT_show_action(bpy.types.Operator):
     bl_description = "Switch the armature between its MoCap Action and the tuned walk's preview Action"
     bl_options = {'REGISTER', 'UNDO'}
 
-    armature: StringProperty(name="Armature", description="Armature (empty: the active object)")
+    armature: StringProperty(name="Armature", description="Armature (empty: the active object)",
+                             options={'HIDDEN', 'SKIP_SAVE'})
     which: EnumProperty(
         name="Action",
         items=(('MOCAP', "MoCap", "The imported motion-capture Action"),

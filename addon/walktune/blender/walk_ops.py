@@ -13,11 +13,17 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, StringProperty
 
-from . import curve_path, library_store, walk_props
+from . import curve_path, library_store, scene_range, walk_props
 
 
 class WalkInputError(Exception):
-    """The scene does not hold what a path walk needs; the message is one line for the user."""
+    """The scene does not hold what a path walk needs; the message is one line for the user.
+    `field` names the Path Walk panel's field that fixes it (walk_props.INPUT_FIELDS) when a choice
+    there is missing; the panel says it beside that field."""
+
+    def __init__(self, message, field=None):
+        super().__init__(message)
+        self.field = field
 
 
 def _input_errors():
@@ -41,7 +47,9 @@ def _object(name, kind, fallback):
     else:
         obj = fallback
         if obj is None:
-            raise WalkInputError("pick the %s in the Path Walk panel" % ("rig" if kind == 'ARMATURE' else "path curve"))
+            if kind == 'ARMATURE':
+                raise WalkInputError("Pick the rig (an armature) that walks.", field="rig")
+            raise WalkInputError("Pick the path curve to walk along.", field="path")
     if obj.type != kind:
         raise WalkInputError("%r is a %s object, not %s" % (obj.name, obj.type.lower(),
                                                            "an armature" if kind == 'ARMATURE' else "a curve"))
@@ -56,9 +64,12 @@ def _library(context, settings, library_file):
         return None, "default library"
     if settings.library == 'FILE':
         if not settings.library_file:
-            raise WalkInputError("Library is File but no library file is chosen")
+            raise WalkInputError("Library is File but no library file is chosen: choose one.", field="library")
         path = bpy.path.abspath(settings.library_file)
         return path, "file %s" % settings.library_file
+    if library_store.text_of(context.scene) is None:
+        raise WalkInputError("The scene has no library yet: build one in the Library panel, or pick Default.",
+                             field="library")
     return library_store.validated(context.scene).index, "scene library"
 
 
@@ -70,6 +81,9 @@ class WalkInputs:
         from . import rig_skeleton
 
         settings = context.scene.walktune_path_walk
+        # A rig or curve moved by a script has a stale matrix_world until the view layer updates, and
+        # the plan is made in the rig's space through it (footprints would float where it was).
+        context.view_layer.update()
         self.rig = _object(rig_name, 'ARMATURE', settings.rig)
         self.path = _object(path_name, 'CURVE', settings.path)
         self.segments = walk_props.segments_of(self.path)
@@ -110,14 +124,13 @@ class Progress:
         self.wm.progress_end()
 
 
-def _show_frames(scene, first, last):
-    # A walk longer than the scene's frame range would be cut off on playback.
-    if scene.frame_start > first or scene.frame_end < last:
-        scene.frame_start, scene.frame_end = min(scene.frame_start, first), max(scene.frame_end, last)
-
-
-def _store_failure(context, operation, rig_name, path_name, message):
-    # On the path the operator ran on, when there is one (without a path the panel asks for one).
+def _store_failure(context, operation, rig_name, path_name, message, field=None):
+    # A missing choice of the panel's on the scene, beside its field; anything else on the path the
+    # operator ran on, with the segments it failed for.
+    if field is not None and not rig_name and not path_name:
+        walk_props.store_input_error(context.scene, operation, field, message)
+        walk_props.redraw_viewports()
+        return
     settings = context.scene.walktune_path_walk
     path = bpy.data.objects.get(path_name) if path_name else settings.path
     if path is None or path.type != 'CURVE':
@@ -130,16 +143,20 @@ def _store_failure(context, operation, rig_name, path_name, message):
 def _run(operator, context, operation, work):
     """`work()`'s result, or {'CANCELLED'} after reporting and storing why it failed: the message
     of an input error (the user's to fix) as it is, anything else as a bug."""
+    field = None
     try:
-        return work()
+        result = work()
+        walk_props.clear_input_error(context.scene)
+        return result
     except _input_errors() as exc:
         message = str(exc)
+        field = getattr(exc, "field", None)
     except Exception as exc:  # A bug, not the user's input: keep the traceback for the report.
         traceback.print_exc()
         message = "walktune path walk %s failed unexpectedly (%s: %s); the traceback is in the system console" % (
             operation.lower(), type(exc).__name__, exc)
     operator.report({'ERROR'}, message)
-    _store_failure(context, operation, operator.rig, operator.path, message)
+    _store_failure(context, operation, operator.rig, operator.path, message, field)
     return {'CANCELLED'}
 
 
@@ -158,8 +175,10 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
                       "the viewport; the panel lists steps per segment and how much they were stretched")
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
-    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)",
+                         options={'HIDDEN', 'SKIP_SAVE'})
 
     def execute(self, context):
         return _run(self, context, "Plan", lambda: self._plan(context))
@@ -189,11 +208,13 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                       "again replaces only what walktune baked)")
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
-    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)")
-    library_file: StringProperty(name="Library File", subtype='FILE_PATH',
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
+    path: StringProperty(name="Path", description="Path curve (empty: the Path Walk panel's path)",
+                         options={'HIDDEN', 'SKIP_SAVE'})
+    library_file: StringProperty(name="Library File", subtype='FILE_PATH', options={'HIDDEN', 'SKIP_SAVE'},
                                  description="walktune library JSON (empty: the panel's Library choice)")
-    print_progress: BoolProperty(name="Print Progress", default=False,
+    print_progress: BoolProperty(name="Print Progress", default=False, options={'HIDDEN', 'SKIP_SAVE'},
                                  description="Print progress lines on stdout (batch)")
 
     def execute(self, context):
@@ -228,7 +249,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             "footsteps": len(result["footsteps"]), "segments": result["segments"], "warnings": warnings,
             "scale": inputs.scale, "nla_track": report.nla_track,
         })
-        _show_frames(context.scene, report.frame_start, report.frame_end)
+        scene_range.cover(context.scene, report.frame_start, report.frame_end)
         if self.print_progress or bpy.app.background:
             for line in _segment_lines(result):
                 print("walktune bake: " + line, flush=True)
@@ -249,7 +270,8 @@ class WALKTUNE_OT_walk_remove_bake(bpy.types.Operator):
     bl_description = "Remove the Action (and NLA track) walktune baked onto the rig; the rig's own Action is restored"
     bl_options = {'REGISTER', 'UNDO'}
 
-    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)")
+    rig: StringProperty(name="Rig", description="Armature (empty: the Path Walk panel's rig)",
+                        options={'HIDDEN', 'SKIP_SAVE'})
 
     def execute(self, context):
         from . import walk_bake
