@@ -21,6 +21,7 @@ __all__ = [
     "add_clip_options",
     "parse_unit_scale",
     "load_clip",
+    "load_clip_text",
     "print_json",
     "format_table",
     "ProgressBar",
@@ -107,11 +108,24 @@ def load_clip(path, unit_scale=0.0, axis_forward="-Z", axis_up="Y"):
         raise FileNotFoundError(2, "No such file or directory", path)
     if os.path.isdir(path):
         raise IsADirectoryError(21, "Is a directory (expected a BVH file)", path)
-    raw = _native.read_bvh(path)
+    return _import_raw(_native.read_bvh(path), path, unit_scale, axis_forward, axis_up)
+
+
+def load_clip_text(text, source, unit_scale=0.0, axis_forward="-Z", axis_up="Y"):
+    """Like load_clip, from the BVH text itself (a cluster worker has no access to the client's files);
+    ``source`` names the clip in error messages."""
+    from ..native import _native
+
+    return _import_raw(_native.parse_bvh(text, source), source, unit_scale, axis_forward, axis_up)
+
+
+def _import_raw(raw, source, unit_scale, axis_forward, axis_up):
+    from ..native import _native
+
     if not unit_scale:
         if _native.detect_unit_scale(raw, axis_up) == 0.0:
             raise CliError("%s: cannot detect the unit scale from the skeleton's height; pass --unit-scale "
-                           "(metres per file unit, e.g. 0.056444 for CMU, cm, m)" % path)
+                           "(metres per file unit, e.g. 0.056444 for CMU, cm, m)" % source)
     return _native.import_clip(raw, unit_scale, axis_forward, axis_up)
 
 
