@@ -285,15 +285,15 @@ def run(args):
     import sys
     import time
 
-    from ..cluster.runner import open_runner
+    from ..cluster.runner import check_runner_options, open_runner
 
     check_options(args)
+    check_runner_options(args.scheduler, args.workers)
     folder = _prepare_output(args)
     threads = _default_threads(args)
     jobs, kept = _plan(args, folder, threads)
-    quiet = args.quiet or args.json
     for k in kept:
-        if not quiet:
+        if not args.json:
             print("%s cycle %d: kept %s (finished by an earlier run)" % (os.path.basename(k["clip"]), k["cycle"],
                                                                          k["output"]))
     summaries = []
@@ -374,7 +374,7 @@ def run(args):
             out["output_dir"] = folder
             out["kept"] = kept
         print_json(out)
-    elif folder is not None and not args.quiet:
+    elif folder is not None:
         print("tuned %d cycle(s), kept %d finished before, in %.1f s on %s -> %s"
               % (len(summaries), len(kept), time.monotonic() - began, runner.description, folder))
     return 130 if interrupted else 0

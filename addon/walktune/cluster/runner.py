@@ -22,7 +22,7 @@ import uuid
 
 from .cycle_task import run_cycle_task
 
-__all__ = ["Job", "SerialRunner", "DaskRunner", "open_runner", "DASK_MISSING"]
+__all__ = ["Job", "SerialRunner", "DaskRunner", "check_runner_options", "open_runner", "DASK_MISSING"]
 
 DASK_MISSING = ("Dask is not installed (Debian: apt-get install python3-distributed; or pip install "
                 "distributed)")
@@ -164,15 +164,20 @@ def _cli_error(message):
     return CliError(message)
 
 
-@contextlib.contextmanager
-def open_runner(scheduler=None, workers=None):
-    """The runner for the --scheduler / --workers options (neither: serial), closed on exit."""
+def check_runner_options(scheduler=None, workers=None):
+    """CliError for --scheduler / --workers values that cannot work, before any work is done."""
     if scheduler is not None and workers is not None:
         raise _cli_error("--scheduler and --workers exclude each other (--workers starts a local cluster)")
     if workers is not None and workers < 1:
         raise _cli_error("--workers: %d must be at least 1" % workers)
     if scheduler is not None and not scheduler.strip():
         raise _cli_error("--scheduler: the address is empty (e.g. tcp://HOST:8786)")
+
+
+@contextlib.contextmanager
+def open_runner(scheduler=None, workers=None):
+    """The runner for the --scheduler / --workers options (neither: serial), closed on exit."""
+    check_runner_options(scheduler, workers)
     runner = SerialRunner() if scheduler is None and workers is None else DaskRunner(scheduler, workers)
     try:
         yield runner
