@@ -2,6 +2,7 @@
 
     walktune library build P.json ... | DIR -o LIB.json [--merge-distance D]
     walktune library build-default --mocap DIR -o LIB.json [--budget N] [--seed S] [--threads T]
+                           [--scheduler ADDRESS | --workers N]
                            [--max-cycles-per-clip K] [--max-mpjpe M] [--consistency reference|none] [--[no-]neighbour-pass]
                            [--log LOG.txt]
     walktune library validate LIB.json [--json] [--mocap DIR ...] [--method barycentric|natural]
@@ -68,6 +69,11 @@ def register(subparsers):
                          default=db.DEFAULT_NEIGHBOUR_PASS,
                          help="then re-tune every sample warm from the blend of the other samples at its site "
                               "(default %s)" % ("on" if db.DEFAULT_NEIGHBOUR_PASS else "off"))
+    where = default.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="tune on the Dask cluster of this scheduler, one task per cycle (e.g. tcp://HOST:8786)")
+    where.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="tune on a local Dask cluster of N worker processes, one task per cycle")
     default.add_argument("--log", default=None, metavar="LOG.txt",
                          help="build log to write (default: beside -o, OUTPUT.log.txt)")
     default.add_argument("--compact", action="store_true", help="write the library without indentation")
@@ -186,8 +192,19 @@ def run_build_default(args):
         raise CliError("--budget: %d must be a positive number of evaluations" % budget)
     if args.seed < 0:
         raise CliError("--seed: %d must not be negative" % args.seed)
-    threads = args.threads if args.threads is not None else max(1, min(2, os.cpu_count() or 1))
-    if threads < 1:
+    from ..cluster.cycle_task import worker_threads
+    from ..cluster.runner import check_runner_options, open_runner
+
+    check_runner_options(args.scheduler, args.workers)
+    if args.threads is not None:
+        threads = args.threads
+    elif args.workers:
+        threads = max(1, worker_threads() // args.workers)  # The local workers share these cores.
+    elif args.scheduler:
+        threads = None  # Each remote worker uses its own cores.
+    else:
+        threads = max(1, min(2, os.cpu_count() or 1))
+    if threads is not None and threads < 1:
         raise CliError("--threads: %d must be at least 1" % threads)
     cap = db.DEFAULT_MAX_CYCLES_PER_CLIP if args.max_cycles_per_clip is None else args.max_cycles_per_clip
     if cap < 1:
@@ -199,10 +216,11 @@ def run_build_default(args):
     if not os.path.isdir(args.mocap):
         raise CliError("--mocap %s: not a folder" % args.mocap)
     try:
-        outcome = db.build_default(args.mocap, budget=budget, seed=args.seed, threads=threads,
-                                   consistency=args.consistency, max_cycles_per_clip=cap, max_mpjpe_m=max_mpjpe,
-                                   neighbour_pass=args.neighbour_pass,
-                                   say=None if args.quiet else print)
+        with open_runner(args.scheduler, args.workers) as runner:
+            outcome = db.build_default(args.mocap, budget=budget, seed=args.seed, threads=threads,
+                                       consistency=args.consistency, max_cycles_per_clip=cap, max_mpjpe_m=max_mpjpe,
+                                       neighbour_pass=args.neighbour_pass, runner=runner,
+                                       say=None if args.quiet else lambda text: print(text, flush=True))
     except ValueError as exc:
         raise CliError(str(exc))
     lf = _library_file()

@@ -33,6 +33,8 @@ import os
 import statistics
 import time
 
+from ..cluster.cycle_task import ClipText, make_task
+from ..cluster.runner import Job, SerialRunner
 from ..io import library_file as lf
 from .cycle_screen import screen_cycles
 
@@ -82,15 +84,6 @@ def even_subsample(items, cap):
         return [items[n // 2]]
     picks = sorted({int(round(i * (n - 1) / (cap - 1))) for i in range(cap)})
     return [items[i] for i in picks]
-
-
-def _round(x, lower, upper):
-    import numpy as np
-
-    out = np.empty(len(x))
-    for i, (v, lo, hi) in enumerate(zip(x, lower, upper)):
-        out[i] = min(max(float("%.*g" % (SIGNIFICANT_DIGITS, v)), lo), hi)
-    return out
 
 
 def plan_cycles(clip_paths, max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, screen_options=None):
@@ -153,37 +146,46 @@ def choose_reference(candidates):
     return steady[best]
 
 
-def tune_cycle(objective, start, budget, seed, threads, warm_options=None):
-    """One anneal with the build's fixed chain count; ``warm_options`` (AnnealOptions by name) for a
-    warm start, None for the annealer's usual schedule."""
-    from ..native import _native
-
-    return _native.anneal(objective, start, seed=seed, threads=threads, chains=CHAINS,
-                          max_evaluations=budget, options=dict(warm_options or {}))
-
-
 def _default_value(name):
     from ..native import _native
 
     return next(p["default"] for p in _native.param_table() if p["name"] == name)
 
 
-def _vector(objective, doc):
-    import numpy as np
+def _parameter_names():
+    from ..native import _native
 
-    return np.array([doc["parameters"][n] for n in objective.parameter_names], dtype=float)
+    return [p["name"] for p in _native.param_table()]
 
 
-def _tune(objective, start, budget, seed, threads, warm_options, clip_path, start_label):
-    """Tunes one cycle; returns its walktune.params document (parameters rounded, fit of those)."""
-    from ..cli.cmd_tune import param_set_document
+def _vector(names, doc):
+    return [doc["parameters"][n] for n in names]
 
-    result = tune_cycle(objective, start, budget, seed, threads, warm_options)
-    x = _round(result["best_x"], objective.lower, objective.upper)
-    doc = param_set_document(objective, x, result, seed, threads, clip_path)
-    doc["fit"]["start"] = start_label
-    doc["fit"]["budget"] = int(budget)
-    return doc
+
+def _job(entry, clip_texts, start, budget, seed, threads, warm_options, frames_per_cycle, start_label):
+    """The task tuning one cycle of the build (a fixed chain count, the held parameters, parameters
+    rounded to SIGNIFICANT_DIGITS before their fit is measured)."""
+    return Job(clip_texts[entry["clip"]],
+               make_task(entry["fit_cycle"], seed, CHAINS, budget, frames_per_cycle, threads=threads,
+                         start=start, held={name: _default_value(name) for name in HELD_PARAMETERS},
+                         anneal_options=warm_options, significant_digits=SIGNIFICANT_DIGITS),
+               "%s cycle %d" % (entry["clip"], entry["cycle"]), (entry, start_label, budget))
+
+
+def _run(runner, jobs, on_doc):
+    """Runs the jobs; on_doc(entry, doc) per finished cycle, in the order they finish. Ctrl-C raises
+    KeyboardInterrupt once the runner has stopped (nothing of the build is written)."""
+    def on_result(job, result):
+        entry, start_label, budget = job.extra
+        if result["interrupted"]:
+            return
+        doc = result["doc"]
+        doc["fit"]["start"] = start_label
+        doc["fit"]["budget"] = int(budget)
+        on_doc(entry, doc)
+
+    if runner.run(jobs, on_result):
+        raise KeyboardInterrupt
 
 
 def _judge(entry, doc, max_mpjpe_m, stats):
@@ -199,30 +201,35 @@ def _judge(entry, doc, max_mpjpe_m, stats):
     return True
 
 
-def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say):
+def _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
+                    frames_per_cycle, say):
     """Second pass: each sample re-tuned (warm) from the blend the other samples give at its site.
 
     All starts come from the first pass's samples (not from already re-tuned ones), so the pass does
-    not depend on the order of the cycles. A re-tuned set replaces the first one unless its fit got
-    worse than the poor-fit limit allows; it never drops a sample.
+    not depend on the order the cycles are tuned or finish in. A re-tuned set replaces the first one
+    unless its fit got worse than the poor-fit limit allows; it never drops a sample.
     """
     lib_samples = [lf.sample_from_params(doc, i) for i, (_, doc) in enumerate(samples)]
     names = list(lib_samples[0]["parameters"].keys())
-    out = []
+    table_names = _parameter_names()
+    jobs = []
     for i, (entry, doc) in enumerate(samples):
         others = lib_samples[:i] + lib_samples[i + 1:]
         held_out = lf.GaitLibrary({"parameter_names": names, "samples": others}, "<first pass>")
         site = lib_samples[i]["coordinates"]
         answer = held_out.query(site["step_length_rel"], site["step_height_rel"])
-        objective = objectives[id(entry)]
-        start = _vector(objective, {"parameters": answer["parameters"]})
-        second = _tune(objective, start, budget, seed, threads, warm_options, fits[entry["clip"]]["path"],
-                       "neighbours")
+        jobs.append(_job(entry, clip_texts, _vector(table_names, {"parameters": answer["parameters"]}), budget,
+                         seed, threads, warm_options, frames_per_cycle, "neighbours"))
+    second = {}
+    _run(runner, jobs, lambda entry, doc: second.__setitem__(id(entry), doc))
+    out = []
+    for entry, doc in samples:
+        retuned = second[id(entry)]
         before = entry["mpjpe_m"]
-        if second["fit"]["mpjpe_m"] <= max_mpjpe_m:
-            doc = second
-            entry["mpjpe_m"] = float(second["fit"]["mpjpe_m"])
-            entry["seconds"] += float(second["fit"]["seconds"])
+        if retuned["fit"]["mpjpe_m"] <= max_mpjpe_m:
+            doc = retuned
+            entry["mpjpe_m"] = float(retuned["fit"]["mpjpe_m"])
+            entry["seconds"] += float(retuned["fit"]["seconds"])
             entry["start"] += ", re-tuned from its neighbours"
         out.append((entry, doc))
         say("%-40s cycle %2d  second pass: MPJPE %5.2f -> %5.2f cm" % (
@@ -232,19 +239,21 @@ def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_
 
 def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
                   max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
-                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None):
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
+                  runner=None):
     """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
 
     ``clip_names`` restricts the build to those file names of the folder (benches, tests).
     ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
-    ``warm_options`` replaces WARM_OPTIONS (benches).
+    ``warm_options`` replaces WARM_OPTIONS (benches). ``runner`` (cluster.runner) runs the cycle
+    tasks: the reference alone first, then every other cycle at once, then the neighbour pass; default
+    this process. ``threads`` None lets each worker choose. The library is the same wherever it runs.
     """
-    from ..native import _native
-
     warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
     if consistency not in CONSISTENCY_MODES:
         raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
     say = say or (lambda text: None)
+    runner = runner or SerialRunner()
     began = time.time()
     paths = list_clips(mocap_dir)
     if clip_names is not None:
@@ -254,7 +263,7 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
         if missing:
             raise ValueError("--mocap %s: no clip(s) %s" % (mocap_dir, ", ".join(sorted(missing))))
     clips, entries = plan_cycles(paths, max_cycles_per_clip)
-    fits = {c["clip"]: c for c in clips}
+    clip_texts = {c["clip"]: ClipText.from_file(c["path"]) for c in clips}
     candidates = [e for e in entries if e["decision"] == "candidate"]
     stats = {"clips": len(clips), "cycles": len(entries),
              "screened_out": sum(e["decision"] == "dropped" for e in entries),
@@ -266,38 +275,38 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
         raise ValueError("--mocap %s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
                          % (mocap_dir, len(clips)))
     reference = choose_reference(candidates)
-    order = [reference] + [e for e in candidates if e is not reference]
-    reference_x = None
-    samples = []
-    objectives = {}
-    for entry in order:
-        fit = fits[entry["clip"]]
-        objective = _native.make_cycle_objective(fit["fit"], entry["fit_cycle"], frames_per_cycle=frames_per_cycle)
-        for name in HELD_PARAMETERS:
-            objective.hold(name, _default_value(name))
-        if neighbour_pass:
-            objectives[id(entry)] = objective  # The second pass re-tunes on the same objective.
+    docs, kept = {}, set()
+
+    def on_doc(entry, doc):
         is_reference = entry is reference
-        warm = consistency == "reference" and not is_reference
-        start = reference_x.copy() if warm else objective.state.copy()
-        cycle_budget = budget * REFERENCE_BUDGET_FACTOR if (is_reference and consistency == "reference") else budget
-        doc = _tune(objective, start, cycle_budget, seed, threads, warm_options if warm else None, fit["path"],
-                    "reference" if warm else "defaults")
         if is_reference:
-            reference_x = _vector(objective, doc)
             stats["reference"] = "%s cycle %d (frames %d-%d)" % (entry["clip"], entry["cycle"],
                                                                 entry["start_frame"], entry["end_frame"])
         stats["tuned"] += 1
         entry["start"] = doc["fit"]["start"] + (" (reference)" if is_reference else "")
+        docs[id(entry)] = doc
         if _judge(entry, doc, max_mpjpe_m, stats):
-            samples.append((entry, doc))
+            kept.add(id(entry))
         say("%-40s cycle %2d  MPJPE %5.2f cm  %5.1f s  %s%s" % (
             entry["clip"], entry["cycle"], 100 * entry["mpjpe_m"], entry["seconds"], entry["decision"],
             (": " + entry["reason"]) if entry["reason"] else ""))
+
+    # The reference first (with consistency "reference" every other cycle starts from it), then the rest.
+    reference_budget = budget * REFERENCE_BUDGET_FACTOR if consistency == "reference" else budget
+    _run(runner, [_job(reference, clip_texts, None, reference_budget, seed, threads, None, frames_per_cycle,
+                       "defaults")], on_doc)
+    warm = consistency == "reference"
+    reference_start = _vector(_parameter_names(), docs[id(reference)]) if warm else None
+    others = [e for e in candidates if e is not reference]
+    _run(runner, [_job(e, clip_texts, reference_start, budget, seed, threads, warm_options if warm else None,
+                       frames_per_cycle, "reference" if warm else "defaults") for e in others], on_doc)
+    # Candidates' order (clip by clip), not the order the cycles finished in.
+    samples = [(e, docs[id(e)]) for e in [reference] + others if id(e) in kept]
     if not samples:
         raise ValueError("--mocap %s: every tuned cycle was dropped (see the log)" % mocap_dir)
     if neighbour_pass and len(samples) > 1:
-        samples = _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say)
+        samples = _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
+                                  frames_per_cycle, say)
     # Ids follow the clips' sorted order and the cycles' order within a clip, not the tuning order.
     clip_rank = {c["clip"]: i for i, c in enumerate(clips)}
     samples.sort(key=lambda s: (clip_rank[s[0]["clip"]], s[0]["cycle"]))
@@ -328,9 +337,9 @@ def format_log(outcome, command=None):
                     ", ".join("%s %g" % (name, _default_value(name)) for name in HELD_PARAMETERS) or "none"))
     lines.append("reference cycle: %s" % s["reference"])
     lines.append("clips %d, cycles %d: %d dropped by the screen, %d not tuned (cap), %d tuned, %d dropped "
-                 "for a poor fit, %d kept as samples; %.0f s (%d threads)"
+                 "for a poor fit, %d kept as samples; %.0f s (%s threads)"
                  % (s["clips"], s["cycles"], s["screened_out"], s["capped"], s["tuned"], s["poor_fit"],
-                    s["kept"], s["seconds"], s["threads"]))
+                    s["kept"], s["seconds"], "each worker's" if s["threads"] is None else s["threads"]))
     lines.append("")
     rows = []
     for e in outcome["entries"]:
