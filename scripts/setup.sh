@@ -7,7 +7,7 @@ BUILD_DIR="${WALKTUNE_BUILD_DIR:-$ROOT/build}"
 
 PACKAGES=(build-essential cmake ninja-build clang libclang-rt-14-dev blender libeigen3-dev libcgal-dev
           pybind11-dev googletest libgtest-dev python3-numpy python3-pytest python3-scipy python3-cmaes
-          python3-matplotlib xvfb xauth)
+          python3-matplotlib python3-distributed xvfb xauth)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
