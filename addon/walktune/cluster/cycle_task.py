@@ -29,8 +29,8 @@ _FIT_CACHE_SIZE = 4
 
 class ClipText:
     """A BVH file's content for a task: ``name`` (the file name, as provenance records it), ``digest``
-    (SHA-1 of the bytes) and the bytes themselves, zlib-compressed (BVH text shrinks about fivefold,
-    which keeps even the longest CMU take under Dask's large-task warning)."""
+    (SHA-1 of the bytes) and the bytes themselves, zlib-compressed (a CMU take's text to about
+    a third: 3.6 MB to 1.3 MB for the longest)."""
 
     __slots__ = ("name", "digest", "data")
 

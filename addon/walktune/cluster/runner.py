@@ -19,6 +19,7 @@ import logging
 import re
 import signal
 import uuid
+import warnings
 
 from .cycle_task import run_cycle_task
 
@@ -27,7 +28,7 @@ __all__ = ["Job", "SerialRunner", "DaskRunner", "check_runner_options", "open_ru
 DASK_MISSING = ("Dask is not installed (Debian: apt-get install python3-distributed; or pip install "
                 "distributed)")
 # How long the client waits for a scheduler that does not answer before saying so.
-CONNECT_TIMEOUT_S = 15
+CONNECT_TIMEOUT_S = 10
 
 
 class Job:
@@ -82,6 +83,10 @@ class DaskRunner:
         except ImportError:
             raise _cli_error(DASK_MISSING) from None
         self._cluster = None
+        # Dask suggests scattering task arguments above 1 MB (a long take's compressed text is), but
+        # scattered data dies with its worker, while a task argument stays on the scheduler and lets
+        # the clip be recomputed: the clip is sent once per clip, on purpose.
+        warnings.filterwarnings("ignore", message="Large object of size .* detected in task graph")
         if scheduler is not None:
             self.description = "the Dask scheduler at %s" % scheduler
             try:
