@@ -38,7 +38,8 @@ def register(subparsers):
         prog="walktune tune",
         help="tune the walk's 194 parameters to a MoCap gait cycle (simulated annealing)",
         description="Tune the procedural walk's parameters to one gait cycle of a BVH clip (or every "
-                    "cycle with --all-cycles) and write a walktune.params file.",
+                    "cycle with --all-cycles) and write a walktune.params file; or tune many clips into an "
+                    "output folder, resumably, in this process or on a Dask cluster (--workers, --scheduler).",
     )
     parser.add_argument("clips", nargs="+", metavar="CLIP.bvh|DIR",
                         help="BVH clip of a walk; several clips or folders of them tune into an output folder")
