@@ -181,6 +181,29 @@ def test_cluster_tune_survives_a_killed_worker_and_matches_the_serial_run(tmp_pa
     assert {n: os.stat(distributed_out / n).st_mtime_ns for n in names} == stamps
 
 
+@pytest.fixture
+def cmu_clips():
+    from conftest import shared_clip_path
+
+    return [shared_clip_path("cmu_08_07_walk_exaggerated_stride.bvh"), shared_clip_path("cmu_07_01_walk.bvh")]
+
+
+def test_cluster_tune_of_cmu_clips_matches_the_serial_run(tmp_path, cmu_clips, cluster):
+    # The same on real takes (CMU skeletons in file units, sent to the workers as tasks). The clips
+    # are looked up before the cluster starts, so the test skips at once without them.
+    clips = cmu_clips
+    address, _ = cluster
+    serial, distributed_out = tmp_path / "serial", tmp_path / "cluster"
+    for out, where in ((serial, []), (distributed_out, ["--scheduler", address])):
+        r = run_cli("tune", *clips, "-o", str(out), "--all-cycles", "--budget", "1500", "--quiet", *where,
+                    timeout=RUN_TIMEOUT_S)
+        assert r.returncode == 0, r.stderr
+    names = sorted(os.listdir(serial))
+    assert len(names) == 5 and sorted(os.listdir(distributed_out)) == names
+    for name in names:
+        assert _comparable(str(distributed_out / name)) == _comparable(str(serial / name)), name
+
+
 def test_an_unreachable_scheduler_is_a_clear_error(tmp_path):
     import socket
 

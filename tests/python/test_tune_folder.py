@@ -164,3 +164,17 @@ def test_folder_mode_input_errors_are_one_line_with_exit_2(mocap, tmp_path):
     (other / "walk_a.bvh").write_bytes((mocap / "walk_a.bvh").read_bytes())
     r = run_cli("tune", str(mocap), str(other), "-o", str(tmp_path / "o"))
     assert r.returncode == 2 and "two clips named walk_a" in r.stderr, r.stderr
+
+
+def test_a_worker_with_another_build_refuses_the_task(mocap, native):
+    from walktune.cli.common import CliError
+    from walktune.cluster.cycle_task import ClipText, make_task, run_cycle_task
+
+    clip = ClipText.from_file(str(mocap / "walk_b.bvh"))
+    task = make_task(0, seed=1, chains=4, budget=50, frames_per_cycle=60, threads=1)
+    assert run_cycle_task(clip, task)["doc"]["fit"]["evaluations"] == 50
+    task["software"] = "walktune 0.0.1, parameter table 000000000000"
+    with pytest.raises(CliError, match="runs walktune .* the client walktune 0.0.1"):
+        run_cycle_task(clip, task)
+    with pytest.raises(ValueError, match="chains must be fixed"):
+        make_task(0, seed=1, chains=0, budget=50, frames_per_cycle=60)

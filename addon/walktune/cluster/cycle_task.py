@@ -18,7 +18,7 @@ import threading
 import zlib
 from collections import OrderedDict
 
-__all__ = ["ClipText", "make_task", "run_cycle_task", "round_to_digits", "worker_threads"]
+__all__ = ["ClipText", "make_task", "run_cycle_task", "round_to_digits", "software_id", "worker_threads"]
 
 # Tuner threads on a worker when the task does not say: the CLI's own default cap.
 MAX_WORKER_THREADS = 4
@@ -67,6 +67,7 @@ def make_task(cycle, seed, chains, budget, frames_per_cycle, clip_options=None, 
         raise ValueError("make_task: chains must be fixed (>= 1) so every worker tunes alike, got %r" % chains)
     options = clip_options or {}
     return {
+        "software": software_id(),
         "cycle": int(cycle),
         "seed": int(seed),
         "chains": int(chains),
@@ -83,6 +84,23 @@ def make_task(cycle, seed, chains, budget, frames_per_cycle, clip_options=None, 
         "time_limit_seconds": float(time_limit_seconds),
         "significant_digits": significant_digits,
     }
+
+
+_software = []
+
+
+def software_id():
+    """walktune's version and a digest of the native parameter table: a worker whose build differs
+    from the client's would tune other parameters, so it refuses the task instead."""
+    if not _software:
+        import json
+
+        from .. import __version__
+        from ..native import _native
+
+        table = json.dumps([sorted(row.items()) for row in _native.param_table()], default=str)
+        _software.append("walktune %s, parameter table %s" % (__version__, hashlib.sha1(table.encode()).hexdigest()[:12]))
+    return _software[0]
 
 
 def worker_threads():
@@ -146,6 +164,13 @@ def run_cycle_task(clip, task, progress=None):
     from ..cli.cmd_tune import param_set_document
     from ..native import _native
 
+    if task["software"] != software_id():
+        import socket
+
+        from ..cli.common import CliError
+
+        raise CliError("the worker on %s runs %s, the client %s: install the client's walktune build on every "
+                       "worker" % (socket.gethostname(), software_id(), task["software"]))
     fit = prepared_fit(clip, task["clip_options"], task["preset"])
     objective = _native.make_cycle_objective(fit, task["cycle"], frames_per_cycle=task["frames_per_cycle"])
     for name, value in task["held"].items():
