@@ -169,6 +169,11 @@ def test_cluster_tune_survives_a_killed_worker_and_matches_the_serial_run(tmp_pa
         params_file.read_params(str(distributed_out / name))
         assert _comparable(str(distributed_out / name)) == _comparable(str(serial / name)), name
 
+    # The killed worker is gone for the scheduler too: its cycle was tuned again on the other one.
+    with distributed.Client(address, timeout=30, set_as_default=False) as client:
+        assert [w["name"] for w in client.scheduler_info()["workers"].values()] == \
+            ["w1" if victim == "w0" else "w0"]
+
     # A second run finds every cycle finished and tunes nothing (on the one worker left).
     before = {n: (distributed_out / n).read_bytes() for n in names}
     stamps = {n: os.stat(distributed_out / n).st_mtime_ns for n in names}
