@@ -39,7 +39,7 @@ def _synth_database(folder):
 
 
 class Processes:
-    """Processes started by the test, each in its own session, killed (group and all) by close()."""
+    """Processes started by the test, each leading its own process group, killed (group and all) by close()."""
 
     def __init__(self, log_dir):
         self.log_dir = log_dir
