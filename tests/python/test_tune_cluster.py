@@ -48,7 +48,7 @@ class Processes:
     def start(self, name, argv, env=None):
         log = open(os.path.join(self.log_dir, name + ".log"), "wb")
         proc = subprocess.Popen(argv, cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)
+                                process_group=0)
         log.close()
         self.procs[name] = proc
         return proc
@@ -140,7 +140,7 @@ def test_cluster_tune_survives_a_killed_worker_and_matches_the_serial_run(tmp_pa
     argv = [sys.executable, "-m", "walktune", "tune", str(mocap), "-o", str(distributed_out), "--all-cycles",
             "--budget", BUDGET, "--threads", "1", "--scheduler", address, "--json"]
     run = subprocess.Popen(argv, cwd=REPO_ROOT, env=cli_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True, start_new_session=True)
+                           text=True, process_group=0)
     try:
         deadline = time.monotonic() + RUN_TIMEOUT_S
         # Wait until a cycle is done, so the run is under way, then kill a worker in the middle of one.

@@ -110,7 +110,7 @@ def test_ctrl_c_keeps_the_finished_cycles_and_a_rerun_tunes_the_rest(mocap, tune
     proc = subprocess.Popen([sys.executable, "-m", "walktune", "tune", str(mocap), "-o", str(out), "--all-cycles",
                              "--budget", budget, "--threads", "1"] + where,
                             cwd=REPO_ROOT, env=cli_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            process_group=0)
     try:
         deadline = time.monotonic() + 120
         while not (out.is_dir() and any(n.endswith(".json") for n in os.listdir(out))):
