@@ -21,6 +21,7 @@ __all__ = [
     "add_clip_options",
     "parse_unit_scale",
     "load_clip",
+    "load_clip_text",
     "print_json",
     "format_table",
     "ProgressBar",
@@ -111,20 +112,33 @@ def load_clip(path, unit_scale=0.0, axis_forward="", axis_up="", warn=None):
         raise FileNotFoundError(2, "No such file or directory", path)
     if os.path.isdir(path):
         raise IsADirectoryError(21, "Is a directory (expected a BVH file)", path)
-    raw = _native.read_bvh(path)
+    return _import_raw(_native.read_bvh(path), path, unit_scale, axis_forward, axis_up, warn)
+
+
+def load_clip_text(text, source, unit_scale=0.0, axis_forward="", axis_up="", warn=None):
+    """Like load_clip, from the BVH text itself (a cluster worker has no access to the client's files);
+    ``source`` names the clip in error messages."""
+    from ..native import _native
+
+    return _import_raw(_native.parse_bvh(text, source), source, unit_scale, axis_forward, axis_up, warn)
+
+
+def _import_raw(raw, source, unit_scale, axis_forward, axis_up, warn):
+    from ..native import _native
+
     if not unit_scale:
         units = _native.detect_units(raw, axis_up)
         if units["metres_per_unit"] == 0.0:
             raise CliError("%s: cannot detect the unit scale: leg %.4g, pelvis height %.4g, longest bone path "
                            "%.4g file units fit no human in CMU units, cm, inches, mm or m; pass --unit-scale "
                            "(metres per file unit, e.g. 0.056444 for CMU, cm, m)"
-                           % (path, units["leg_length_units"], units["pelvis_height_units"], units["span_units"]))
+                           % (source, units["leg_length_units"], units["pelvis_height_units"], units["span_units"]))
     clip = _native.import_clip(raw, unit_scale, axis_forward, axis_up)
     for text in clip.warnings:
         if warn is not None:
             warn(text)
         else:
-            print("%s: warning: %s" % (path, text), file=sys.stderr)
+            print("%s: warning: %s" % (source, text), file=sys.stderr)
     return clip
 
 
