@@ -11,6 +11,7 @@
 #include "walktune/gait/gait_analysis.h"
 #include "walktune/skeleton/clip_import.h"
 #include "walktune/skeleton/roles.h"
+#include "walktune/skeleton/standing_pose.h"
 
 namespace py = pybind11;
 
@@ -90,7 +91,9 @@ void BindGait(py::module_& m) {
           py::gil_scoped_release release;
           roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
           const std::vector<Eigen::Vector3d> positions = ComputeModelPositions(clip.skeleton, clip.motion);
-          gait = AnalyzeGait(clip.skeleton, roles, positions, frames, clip.motion.fps, options);
+          // Rest geometry (ankle heights) comes from the standing skeleton, not the file's rest pose.
+          const Skeleton standing = StandingSkeleton(clip.skeleton, StandingRotationsOf(clip, roles));
+          gait = AnalyzeGait(standing, roles, positions, frames, clip.motion.fps, options);
         }
         return GaitToDict(gait, roles);
       },

@@ -17,6 +17,7 @@
 #include "walktune/path/path_walk.h"
 #include "walktune/procedure/walk_procedure.h"
 #include "walktune/skeleton/roles.h"
+#include "walktune/skeleton/standing_pose.h"
 
 namespace py = pybind11;
 
@@ -116,6 +117,9 @@ py::dict PlanDict(const FootstepPlan& plan) {
 }
 
 struct Prepared {
+  // The rig is built on the standing skeleton (it points at it); walks go back through `standing`.
+  std::vector<Eigen::Quaterniond> standing;
+  std::shared_ptr<Skeleton> standing_skeleton;
   std::shared_ptr<WalkRig> rig;
   PathPolyline path;
   std::vector<StepSegment> segments;
@@ -130,7 +134,9 @@ Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const Doub
   p.path = PathPolyline::Build(Points(points, source), source);
   p.segments = Segments(segments, source);
   const RoleMap roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
-  p.rig = std::make_shared<WalkRig>(BuildWalkRig(clip.skeleton, roles));
+  p.standing = StandingRotationsOf(clip, roles);
+  p.standing_skeleton = std::make_shared<Skeleton>(StandingSkeleton(clip.skeleton, p.standing));
+  p.rig = std::make_shared<WalkRig>(BuildWalkRig(*p.standing_skeleton, roles));
   return p;
 }
 
@@ -191,7 +197,8 @@ void BindPath(py::module_& m) {
           out->unit_detected = c.unit_detected;
           out->axis_conversion = c.axis_conversion;
           out->source = c.source;
-          out->motion = std::move(walk.motion);
+          out->standing = p.standing;
+          out->motion = FromStandingMotion(c.skeleton, walk.motion, p.standing);
           // Written back in the skeleton file's own units, axes and channel layout.
           if (layout)
             exported = std::make_shared<bvh::RawClip>(

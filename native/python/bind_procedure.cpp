@@ -15,6 +15,7 @@
 #include "walktune/procedure/walk_procedure.h"
 #include "walktune/skeleton/clip_import.h"
 #include "walktune/skeleton/roles.h"
+#include "walktune/skeleton/standing_pose.h"
 
 namespace py = pybind11;
 
@@ -118,7 +119,8 @@ void BindProcedure(py::module_& m) {
       [](const py::object& clip, const std::string& preset) {
         const ImportedClip& c = ClipOf(clip, "leg_length");
         const RoleMap roles = MapRoles(c.skeleton.names, c.skeleton.parents, preset);
-        return BuildWalkRig(c.skeleton, roles).leg_length_m;
+        const Skeleton standing = StandingSkeleton(c.skeleton, StandingRotationsOf(c, roles));
+        return BuildWalkRig(standing, roles).leg_length_m;
       },
       py::arg("clip"), py::arg("preset") = "auto",
       "Rest leg length (hip-knee + knee-ankle, mean of the sides) of the clip's skeleton, metres: the unit "
@@ -138,14 +140,17 @@ void BindProcedure(py::module_& m) {
         {
           py::gil_scoped_release release;
           const RoleMap roles = MapRoles(source.skeleton.names, source.skeleton.parents, preset);
-          const WalkRig rig = BuildWalkRig(source.skeleton, roles);
+          // Generated on the standing skeleton, then put back into the clip's own joint frames.
+          out->standing = StandingRotationsOf(source, roles);
+          const Skeleton standing = StandingSkeleton(source.skeleton, out->standing);
+          const WalkRig rig = BuildWalkRig(standing, roles);
           out->skeleton = source.skeleton;
           out->unit_scale = source.unit_scale;
           out->unit_detected = source.unit_detected;
           out->axis_conversion = source.axis_conversion;
           out->source = source.source;
-          // The rig points at the source skeleton; the copy in `out` is identical.
-          out->motion = SynthesizeWalk(rig, v, cycles, frames_per_cycle, fps);
+          out->motion =
+              FromStandingMotion(source.skeleton, SynthesizeWalk(rig, v, cycles, frames_per_cycle, fps), out->standing);
           if (layout)
             exported = std::make_shared<bvh::RawClip>(
                 ExportClip(out->skeleton, out->motion, *layout, out->unit_scale, out->axis_conversion));

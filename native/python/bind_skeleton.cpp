@@ -18,6 +18,7 @@
 #include "walktune/error.h"
 #include "walktune/skeleton/clip_import.h"
 #include "walktune/skeleton/roles.h"
+#include "walktune/skeleton/standing_pose.h"
 
 namespace py = pybind11;
 
@@ -239,6 +240,16 @@ void BindSkeleton(py::module_& m) {
             return py::none();
           },
           "The RawClip this clip was imported from (None for clips made otherwise).")
+      .def_property_readonly(
+          "standing_rotations",
+          [](const ImportedClip& c) -> py::object {
+            if (c.standing.empty()) return py::none();
+            py::array_t<double> out({py::ssize_t(c.standing.size()), py::ssize_t(4)});
+            CopyQuaternions(c.standing.data(), c.standing.size(), out.mutable_data());
+            return std::move(out);
+          },
+          "(J,4) standing world rotation per joint the clip carries (w, x, y, z), or None when it is "
+          "computed from its frames where needed (see standing_offsets).")
       .def("model_positions", &ModelPositions, "(F,J,3) world joint positions per frame, metres.")
       .def("model_transforms", &ModelTransforms,
            "World joint positions (F,J,3) and orientations (F,J,4, w, x, y, z) per frame.")
@@ -291,7 +302,7 @@ void BindSkeleton(py::module_& m) {
       [](const std::vector<std::string>& names, const std::vector<int>& parents,
          const py::array_t<double, py::array::c_style | py::array::forcecast>& rest_translations,
          const py::array_t<double, py::array::c_style | py::array::forcecast>& rest_rotations,
-         const std::string& source) {
+         const std::string& source, const py::object& standing_offsets) {
         CheckHierarchy(names, parents);
         const py::ssize_t n = py::ssize_t(names.size());
         if (n == 0) throw walktune::Error(source, 0, "a rig needs at least one joint");
@@ -323,12 +334,48 @@ void BindSkeleton(py::module_& m) {
         clip->motion.fps = 30.0;
         clip->motion.translations = sk.rest_translations;
         clip->motion.rotations.assign(size_t(n), Eigen::Quaterniond::Identity());
+        if (!standing_offsets.is_none()) {
+          const auto d = standing_offsets.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+          if (d.ndim() != 2 || d.shape(0) != n || d.shape(1) != 4)
+            throw walktune::Error(source, 0, "standing_offsets must be a (" + std::to_string(n) +
+                                                 ", 4) array (w, x, y, z per joint)");
+          std::vector<Eigen::Quaterniond> offsets;
+          for (py::ssize_t j = 0; j < n; ++j)
+            offsets.emplace_back(d.data()[4 * j], d.data()[4 * j + 1], d.data()[4 * j + 2], d.data()[4 * j + 3]);
+          try {
+            clip->standing = StandingFromOffsets(sk, offsets);
+          } catch (const walktune::Error& e) {
+            throw walktune::Error(source, 0, e.message());
+          }
+        }
         return clip;
       },
       py::arg("joint_names"), py::arg("parents"), py::arg("rest_translations"), py::arg("rest_rotations"),
-      py::arg("source") = "rig",
+      py::arg("source") = "rig", py::arg("standing_offsets") = py::none(),
       "A Clip of one rest frame from a rig's hierarchy: local rest offsets (J,3, metres, Z up) and local "
-      "rest orientations (J,4, w, x, y, z; a Blender bone's frame). Parents must come before children.");
+      "rest orientations (J,4, w, x, y, z; a Blender bone's frame). Parents must come before children. "
+      "standing_offsets (J,4, from standing_offsets() of the clip the rig was built from) gives its standing "
+      "pose; without them it is computed from the rest pose and the joint roles.");
+
+  m.def(
+      "standing_offsets",
+      [](const py::object& clip, const std::string& preset) {
+        const ImportedClip& c = ClipOf(clip, "standing_offsets");
+        std::vector<Eigen::Quaterniond> offsets;
+        {
+          py::gil_scoped_release release;
+          const RoleMap roles = MapRoles(c.skeleton.names, c.skeleton.parents, preset);
+          offsets = StandingOffsets(c.skeleton, StandingRotationsOf(c, roles));
+        }
+        py::array_t<double> out({py::ssize_t(offsets.size()), py::ssize_t(4)});
+        CopyQuaternions(offsets.data(), offsets.size(), out.mutable_data());
+        return out;
+      },
+      py::arg("clip"), py::arg("preset") = "auto",
+      "(J,4) world rotation from each joint's rest frame to its frame in the clip's standing pose (w, x, y, z; "
+      "computed from the frames, walktune/skeleton/standing_pose.h). It does not depend on the axes of the "
+      "joint frames in the rest pose, so an armature built on the clip's rest stores it and gives it to "
+      "clip_from_rest.");
 }
 
 }  // namespace walktune::python

@@ -7,6 +7,7 @@ batch entry point print exactly what is stored.
 """
 
 import json
+import math
 
 PROPERTY = "walktune_clip"
 FORMAT = "walktune.clip_info"
@@ -35,6 +36,27 @@ def load(obj):
     if not isinstance(info, dict) or info.get("format") != FORMAT:
         return None
     return info
+
+
+def standing_offsets(info, bone_names):
+    """The stored standing pose of the bones `bone_names`: a list of (w, x, y, z) per bone, world
+    rotations from each bone's rest frame to its frame in the clip's standing pose (armature space;
+    see `_native.standing_offsets`). None when the info has none or lacks one of these bones (a rig
+    made otherwise then gets its standing pose from its rest). Raises ValueError naming the bone
+    when a stored value is not a unit quaternion."""
+    table = (info or {}).get("standing")
+    if not isinstance(table, dict) or any(name not in table for name in bone_names):
+        return None
+    out = []
+    for name in bone_names:
+        q = table[name]
+        if (not isinstance(q, list) or len(q) != 4
+                or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in q)
+                or abs(math.sqrt(sum(v * v for v in q)) - 1.0) > 1e-6):
+            raise ValueError("the stored standing pose of bone '%s' is not a unit quaternion (w, x, y, z): %r"
+                             % (name, q))
+        out.append([float(v) for v in q])
+    return out
 
 
 def scene_frame(info, clip_frame):

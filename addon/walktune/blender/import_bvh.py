@@ -99,6 +99,13 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
         raise ImportFailed("%s: the MOTION section has no frames" % filepath)
 
     try:
+        # The standing pose from the clip's frames, kept per bone so that a walk baked on this armature
+        # later stands as this clip does (the armature itself keeps the file's rest pose).
+        standing = native.standing_offsets(clip)
+    except native.Error as exc:
+        standing = None
+        warnings.append("Standing pose unavailable: %s" % exc)
+    try:
         gait = native.analyze_gait(clip)
         gait_error = None
     except native.Error as exc:
@@ -136,6 +143,8 @@ def import_bvh_file(context, filepath, *, scale=0.0, axis_forward="-Z", axis_up=
             "gait": gait,
             "gait_error": gait_error,
         }
+        if standing is not None:
+            info["standing"] = {bone: [float(v) for v in q] for bone, q in zip(built.bone_names, standing)}
         clip_info.store(built.obj, json.loads(json.dumps(info, default=_json_default)))
     except Exception:
         _remove_datablocks(created)

@@ -16,6 +16,7 @@ import importlib
 import numpy as np
 
 from ..native import _native
+from . import clip_info
 from .fcurves import path_is_of_bone
 from .pose_channels import matrices_to_quaternions
 
@@ -171,8 +172,13 @@ def skeleton_from_bones(obj, bone_names=None, preset="auto", kind=KIND_ARMATURE,
         else:
             rest_t[j] = world_r[par].T @ (heads[j] - heads[par])
             rest_r[j] = world_r[par].T @ world_r[j]
+    # An armature walktune imported stands as its clip did; any other rig stands from its rest pose.
+    try:
+        standing = clip_info.standing_offsets(clip_info.load(obj), names)
+    except ValueError as exc:
+        raise RigError("armature '%s': %s; re-import the clip" % (obj.name, exc)) from None
     clip = _native.clip_from_rest(names, parents, rest_t, matrices_to_quaternions(rest_r),
-                                  source=source or obj.name)
+                                  source=source or obj.name, standing_offsets=standing)
     roles = map_roles_or_fail(obj.name, names, parents, preset)
     return RigSkeleton(obj.name, clip, names, roles, roles["preset"], kind=kind,
                        warnings=rig_warnings(obj, names))

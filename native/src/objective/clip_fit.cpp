@@ -5,13 +5,13 @@
 
 #include "walktune/anim/local_to_model_job.h"
 #include "walktune/error.h"
+#include "walktune/skeleton/standing_pose.h"
 
 namespace walktune {
 
 ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset, const GaitOptions& gait_options) {
   ClipFit fit;
   fit.source = clip.source;
-  fit.skeleton = clip.skeleton;
   fit.frame_count = clip.motion.frame_count;
   fit.fps = clip.motion.fps;
   fit.roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, role_preset);
@@ -22,6 +22,9 @@ ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset,
     throw Error(clip.source, 0, "the skeleton lacks joint roles the walk needs (" + list + "); preset '" +
                                     fit.roles.preset + "' matched");
   }
+  // The procedure and the gait analysis read rest geometry: they get the standing skeleton, whatever
+  // rest pose the file has. World positions are the same on both.
+  fit.skeleton = StandingSkeleton(clip.skeleton, StandingRotationsOf(clip, fit.roles));
   fit.world_positions = ComputeModelPositions(clip.skeleton, clip.motion);
   fit.gait = AnalyzeGait(fit.skeleton, fit.roles, fit.world_positions, fit.frame_count, fit.fps, gait_options);
   if (fit.gait.cycles.empty())
@@ -32,6 +35,7 @@ ClipFit PrepareClipFit(const ImportedClip& clip, const std::string& role_preset,
 int SteadiestCycle(const ClipFit& fit) {
   const int J = fit.skeleton.joint_count();
   const int n = int(fit.gait.cycles.size());
+  const std::vector<char> body = BodyJoints(fit.skeleton.parents, fit.roles);
   int best = -1;
   double best_defect = std::numeric_limits<double>::infinity();
   int best_offset = 0;
@@ -44,8 +48,13 @@ int SteadiestCycle(const ClipFit& fit) {
     const int ankle = fit.roles.limb(cycle.foot).ankle;
     const Eigen::Vector3d stride = b[ankle] - a[ankle];
     double defect = 0.0;
-    for (int j = 0; j < J; ++j) defect += (b[j] - a[j] - stride).norm();
-    defect /= J;
+    int counted = 0;
+    for (int j = 0; j < J; ++j) {
+      if (!body[size_t(j)]) continue;  // A placeholder root stays behind: not the walker's defect.
+      defect += (b[j] - a[j] - stride).norm();
+      ++counted;
+    }
+    defect /= counted;
     // Within a tenth of a millimetre counts as a tie: then the cycle nearer the middle wins.
     const int offset = std::abs(c - n / 2);
     if (defect < best_defect - 1e-4 || (std::abs(defect - best_defect) <= 1e-4 && offset < best_offset)) {

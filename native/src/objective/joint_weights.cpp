@@ -36,8 +36,10 @@ std::vector<double> JointWeights(const Skeleton& skeleton, const RoleMap& roles,
     }
     for (int j = 0; j < J; ++j)
       if (cls[j] == 0 && skeleton.parents[j] >= 0) cls[j] = cls[skeleton.parents[j]];
+    // Joints off the body (a placeholder root above the pelvis) are not driven by the procedure.
+    const std::vector<char> body = BodyJoints(skeleton.parents, roles);
     w.resize(J);
-    for (int j = 0; j < J; ++j) w[j] = cls[j] == 1 ? o.feet : cls[j] == 2 ? o.hands : o.body;
+    for (int j = 0; j < J; ++j) w[j] = !body[j] ? 0.0 : cls[j] == 1 ? o.feet : cls[j] == 2 ? o.hands : o.body;
   }
   double sum = 0.0;
   for (double v : w) sum += v;

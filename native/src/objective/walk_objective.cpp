@@ -368,6 +368,9 @@ FitReport WalkObjective::Report() const {
   FitReport r;
   r.objective = total_;
   r.joint_errors_m.assign(J, 0.0);
+  const std::vector<char> body = BodyJoints(d.skeleton.parents, d.rig.roles);
+  int body_count = 0;
+  for (char b : body) body_count += b;
   double sum = 0.0;
   for (int k = 0; k < K; ++k) {
     const double progression = 2.0 * L * double(k) / double(K);
@@ -375,15 +378,16 @@ FitReport WalkObjective::Report() const {
       Eigen::Vector3d e = WorldPosition(cur_.fk.data(), j, k, d.stride) - d.target.positions[size_t(k) * J + j];
       e.y() -= progression;
       const double dist = e.norm();
-      sum += dist;
       r.joint_errors_m[j] += dist;
+      if (!body[j]) continue;
+      sum += dist;
       r.peak_error_m = std::max(r.peak_error_m, dist);
     }
   }
-  r.mpjpe_m = sum / double(size_t(K) * J);
+  r.mpjpe_m = sum / double(size_t(K) * body_count);
   for (int j = 0; j < J; ++j) {
     r.joint_errors_m[j] /= double(K);
-    if (r.worst_joint < 0 || r.joint_errors_m[j] > r.max_joint_error_m) {
+    if (body[j] && (r.worst_joint < 0 || r.joint_errors_m[j] > r.max_joint_error_m)) {
       r.max_joint_error_m = r.joint_errors_m[j];
       r.worst_joint = j;
     }

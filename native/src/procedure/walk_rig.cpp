@@ -136,10 +136,14 @@ WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles) {
   }
   rig.leg_length_m = 0.5 * leg_sum;
   rig.rest_pelvis_height_m = P[size_t(roles.pelvis)].z() - 0.5 * sole_sum;
+  // Callers give the standing skeleton (walktune/skeleton/standing_pose.h), whose legs hang straight
+  // down from the hips; a pelvis that still sits low means the roles name the wrong joints.
   if (rig.rest_pelvis_height_m < 0.5 * rig.leg_length_m)
-    throw Error("walk procedure: the rest pelvis is only " + std::to_string(rig.rest_pelvis_height_m) +
-                " m above the feet for a leg of " + std::to_string(rig.leg_length_m) +
-                " m; the rest pose must stand upright (Z up)");
+    throw Error("walk procedure: the pelvis " + JointLabel(skeleton, roles.pelvis) + " stands only " +
+                std::to_string(rig.rest_pelvis_height_m) + " m above the feet for a leg of " +
+                std::to_string(rig.leg_length_m) +
+                " m; the skeleton must stand upright (Z up) with the legs below the pelvis: check which "
+                "joints the role map takes for the pelvis, hips, knees and ankles");
 
   // Per-joint actions.
   rig.action.assign(size_t(n), uint8_t(Action::kNone));

@@ -57,6 +57,16 @@ bool RoleMap::IsComplete(std::vector<std::string>* missing) const {
   return complete;
 }
 
+std::vector<char> BodyJoints(const std::vector<int>& parents, const RoleMap& roles) {
+  const int n = int(parents.size());
+  if (roles.pelvis < 0 || roles.pelvis >= n) return std::vector<char>(size_t(n), 1);
+  std::vector<char> body(size_t(n), 0);
+  body[size_t(roles.pelvis)] = 1;
+  for (int j = roles.pelvis + 1; j < n; ++j)
+    if (parents[size_t(j)] >= 0 && parents[size_t(j)] < j) body[size_t(j)] = body[size_t(parents[size_t(j)])];
+  return body;
+}
+
 std::vector<std::string> RolePresetNames() {
   return {"cmu_cgspeed", "cmu_3dsmax", "mixamo", "rigify_metarig", "rigify_generated", "generic"};
 }

@@ -32,7 +32,7 @@ struct FkKernel;
 // How well a parameter set fits, in metres.
 struct FitReport {
   double objective = 0.0;
-  double mpjpe_m = 0.0;              // Mean over frames and joints of the unweighted distance.
+  double mpjpe_m = 0.0;              // Mean over frames and body joints (BodyJoints) of the unweighted distance.
   double max_joint_error_m = 0.0;    // Largest per-joint mean distance (the worst-fitting joint).
   int worst_joint = -1;
   double peak_error_m = 0.0;         // Largest distance of any joint on any frame.

@@ -66,8 +66,10 @@ struct WalkRig {
 // Largest skeleton the pose job handles (its per-frame scratch lives on the stack).
 constexpr int kMaxWalkJoints = 1024;
 
-// Builds the rig. Throws walktune::Error naming the missing roles when the map is incomplete, or when
-// bone lengths are degenerate.
+// Builds the rig on a skeleton whose rest pose stands: give it the standing skeleton of a clip or rig
+// (StandingSkeleton in walktune/skeleton/standing_pose.h), not a file's rest pose. Throws
+// walktune::Error naming the missing roles when the map is incomplete, when bone lengths are
+// degenerate, or when the pelvis does not stand above the feet (roles naming the wrong joints).
 WalkRig BuildWalkRig(const Skeleton& skeleton, const RoleMap& roles);
 
 // Joint indices (of rig's skeleton) that channel `channel` can change, from ChannelGroups(channel).

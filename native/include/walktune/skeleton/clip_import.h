@@ -39,6 +39,9 @@ struct ImportedClip {
   bool unit_detected = false;
   Eigen::Matrix3d axis_conversion = Eigen::Matrix3d::Identity();  // File -> core.
   std::string source;
+  // Standing world rotation per joint (walktune/skeleton/standing_pose.h); empty until known, then
+  // computed from the frames. A walk made on a clip carries its source's, a rig the one it stores.
+  std::vector<Eigen::Quaterniond> standing;
 };
 
 // Builds the skeleton and motion from a raw clip. Throws walktune::Error on invalid raw data

@@ -30,6 +30,11 @@ struct RoleMap {
   bool IsComplete(std::vector<std::string>* missing = nullptr) const;
 };
 
+// Per joint, whether it is the pelvis or hangs below it: the body the procedure drives. A joint above
+// the pelvis (a static placeholder root carrying nothing) or beside it is not; with no pelvis mapped,
+// every joint counts. parents[i] < i.
+std::vector<char> BodyJoints(const std::vector<int>& parents, const RoleMap& roles);
+
 // Names of the presets, in the order auto-detection tries them.
 std::vector<std::string> RolePresetNames();
 
