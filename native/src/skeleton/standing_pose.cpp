@@ -126,15 +126,13 @@ class StandingRule {
     const int n = s_.joint_count();
     ref_.assign(size_t(n), Reference());
     pelvis_frame_ = PelvisFrame();
-    SetPelvis();
-    for (size_t k = 0; k < roles_.spine.size(); ++k)
-      SetSwing(roles_.spine[k], TrunkChild(k + 1, roles_.spine), Vector3d::UnitZ());
-    for (size_t k = 0; k < roles_.neck.size(); ++k)
-      SetSwing(roles_.neck[k], TrunkChild(k + 1, roles_.neck), Vector3d::UnitZ());
-    SetSwing(roles_.head, -1, Vector3d::UnitZ());
+    SetMeanPosture(roles_.pelvis);
+    for (int j : roles_.spine) SetMeanPosture(j);
+    for (int j : roles_.neck) SetMeanPosture(j);
+    SetMeanPosture(roles_.head);
     for (const LimbRoles& l : roles_.side) {
       SetLeg(l);
-      if (Valid(l.clavicle)) ref_[size_t(l.clavicle)] = {true, pelvis_frame_, Heading(roles_, f_, pelvis_frame_)};
+      SetMeanPosture(l.clavicle);
       SetSwing(l.shoulder, l.elbow, -Vector3d::UnitZ());
       SetSwing(l.elbow, l.wrist, -Vector3d::UnitZ());
       SetSwing(l.wrist, -1, -Vector3d::UnitZ());
@@ -155,13 +153,6 @@ class StandingRule {
  private:
   bool Valid(int j) const { return j >= 0 && j < s_.joint_count(); }
 
-  // The joint after position k of a trunk chain: the chain's next, else the neck's first, else the head.
-  int TrunkChild(size_t k, const std::vector<int>& chain) const {
-    if (k < chain.size()) return chain[k];
-    if (&chain == &roles_.spine && !roles_.neck.empty()) return roles_.neck.front();
-    return roles_.head;
-  }
-
   bool BoneDirection(int j, int target, int t, Vector3d* d) const {
     Vector3d end;
     if (Valid(target)) {
@@ -172,6 +163,23 @@ class StandingRule {
     }
     *d = (end - f_.p(t, j)).normalized();
     return true;
+  }
+
+  // The joint's mean heading-free world rotation over the frames: mean_t(Y_t W_j(t)), as G and the
+  // pelvis's frame so that what hangs below is carried rigidly. The mean is taken on quaternions
+  // turned into one hemisphere; it is right-equivariant (q_t R averages to mean R), so the rule
+  // stays independent of the joint frames' axes.
+  void SetMeanPosture(int j) {
+    if (!Valid(j)) return;
+    const Quaterniond first = Heading(roles_, f_, 0) * f_.w(0, j);
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (int t = 0; t < f_.count; ++t) {
+      const Quaterniond q = Heading(roles_, f_, t) * f_.w(t, j);
+      sum += q.coeffs().dot(first.coeffs()) < 0.0 ? Eigen::Vector4d(-q.coeffs()) : Eigen::Vector4d(q.coeffs());
+    }
+    Quaterniond mean;
+    mean.coeffs() = sum.normalized();
+    ref_[size_t(j)] = {true, pelvis_frame_, (mean * f_.w(pelvis_frame_, j).conjugate()).normalized()};
   }
 
   // Y_t then the minimal swing of the bone onto `axis`, at the frame where the bone is nearest it.
@@ -233,23 +241,12 @@ class StandingRule {
     return false;
   }
 
+  // The frame the trunk's joints are carried from: where the pelvis stands most upright.
   int PelvisFrame() const {
     return BestFrame(f_.count, [&](int t) {
       Vector3d left, up;
       return PelvisAxes(t, &left, &up) ? up.z() : -2.0;
     });
-  }
-
-  void SetPelvis() {
-    if (!Valid(roles_.pelvis)) return;
-    Vector3d left, up;
-    if (!PelvisAxes(pelvis_frame_, &left, &up)) return;
-    Eigen::Matrix3d anatomical, standing;
-    // Columns left, forward (= left x up), up; standing has left -X and up +Z, so forward +Y.
-    anatomical << left, left.cross(up), up;
-    const Vector3d sl = -Vector3d::UnitX(), su = Vector3d::UnitZ();
-    standing << sl, sl.cross(su), su;
-    ref_[size_t(roles_.pelvis)] = {true, pelvis_frame_, Quaterniond(standing * anatomical.transpose()).normalized()};
   }
 
   const Skeleton& s_;

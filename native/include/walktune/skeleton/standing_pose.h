@@ -17,24 +17,24 @@
 // exactly: local rotations q'_j = S_p (rest_j pose_j) S_j^-1 (world rotations W'_j = W_j S_j^-1),
 // translations t'_j = S_p t_j; world positions are unchanged.
 //
-// S_j = G_j W_j(t_j), where t_j is a reference frame and G_j a world rotation, both chosen from world
-// positions only. A clip whose joint frames are re-expressed (W''_j = W_j R_j, any R_j) therefore
-// gets S''_j = S_j R_j and the very same standing skeleton and motion: the result does not depend on
-// the file's rest pose, channel layout or bone axes. Per role (Y_t is the heading yaw at frame t that
-// turns the hips' left, right hip to left hip, to -X, i.e. forward to +Y):
-//   pelvis          the anatomical frame (hip-to-hip left, mid-hips-to-spine up) levelled to -X / +Z,
-//                   at the frame where that up is most vertical;
-//   spine, neck,    Y_t then the minimal swing of the bone (to its chain child) to +Z, at the frame
-//   head            where the bone is most vertical;
+// S_j = G_j W_j(t_j), where t_j is a reference frame and G_j a world rotation, both chosen from
+// world positions only, or a mean over frames of such products. A clip whose joint frames are
+// re-expressed (W''_j = W_j R_j, any R_j) therefore gets S''_j = S_j R_j and the very same standing
+// skeleton and motion: the result does not depend on the file's rest pose, channel layout or bone
+// axes. Per role (Y_t is the heading yaw at frame t that turns the hips' left, right hip to left hip,
+// to -X, i.e. forward to +Y):
+//   pelvis, spine,  the mean over the frames of Y_t W_j(t): the trunk's own posture as it walks,
+//   neck, head,     heading removed (a level or straightened trunk would put a bias the walk's
+//   clavicle        parameters cannot take out, several centimetres at the shoulders);
 //   thigh, shin     Y_t then the minimal swing to -Z, at the leg's mid-stance (the frame where the
 //                   hip-to-ankle line is longest and most vertical);
 //   ankle, toe      Y_t at that leg's mid-stance: the planted foot as it stood;
-//   clavicle        Y_t at the pelvis's frame;
 //   upper arm,      Y_t then the minimal swing to -Z, at the frame where the bone hangs the most;
 //   forearm, hand
-//   anything else   carried rigidly with its nearest mapped ancestor (its G and t); joints above the
-//                   pelvis (a static placeholder root) keep their own frame: S_j = W_j at the
-//                   pelvis's frame, so a placeholder that never moves is written back unmoved.
+//   anything else   carried rigidly with its nearest mapped ancestor (its G and t; the trunk's t is
+//                   the frame where the pelvis stands most upright); joints above the pelvis (a
+//                   static placeholder root) keep their own frame, S_j = W_j at that frame, so a
+//                   placeholder that never moves is written back unmoved.
 // A reference frame close to the standing pose keeps each swing small, so every bone keeps its own
 // twist. A clip without frames (a rig) uses its rest pose as its only frame.
 namespace walktune {
