@@ -64,3 +64,28 @@ def test_a_studio_armature_bakes_the_same_walk(clip, tmp_path):
     assert error < TOLERANCE_M, "the studio armature's bones are %.3g m off the original's" % error
     # And both follow the walk (the bake itself is checked in test_walk_bake).
     assert np.abs(heads - walk.model_positions()).max() < TOLERANCE_M
+
+
+def test_tuning_a_studio_armature_in_the_panel_fits_as_the_original(tmp_path):
+    import bpy
+    from walktune.blender import tuned_sets
+
+    source = _fixture_walk(str(tmp_path))
+    studio = str(tmp_path / "studio.bvh")
+    names = bvh_layouts.reexpress(source, "studio", studio, support.CMU_UNIT)
+    scale, forward, up = bvh_layouts.import_options("studio")
+    fits, heads = [], []
+    for path, bones, options in (
+            (source, list(_native.read_bvh(source).joint_names), {"scale": support.CMU_UNIT}),
+            (studio, names, {"scale": scale, "axis_forward": forward, "axis_up": up})):
+        obj = support.walktune_import(path, **options)
+        assert bpy.ops.walktune.tune(cycle=1, budget=600, seed=3, threads=1) == {'FINISHED'}
+        (entry,) = tuned_sets.load(obj)
+        fits.append(entry["params"]["fit"]["mpjpe_m"])
+        assert bpy.ops.walktune.preview(cycles=1) == {'FINISHED'}
+        frames = sorted({int(k.co[0]) for fc in obj.animation_data.action.fcurves for k in fc.keyframe_points})
+        heads.append(support.world_heads([obj], frames, bones)[obj.name])
+    assert abs(fits[0] - fits[1]) < TOLERANCE_M, fits
+    # The previewed walks (the tuned sets on each armature) move the bones alike.
+    assert heads[0].shape == heads[1].shape
+    assert np.abs(heads[0] - heads[1]).max() < TOLERANCE_M
