@@ -210,5 +210,17 @@ TEST(JointWeights, FeetAndHandsCountMoreAndBadWeightsAreRefused) {
   EXPECT_EQ(JointWeights(fit.skeleton, fit.roles, o)[3], 0.5);
 }
 
+TEST(JointWeights, JointsOffTheBodyWeighNothing) {
+  // joint_Root (a static placeholder the procedure does not drive) above Hips, Hips, a leg, a spine.
+  Skeleton s;
+  s.names = {"joint_Root", "Hips", "UpperLeg_L", "LowerLeg_L", "Foot_L", "Spine"};
+  s.parents = {-1, 0, 1, 2, 3, 1};
+  RoleMap roles;
+  roles.pelvis = 1;
+  roles.side[0].ankle = 4;
+  const std::vector<double> w = JointWeights(s, roles);
+  EXPECT_EQ(w, (std::vector<double>{0.0, 1.0, 1.0, 1.0, 3.0, 1.0}));
+}
+
 }  // namespace
 }  // namespace walktune

@@ -82,6 +82,16 @@ Expected RigifyExpected(const std::string& p) {
   return e;
 }
 
+TEST(RolesTest, BodyJointsAreThePelvisAndWhatHangsBelowIt) {
+  // A static placeholder root above the hips and a prop beside them are not part of the body.
+  const std::vector<int> parents = {-1, 0, 1, 2, 1, 0};
+  RoleMap map;
+  map.pelvis = 1;
+  EXPECT_EQ(BodyJoints(parents, map), (std::vector<char>{0, 1, 1, 1, 1, 0}));
+  map.pelvis = -1;
+  EXPECT_EQ(BodyJoints(parents, map), std::vector<char>(6, 1));
+}
+
 TEST(RolesTest, PresetNamesInDetectionOrder) {
   EXPECT_EQ(RolePresetNames(), (std::vector<std::string>{"cmu_cgspeed", "cmu_3dsmax", "mixamo", "rigify_metarig",
                                                           "rigify_generated", "generic"}));
