@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test suite: GoogleTest (CTest), pytest on the bpy-free Python, pytest inside `blender -b`,
+# Runs every test suite: GoogleTest (CTest), pytest on the bpy-free Python, the Blender suite inside
+# `blender -b` and inside each bpy module environment (build/bpy-X.Y), the comparison of their bakes,
 # and the BVH reader's fuzz target for a bounded time. Installs and builds first (scripts/setup.sh).
 # Every suite runs even when an earlier one fails; the exit code is non-zero if any failed.
 set -uo pipefail
@@ -46,11 +47,41 @@ PYTHONPATH="$ROOT/addon" "$PY" -m pytest tests/python -q -p no:cacheprovider 2>&
 [ "${PIPESTATUS[0]}" -eq 0 ] || failed_suites+=(pytest)
 count_pytest "$LOG_DIR/pytest.log"
 
-echo "=== pytest inside blender -b"
-blender -b --factory-startup --python-exit-code 1 --python tests/blender/run.py -- tests/blender -q \
-  -p no:cacheprovider 2>&1 | tee "$LOG_DIR/blender.log"
-[ "${PIPESTATUS[0]}" -eq 0 ] || failed_suites+=(blender)
-count_pytest "$LOG_DIR/blender.log"
+# Each Blender suite writes the bone heads of one stepping-stone bake here; they are compared at the end.
+CROSS_DIR="$BUILD_DIR/cross_version"
+rm -rf "$CROSS_DIR"; mkdir -p "$CROSS_DIR"
+export WALKTUNE_CROSS_VERSION_DIR="$CROSS_DIR"
+cross_versions=()
+version_lines=()
+
+blender_suite() {  # blender_suite LABEL VERSION COMMAND...: runs tests/blender/run.py with COMMAND.
+  local label="$1" version="$2" start end log="$LOG_DIR/blender-$2.log"
+  shift 2
+  echo "=== pytest inside $label"
+  start=$SECONDS
+  "$@" tests/blender/run.py -- tests/blender -q -p no:cacheprovider 2>&1 | tee "$log"
+  [ "${PIPESTATUS[0]}" -eq 0 ] || failed_suites+=("blender-$version")
+  end=$SECONDS
+  count_pytest "$log"
+  cross_versions+=("$version")
+  version_lines+=("Blender $version ($label): $(grep -E '^(=+ )?[0-9]+ (passed|failed|skipped|error)' "$log" | tail -1 | sed 's/=//g; s/^ *//; s/ *$//'), $((end - start)) s")
+}
+
+# Debian's Blender (the 3.x line, with a window under Xvfb), then each bpy module set up by setup.sh.
+debian_version="$(blender --version 2>/dev/null | sed -n 's/^Blender \([0-9]*\.[0-9]*\).*/\1/p' | head -1)"
+blender_suite "blender -b" "${debian_version:-3}" blender -b --factory-startup --python-exit-code 1 --python
+for venv in "$BUILD_DIR"/bpy-*/; do
+  venv="${venv%/}"
+  [ -x "$venv/bin/python" ] || continue
+  blender_suite "the bpy module, $(basename "$venv")" "${venv##*/bpy-}" \
+    env -u PYENV_VERSION -u PYENV_ROOT PYTHONPATH="$ROOT/addon" "$venv/bin/python"
+done
+
+echo "=== the stepping-stone bake compared across Blender ${cross_versions[*]}"
+WALKTUNE_CROSS_VERSIONS="${cross_versions[*]}" "$PY" -m pytest tests/cross_version -q -p no:cacheprovider 2>&1 \
+  | tee "$LOG_DIR/cross.log"
+[ "${PIPESTATUS[0]}" -eq 0 ] || failed_suites+=(cross-version)
+count_pytest "$LOG_DIR/cross.log"
 
 if [ "$FUZZ_SECONDS" -gt 0 ] && [ -x "$ROOT/scripts/fuzz.sh" ]; then
   echo "=== fuzz: BVH reader for ${FUZZ_SECONDS}s"
@@ -58,6 +89,7 @@ if [ "$FUZZ_SECONDS" -gt 0 ] && [ -x "$ROOT/scripts/fuzz.sh" ]; then
 fi
 
 echo
+for line in "${version_lines[@]}"; do echo "$line"; done
 if ((${#failed_suites[@]})); then echo "walktune tests: FAILED suites: ${failed_suites[*]}"; fi
 echo "tests: $passed passed, $failed failed, $skipped skipped"
 ((${#failed_suites[@]} == 0))

@@ -1,12 +1,15 @@
-"""Packs the add-on for installation: out/walktune-addon.zip holding the folder walktune/.
+"""Packs the add-on for installation, in one of two forms:
 
     /usr/bin/python3 tools/make_addon_zip.py [-o out/walktune-addon.zip]
+    /usr/bin/python3 tools/make_addon_zip.py --extension [-o out/walktune-0.1.0-linux_x64.zip]
 
-The zip holds addon/walktune as it is in the working tree, with the built native module
-(_native*.so and _build_info.py, written by the build) and without __pycache__ folders or
-temporary files. Its one top folder, walktune/, is what Edit > Preferences > Add-ons > Install
-expects, and with blender_manifest.toml inside it Blender 4.2+ installs it as an extension too.
-The zip is written to a temporary file and renamed, so a reader never sees half a zip.
+The legacy zip (Blender 3.x to 4.1: Edit > Preferences > Add-ons > Install) holds the folder
+walktune/; the extension (Blender 4.2+: Get Extensions > Install from Disk) holds the package's files
+at its root, blender_manifest.toml among them, as ``blender --command extension build`` lays it out
+and under the name that command gives a one-platform build. Both carry addon/walktune as it is in
+the working tree, with the built native module (_native*.so and _build_info.py, written by the
+build) and without __pycache__ folders or temporary files. The zip is written to a temporary file and
+renamed, so a reader never sees half a zip.
 Exit codes: 0 written, 1 the native module is not built or the folder is missing.
 """
 
@@ -19,13 +22,16 @@ import zipfile
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PACKAGE_DIR = os.path.join(REPO_ROOT, "addon", "walktune")
 DEFAULT_OUTPUT = os.path.join(REPO_ROOT, "out", "walktune-addon.zip")
+# The platform of the native module, in the manifest's spelling and in the zip's name.
+EXTENSION_PLATFORM = "linux-x64"
 
 _SKIP_DIRS = {"__pycache__", ".pytest_cache"}
 _SKIP_SUFFIXES = (".pyc", ".pyo", ".tmp", "~")
 
 
-def package_files(package_dir=PACKAGE_DIR):
-    """(path on disk, path in the zip) of every file that goes in, sorted for a stable zip."""
+def package_files(package_dir=PACKAGE_DIR, top="walktune"):
+    """(path on disk, path in the zip) of every file that goes in, sorted for a stable zip; under the
+    folder `top`, or at the zip's root when `top` is empty."""
     out = []
     for root, dirs, files in os.walk(package_dir):
         dirs[:] = sorted(d for d in dirs if d not in _SKIP_DIRS and not d.startswith("."))
@@ -33,23 +39,37 @@ def package_files(package_dir=PACKAGE_DIR):
             if name.endswith(_SKIP_SUFFIXES) or name.startswith("."):
                 continue
             path = os.path.join(root, name)
-            arcname = os.path.join("walktune", os.path.relpath(path, package_dir))
+            arcname = os.path.join(top, os.path.relpath(path, package_dir))
             out.append((path, arcname.replace(os.sep, "/")))
     return out
 
 
-def check_package(files):
+def check_package(files, top="walktune"):
     """Raises SystemExit(1) with a message when the package cannot be installed as it is."""
-    names = {arc for _, arc in files}
-    if "walktune/__init__.py" not in names:
+    prefix = top + "/" if top else ""
+    names = {arc[len(prefix):] for _, arc in files if arc.startswith(prefix)}
+    if "__init__.py" not in names:
         raise SystemExit("make_addon_zip: %s has no __init__.py" % PACKAGE_DIR)
-    if not any(arc.startswith("walktune/_native") and arc.endswith((".so", ".pyd")) for arc in names):
+    if not any(arc.startswith("_native") and arc.endswith((".so", ".pyd")) for arc in names):
         raise SystemExit("make_addon_zip: the native module (addon/walktune/_native*.so) is not built; build "
                          "the target _native first (cmake --build <build dir> --target _native)")
-    if "walktune/_build_info.py" not in names:
+    if "_build_info.py" not in names:
         raise SystemExit("make_addon_zip: addon/walktune/_build_info.py is missing; rebuild the target _native")
-    if "walktune/blender_manifest.toml" not in names:
+    if "blender_manifest.toml" not in names:
         raise SystemExit("make_addon_zip: addon/walktune/blender_manifest.toml is missing")
+
+
+def extension_name(package_dir=PACKAGE_DIR):
+    """The file name `blender --command extension build --split-platforms` gives this package."""
+    import tomllib
+
+    path = os.path.join(package_dir, "blender_manifest.toml")
+    try:
+        with open(path, "rb") as f:
+            manifest = tomllib.load(f)
+        return "%s-%s-%s.zip" % (manifest["id"], manifest["version"], EXTENSION_PLATFORM.replace("-", "_"))
+    except (OSError, tomllib.TOMLDecodeError, KeyError) as exc:
+        raise SystemExit("make_addon_zip: %s: %s" % (path, exc)) from None
 
 
 def write_zip(output, files):
@@ -70,13 +90,19 @@ def write_zip(output, files):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="make_addon_zip.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("-o", "--output", default=DEFAULT_OUTPUT,
-                        help="zip to write (default out/walktune-addon.zip under the repository)")
+    parser.add_argument("--extension", action="store_true",
+                        help="build the Blender 4.2+ extension instead of the legacy add-on zip")
+    parser.add_argument("-o", "--output",
+                        help="zip to write (default out/walktune-addon.zip, or with --extension "
+                             "out/walktune-VERSION-linux_x64.zip, under the repository)")
     args = parser.parse_args(argv)
     if not os.path.isdir(PACKAGE_DIR):
         raise SystemExit("make_addon_zip: %s is not a folder" % PACKAGE_DIR)
-    files = package_files()
-    check_package(files)
+    top = "" if args.extension else "walktune"
+    files = package_files(top=top)
+    check_package(files, top)
+    if args.output is None:
+        args.output = os.path.join(REPO_ROOT, "out", extension_name()) if args.extension else DEFAULT_OUTPUT
     write_zip(args.output, files)
     size = os.path.getsize(args.output)
     print("make_addon_zip: wrote %s (%d files, %.1f MB)" % (args.output, len(files), size / 1e6))

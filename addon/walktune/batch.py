@@ -2,6 +2,11 @@
 
     blender -b [scene.blend] --python-exit-code 1 --python addon/walktune/batch.py -- <command> [options]
 
+or by a plain Python that has the ``bpy`` module (Blender 4.5, 5.0 ... as a wheel), with addon/ on
+its path; a first argument ending in .blend is the scene to open, as on Blender's command line:
+
+    python -m walktune.batch [scene.blend] <command> [options]
+
 Commands (``-- --help`` lists them, ``-- <command> --help`` their options):
     import CLIP.bvh [--scale S] [--save OUT.blend] [--json]
     tune [--armature NAME | --all] [--cycle K | --all-cycles] [--budget N] [--seed S] [--threads T]
@@ -24,19 +29,48 @@ import os
 import sys
 
 
-def _script_args(argv):
-    # Blender keeps its own arguments in sys.argv; the script's come after "--".
-    return argv[argv.index("--") + 1:] if "--" in argv else []
+def _script_args(argv, in_blender):
+    # Blender keeps its own arguments in sys.argv; the script's come after "--". A plain Python's
+    # sys.argv is the script and its arguments.
+    if in_blender:
+        return argv[argv.index("--") + 1:] if "--" in argv else []
+    return argv[1:]
+
+
+def _package():
+    """This add-on's package as already imported (an installed extension is ``bl_ext.<repository>.walktune``),
+    else imported from the folder this file sits in."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for module in list(sys.modules.values()):
+        path = getattr(module, "__file__", None)
+        if path and os.path.dirname(os.path.abspath(path)) == here and module.__name__.endswith("walktune"):
+            return module
+    addon_dir = os.path.dirname(here)
+    if addon_dir not in sys.path:
+        sys.path.insert(0, addon_dir)
+    import walktune
+
+    return walktune
 
 
 def main(argv=None):
-    """Runs one batch command; returns the process exit code."""
-    addon_dir = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    if addon_dir not in sys.path:
-        sys.path.insert(0, addon_dir)
-    from walktune.blender import batch_commands
+    """Runs the batch command(s); returns the process exit code."""
+    import importlib
 
-    return batch_commands.run(_script_args(sys.argv if argv is None else argv))
+    import bpy
+
+    # The Blender program runs scripts with its own path in bpy.app.binary_path; the module has none.
+    in_blender = bool(bpy.app.binary_path) and os.path.realpath(bpy.app.binary_path) != os.path.realpath(
+        sys.executable)
+    args = _script_args(sys.argv if argv is None else argv, in_blender)
+    package = _package()
+    batch_commands = importlib.import_module(package.__name__ + ".blender.batch_commands")
+    if not in_blender and args and args[0].endswith(".blend"):
+        status = batch_commands.open_scene(args[0])
+        if status:
+            return status
+        args = args[1:]
+    return batch_commands.run(args)
 
 
 if __name__ == "__main__":

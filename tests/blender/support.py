@@ -4,11 +4,14 @@ screenshot tools)."""
 
 import builtins
 import os
+import subprocess
 import sys
 
 import bpy
 import numpy as np
 import pytest
+
+import blender_cli
 
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ADDON_DIR = os.path.join(REPO_ROOT, "addon")
@@ -20,8 +23,33 @@ TOOLS_DIR = os.path.join(REPO_ROOT, "tools")
 if TOOLS_DIR not in sys.path:
     sys.path.append(TOOLS_DIR)
 
+BATCH = os.path.join(ADDON_DIR, "walktune", "batch.py")
+
+# A test that opens a window runs the Blender program under Xvfb; the bpy module cannot.
+needs_window = pytest.mark.skipif(blender_cli.is_module(),
+                                  reason="needs a window: the bpy module (Blender %s) has none" % bpy.app.version_string)
+
 # CMU cgspeed files: 1 unit = 1/0.45 inch.
 CMU_UNIT = 0.056444
+
+
+def blender(*args, blend=None, timeout=300, env=None):
+    """Runs a background Blender child (the program or, on the bpy module, blender_cli.py) with `args`."""
+    command = blender_cli.command("-b", *([blend] if blend else []), "--factory-startup", "--python-exit-code",
+                                  "1", *args)
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT, env=env)
+
+
+def batch(*args, blend=None, timeout=300, env=None):
+    """Runs walktune's batch commands `args` the way a pipeline does on this Blender: ``blender -b
+    [blend] --python batch.py -- args`` on the program, ``python -m walktune.batch [blend] args`` on
+    the bpy module."""
+    if not blender_cli.is_module():
+        return blender("--python", BATCH, "--", *args, blend=blend, timeout=timeout, env=env)
+    env = dict(os.environ if env is None else env)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (ADDON_DIR, env.get("PYTHONPATH")) if p)
+    command = [sys.executable, "-m", "walktune.batch", *([blend] if blend else []), *args]
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT, env=env)
 
 
 def data_file(name):

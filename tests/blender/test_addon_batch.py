@@ -1,7 +1,6 @@
 """The batch commands tune and library, and chains of commands, each run as one Blender process."""
 
 import os
-import subprocess
 
 import bpy
 
@@ -9,13 +8,8 @@ import support
 from test_addon_operators import write_walks
 from walktune.blender import clip_info, library_store, tuned_sets
 
-BATCH = os.path.join(support.ADDON_DIR, "walktune", "batch.py")
-
-
 def _batch(*args, timeout=300):
-    command = [bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1", "--python", BATCH,
-               "--", *args]
-    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=support.REPO_ROOT)
+    return support.batch(*args, timeout=timeout)
 
 
 def _check_pipeline_result(result, clips, lib, blend, cycles_each):

@@ -160,6 +160,7 @@ else:
 
     import support
 
+    @support.needs_window
     @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt install xvfb xauth)")
     def test_walk_tab_draws_and_a_modal_tune_cancels(tmp_path):
         import bpy

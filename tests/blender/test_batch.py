@@ -1,7 +1,5 @@
 """The headless entry point, run as its own Blender process like a pipeline would."""
 
-import os
-import subprocess
 
 import bpy
 import pytest
@@ -9,15 +7,9 @@ import pytest
 import support
 from walktune.blender import clip_info
 
-BATCH = os.path.join(support.ADDON_DIR, "walktune", "batch.py")
-
 
 def _batch(*args, blend=None, timeout=300):
-    command = [bpy.app.binary_path, "-b"]
-    if blend:
-        command.append(blend)
-    command += ["--factory-startup", "--python-exit-code", "1", "--python", BATCH, "--", *args]
-    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=support.REPO_ROOT)
+    return support.batch(*args, blend=blend, timeout=timeout)
 
 
 def _one_error_line(result):

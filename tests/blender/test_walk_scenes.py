@@ -11,7 +11,6 @@ the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shar
 
 import json
 import os
-import subprocess
 
 import bpy
 import numpy as np
@@ -22,7 +21,6 @@ from walktune import walk_checks
 from walktune.blender import rig_skeleton, walk_props
 
 GENERATE = os.path.join(support.REPO_ROOT, "sample_scenes", "generate.py")
-BATCH = os.path.join(support.ADDON_DIR, "walktune", "batch.py")
 SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path")
 FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
 # A CMU subject whose walks are not in the default library (its provenance lists subjects 2, 5, 7, 8, 143).
@@ -30,9 +28,7 @@ OTHER_SUBJECT_CLIP = "cmu_03_01_walk_uneven_terrain.bvh"
 
 
 def _blender(*args, blend=None, timeout=300):
-    command = [bpy.app.binary_path, "-b"] + ([blend] if blend else []) + ["--factory-startup",
-                                                                           "--python-exit-code", "1", *args]
-    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, cwd=support.REPO_ROOT)
+    return support.blender(*args, blend=blend, timeout=timeout)
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +43,7 @@ def scenes(tmp_path_factory):
 
 
 def _bake(blend, rig, path, out, *options):
-    run = _blender("--python", BATCH, "--", "bake", "--rig", rig, "--path", path, *options, "--save", str(out),
-                   blend=str(blend))
+    run = support.batch("bake", "--rig", rig, "--path", path, *options, "--save", str(out), blend=str(blend))
     assert run.returncode == 0, run.stdout + run.stderr
     assert "walktune bake: 100%" in run.stdout and "walktune bake: action " in run.stdout, run.stdout
     return run

@@ -524,6 +524,7 @@ else:
         assert walk_props.segments_of(bpy.data.objects["path"]) == SEGMENTS[:1]
         assert walk_props.stored_bake(bpy.data.objects["cmu_like"])["frame_count"] > 30
 
+    @support.needs_window
     @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt install xvfb xauth)")
     def test_path_walk_panel_and_footprints_draw_in_a_window(tmp_path):
         result_path = str(tmp_path / "ui.json")

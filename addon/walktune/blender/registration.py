@@ -6,6 +6,8 @@ points at them); some also export ``MENUS`` ((menu, draw function) pairs), ``POI
 handlers and the like, added last). Unregistering undoes it in reverse.
 """
 
+import atexit
+
 import bpy
 
 from . import (footprint_draw, import_bvh, library_ops, library_panel, panels, preferences, properties, tune_ops,
@@ -16,6 +18,7 @@ MODULES = (preferences, properties, walk_props, import_bvh, tune_ops, library_op
            library_panel, walk_panel, footprint_draw)
 
 _registered = []
+_exit_hook = []
 
 
 def _classes():
@@ -37,6 +40,11 @@ def register():
                 menu.append(draw)
         for module in MODULES:
             getattr(module, "add_handlers", lambda: None)()
+        # The bpy module of 4.5 hangs while Python shuts down when a class with a draw method (a
+        # panel, the preferences) is still registered; the Blender program unregisters add-ons itself.
+        if not bpy.app.binary_path and not _exit_hook:
+            atexit.register(unregister)
+            _exit_hook.append(unregister)
     except Exception:
         unregister()
         raise

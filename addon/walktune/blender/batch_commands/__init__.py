@@ -93,6 +93,25 @@ def operator_message(exc, fallback):
     return line[len("Error: "):] if line.startswith("Error: ") else line
 
 
+def open_scene(path):
+    """Opens the .blend a batch run starts from, when the Blender program did not (the bpy module);
+    returns the exit code: 0, or 2 with one line on stderr when it is not a readable .blend."""
+    import os
+
+    import bpy
+
+    if not os.path.isfile(path):
+        print("walktune batch: scene %r is not a file" % path, file=sys.stderr, flush=True)
+        return 2
+    try:
+        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path))
+    except RuntimeError as exc:
+        print("walktune batch: cannot open scene %r: %s" % (path, operator_message(exc, "not a .blend file")),
+              file=sys.stderr, flush=True)
+        return 2
+    return 0
+
+
 def run(argv):
     """Parses `argv` (the arguments after "--"), runs the command(s) and returns the exit code."""
     chain = []
@@ -108,9 +127,10 @@ def run(argv):
         return 2
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    import walktune
+    # The package by its own name: an installed extension is bl_ext.<repository>.walktune, not walktune.
+    from ... import register
 
-    walktune.register()
+    register()
     for args in chain:
         status = int(args._command.run(args))
         if status:
