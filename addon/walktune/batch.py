@@ -32,9 +32,9 @@ import sys
 def _script_args(argv, in_blender):
     # Blender keeps its own arguments in sys.argv; the script's come after "--". A plain Python's
     # sys.argv is the script and its arguments.
-    if in_blender:
-        return argv[argv.index("--") + 1:] if "--" in argv else []
-    return argv[1:]
+    if "--" in argv:
+        return argv[argv.index("--") + 1:]
+    return [] if in_blender else argv[1:]
 
 
 def _package():

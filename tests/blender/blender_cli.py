@@ -7,7 +7,8 @@ module has no such command line, so there the child is this file run by the same
     python blender_cli.py -b [scene.blend] [--factory-startup] [--python-exit-code N]
                           (--python FILE | --python-expr CODE) [-- ARGS...]
 
-It does what Blender does with those options: opens the file, runs the script with ``sys.argv``
+It does what Blender does with those options: loads the user's preferences (enabling their add-ons
+and extensions) unless told --factory-startup, opens the file, runs the script with ``sys.argv``
 holding everything (so the script finds its arguments after "--"), and exits with the script's
 ``sys.exit`` code, or N when the script raises. Options it does not know are an error (exit 2), so
 a test cannot silently run something else on the module than on the program.
@@ -71,6 +72,10 @@ def main(argv):
 
     if options["factory"]:
         bpy.ops.wm.read_factory_settings(use_empty=False)
+    else:
+        # The program starts with the user's preferences and the add-ons they enable; the module starts
+        # with neither until asked.
+        bpy.ops.wm.read_userpref()
     if options["blend"]:
         bpy.ops.wm.open_mainfile(filepath=options["blend"])
     sys.argv = [sys.executable, *argv]

@@ -13,7 +13,7 @@ import bpy
 import pytest
 
 import support
-from walktune.blender import library_store, preferences, tune_job, tune_ops, tuned_sets
+from walktune.blender import fcurves, library_store, preferences, tune_job, tune_ops, tuned_sets
 
 SKELETON = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
 BUDGET = 600  # Small: each tune takes a fraction of a second, enough to lower the error.
@@ -134,7 +134,7 @@ def test_preview_adds_an_action_beside_the_mocap_one(walk_clips):
     assert mocap.name in bpy.data.actions, "the MoCap Action was removed"
     assert preview.name == tune_ops.preview_action(obj).name
     # Two cycles of 33-ish frames, keyed on every frame.
-    frames = sorted({k.co[0] for fc in preview.fcurves for k in fc.keyframe_points})
+    frames = sorted({k.co[0] for fc in fcurves.action_fcurves(obj) for k in fc.keyframe_points})
     assert len(frames) >= 2 * 16
     hips = obj.pose.bones[0]
     bpy.context.scene.frame_set(int(frames[0]))

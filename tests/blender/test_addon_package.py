@@ -10,6 +10,7 @@ import zipfile
 
 import bpy
 
+import blender_cli
 import support
 from test_addon_operators import write_walks
 
@@ -25,7 +26,8 @@ def test_manifest_has_the_extension_fields():
     assert manifest["schema_version"] == "1.0.0"
     assert manifest["id"] == "walktune" and manifest["type"] == "add-on"
     assert manifest["version"] == walktune.__version__ == ".".join(map(str, walktune.bl_info["version"]))
-    assert manifest["blender_version_min"] == "4.2.0"
+    assert manifest["blender_version_min"] == "4.2.0" and manifest["blender_version_max"] == "5.1.0"
+    assert manifest["platforms"] == ["linux-x64"]
     assert manifest["license"] == ["SPDX:GPL-3.0-or-later"]
     assert manifest["permissions"]["files"]
     for key in ("name", "tagline", "maintainer"):
@@ -61,8 +63,10 @@ def test_zip_installs_as_an_addon_whose_preferences_are_the_defaults(tmp_path):
         print("FIT", json.dumps(fit))
     """) % {"root": str(tmp_path / "scripts"), "clip": clip}
     env = dict(os.environ, BLENDER_USER_SCRIPTS=str(tmp_path / "scripts"))
-    run = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
-                          "--python-expr", script], capture_output=True, text=True, env=env, timeout=120)
+    env.pop("PYTHONPATH", None)  # walktune must come from the installed zip, not from addon/.
+    run = subprocess.run(blender_cli.command("-b", "--factory-startup", "--python-exit-code", "1",
+                                             "--python-expr", script), capture_output=True, text=True, env=env,
+                         timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
     import json
 

@@ -22,7 +22,9 @@ _INTERPOLATION_VALUES = {"CONSTANT": 0, "LINEAR": 1, "BEZIER": 2}
 
 def uses_slotted_actions():
     """True when this Blender stores F-curves in slots/layers/channelbags (4.4 and newer)."""
-    return bpy.app.version >= (4, 4, 0) and hasattr(bpy.types.Action, "slots")
+    # RNA properties are not Python attributes of the class (hasattr on bpy.types.Action is False
+    # for them); its bl_rna lists them.
+    return bpy.app.version >= (4, 4, 0) and "slots" in bpy.types.Action.bl_rna.properties
 
 
 def bone_path_prefix(bone_name):

@@ -14,7 +14,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 
-from . import clip_info, preferences, tune_job, tuned_sets
+from . import clip_info, fcurves, preferences, tune_job, tuned_sets
 
 # What the running modal tune shows in the panel: {"armature", "cycle", "index", "count", "progress"}.
 # Module state rather than an ID property: it is transient and written many times a second.
@@ -275,14 +275,6 @@ MOCAP_ACTION = "walktune_mocap_action"
 PREVIEW_ACTION = "walktune_preview_action"
 
 
-def _assign(obj, action):
-    anim = obj.animation_data or obj.animation_data_create()
-    anim.action = action
-    slots = getattr(action, "slots", None)
-    if slots is not None and len(slots) and getattr(anim, "action_slot", None) is None:
-        anim.action_slot = slots[0]
-
-
 def mocap_action(obj):
     """The MoCap Action of `obj`, remembered the first time a preview replaces it on the object."""
     name = obj.get(MOCAP_ACTION)
@@ -417,7 +409,7 @@ class WALKTUNE_OT_show_action(bpy.types.Operator):
             current = mocap_action(obj)
             if current is not None:
                 obj[MOCAP_ACTION] = current.name
-        _assign(obj, action)
+        fcurves.assign_action(obj, action)
         return {'FINISHED'}
 
 
