@@ -40,5 +40,7 @@ for v in "${BPY_VERSIONS[@]}"; do
   if [[ "$have" != "$v".* ]] || ! "$venv/bin/python" -c 'import pytest, numpy' 2>/dev/null; then
     echo "walktune setup: pip install bpy==$v.* pytest numpy into $venv${have:+ (had bpy $have)}"
     "$venv/bin/python" -m pip install -q --disable-pip-version-check "bpy==$v.*" pytest numpy
+  else
+    echo "walktune setup: $venv has bpy $have"
   fi
 done
