@@ -73,11 +73,9 @@ def _max_position_difference(path, scale, every):
     (theirs,) = [o for o in bpy.data.objects if o.type == "ARMATURE"]
     _walktune(path, scale)
     ours = bpy.context.view_layer.objects.active
-    frame_count = len(ours.animation_data.action.fcurves[0].keyframe_points) if bpy.app.version < (5, 0, 0) else None
-    if frame_count is None:
-        from walktune.blender import clip_info
+    from walktune.blender import clip_info
 
-        frame_count = clip_info.load(ours)["frame_count"]
+    frame_count = clip_info.load(ours)["frame_count"]
     names = [b.name for b in ours.pose.bones]
     worst = 0.0
     scene = bpy.context.scene

@@ -54,7 +54,8 @@ def _material(name):
     if mat is None:
         mat = bpy.data.materials.new(name)
         mat.diffuse_color = COLORS[name]  # What Workbench shows (colour type Material).
-        mat.use_nodes = True
+        if mat.node_tree is None:  # Before 5.0 a new material has no node tree; 5.0 always makes one.
+            mat.use_nodes = True
         mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = COLORS[name]
     return mat
 
