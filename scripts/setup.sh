@@ -10,8 +10,8 @@ BUILD_DIR="${WALKTUNE_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(build-essential cmake ninja-build clang libclang-rt-14-dev blender libeigen3-dev libcgal-dev
           pybind11-dev googletest libgtest-dev python3-numpy python3-pytest python3-scipy python3-cmaes
           python3-matplotlib python3-venv xvfb xauth)
-# Blender releases tested as the bpy module; each is built for one Python (3.11 for these).
-BPY_VERSIONS=(${WALKTUNE_BPY_VERSIONS:-4.5 5.0})
+# Blender releases tested as the bpy module (scripts/bpy_versions).
+BPY_VERSIONS=(${WALKTUNE_BPY_VERSIONS:-$(grep -v '^#' "$ROOT/scripts/bpy_versions")})
 
 missing=()
 for p in "${PACKAGES[@]}"; do

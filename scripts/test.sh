@@ -70,11 +70,9 @@ blender_suite() {  # blender_suite LABEL VERSION COMMAND...: runs tests/blender/
 # Debian's Blender (the 3.x line, with a window under Xvfb), then each bpy module set up by setup.sh.
 debian_version="$(blender --version 2>/dev/null | sed -n 's/^Blender \([0-9]*\.[0-9]*\).*/\1/p' | head -1)"
 blender_suite "blender -b" "${debian_version:-3}" blender -b --factory-startup --python-exit-code 1 --python
-for venv in "$BUILD_DIR"/bpy-*/; do
-  venv="${venv%/}"
-  [ -x "$venv/bin/python" ] || continue
-  blender_suite "the bpy module, $(basename "$venv")" "${venv##*/bpy-}" \
-    env -u PYENV_VERSION -u PYENV_ROOT PYTHONPATH="$ROOT/addon" "$venv/bin/python"
+for v in ${WALKTUNE_BPY_VERSIONS:-$(grep -v '^#' "$ROOT/scripts/bpy_versions")}; do
+  blender_suite "the bpy module, build/bpy-$v" "$v" \
+    env -u PYENV_VERSION -u PYENV_ROOT PYTHONPATH="$ROOT/addon" "$BUILD_DIR/bpy-$v/bin/python"
 done
 
 echo "=== the stepping-stone bake compared across Blender ${cross_versions[*]}"

@@ -53,15 +53,19 @@ def _package():
     return walktune
 
 
+def _in_blender():
+    """True inside the Blender program, False in a plain Python with the bpy module."""
+    import bpy
+
+    # The program runs scripts with its own path in bpy.app.binary_path; the module has none.
+    return bool(bpy.app.binary_path) and os.path.realpath(bpy.app.binary_path) != os.path.realpath(sys.executable)
+
+
 def main(argv=None):
     """Runs the batch command(s); returns the process exit code."""
     import importlib
 
-    import bpy
-
-    # The Blender program runs scripts with its own path in bpy.app.binary_path; the module has none.
-    in_blender = bool(bpy.app.binary_path) and os.path.realpath(bpy.app.binary_path) != os.path.realpath(
-        sys.executable)
+    in_blender = _in_blender()
     args = _script_args(sys.argv if argv is None else argv, in_blender)
     package = _package()
     batch_commands = importlib.import_module(package.__name__ + ".blender.batch_commands")
@@ -74,4 +78,12 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    if _in_blender():
+        sys.exit(status)
+    # The bpy module hangs (4.5) or crashes (4.2) in Python's shut-down while add-on classes are
+    # registered (the user's enabled add-ons among them), so a plain Python leaves without it, as the
+    # Blender program does; every file the commands wrote is closed and renamed into place by now.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)

@@ -99,4 +99,9 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    status = main(sys.argv[1:])
+    # As Blender does on exit, and as run.py does: not through Python's shut-down, which the bpy
+    # module of 4.5 hangs in (and 4.2 crashes in) while add-on classes are registered.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)

@@ -106,14 +106,13 @@ def _chain_in_installed_extension(extension, tmp_path, clips, *tune_options):
     # What a pipeline on this Blender runs: the installed add-on's batch.py, with the add-on enabled from
     # the user's preferences (package bl_ext.user_default.walktune) and no second copy imported.
     script = textwrap.dedent("""
-        import runpy, sys
+        import importlib.util, sys
         name = "bl_ext.%(repo)s.walktune"
         assert name in sys.modules, "the installed extension is not enabled on start-up"
-        try:
-            runpy.run_path(%(batch)r, run_name="__main__")
-            code = 0
-        except SystemExit as exc:
-            code = exc.code
+        spec = importlib.util.spec_from_file_location("walktune_batch", %(batch)r)
+        batch = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(batch)
+        code = batch.main(sys.argv)
         assert "walktune" not in sys.modules, "batch.py imported a second walktune beside " + name
         print("CHAIN EXIT", code)
         sys.exit(code)
