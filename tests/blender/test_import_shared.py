@@ -30,8 +30,19 @@ def test_quaternion_mode_equals_the_bundled_importer():
     frames = range(1, clip_info.load(ours)["frame_count"] + 1, 7)
     heads = support.world_heads([ours, theirs], frames, bones)
     assert np.abs(heads[ours.name] - heads[theirs.name]).max() <= 1e-4
-    # Same bones (rest matrices, tails) and so the same keys, curve for curve.
+    # Same bones (rest matrices, tails) and so the same keys, curve for curve. Except, from 4.5 on (the
+    # versions tested after 3.4), where the bundled importer now ends a bone with several children at
+    # its head plus the mean of their offsets, not at that mean alone: walktune keeps 3.4's rule on every
+    # version, so a clip imports to the same armature everywhere (docs/addon.md). Those bones' rest
+    # orientations and channels, and the channels of their children (relative to that rest), are
+    # compared on 3.4 only.
+    changed_rule = set()
+    if bpy.app.version >= (4, 5, 0):
+        changed_rule = {b.name for b in ours.data.bones if len(b.children) > 1}
+        assert changed_rule, "the clip has no bone with several children"
     for name in bones:
+        if name in changed_rule:
+            continue
         np.testing.assert_allclose(np.array(ours.data.bones[name].matrix_local),
                                    np.array(theirs.data.bones[name].matrix_local), atol=1e-5)
         np.testing.assert_allclose(ours.data.bones[name].tail_local, theirs.data.bones[name].tail_local, atol=1e-5)
@@ -43,6 +54,9 @@ def test_quaternion_mode_equals_the_bundled_importer():
     assert set(ours_curves) == set(theirs_curves)
     collapsed = 0
     for key, curve in ours_curves.items():
+        bone = ours.data.bones[key[0].split('"')[1]]
+        if bone.name in changed_rule or (bone.parent is not None and bone.parent.name in changed_rule):
+            continue
         theirs_keys = np.array([k.co for k in theirs_curves[key].keyframe_points])
         if len(curve.keyframe_points) == 1:
             # A still channel keyed once: the bundled importer's keys all hold that one value.
