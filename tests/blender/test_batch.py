@@ -89,3 +89,17 @@ def test_help_lists_the_import_command():
     assert "import" in result.stdout
     result = _batch("import", "--help", timeout=120)
     assert result.returncode == 0 and "--scale" in result.stdout and "--save" in result.stdout
+
+
+def test_a_scene_the_module_cannot_open_exits_2_with_one_line(tmp_path, capsys):
+    # `python -m walktune.batch SCENE.blend ...` opens the scene itself (the Blender program opens it
+    # before the script runs); what it cannot open is an argument error.
+    from walktune.blender import batch_commands
+
+    assert batch_commands.open_scene(str(tmp_path / "missing.blend")) == 2
+    not_blend = tmp_path / "text.blend"
+    not_blend.write_text("not a blend file")
+    assert batch_commands.open_scene(str(not_blend)) == 2
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("walktune batch")]
+    assert len(lines) == 2 and "missing.blend" in lines[0] and "is not a file" in lines[0]
+    assert "cannot open scene" in lines[1] and "text.blend" in lines[1]
