@@ -19,6 +19,10 @@ TOOLS_DIR = os.path.join(REPO_ROOT, "tools")
 # Appended, so nothing in tools/ shadows a module of the tests or of Python.
 if TOOLS_DIR not in sys.path:
     sys.path.append(TOOLS_DIR)
+# tests/ itself, for the reference math shared with the bpy-free tests (pose_reference.py).
+TESTS_DIR = os.path.join(REPO_ROOT, "tests")
+if TESTS_DIR not in sys.path:
+    sys.path.append(TESTS_DIR)
 
 # CMU cgspeed files: 1 unit = 1/0.45 inch.
 CMU_UNIT = 0.056444

@@ -1,10 +1,11 @@
-"""The numpy pose math against mathutils, which Blender itself uses."""
+"""The numpy rotation and pose math against mathutils and Blender's bone formula."""
 
 import numpy as np
 import pytest
 from mathutils import Euler, Quaternion
 
-from walktune.blender import pose_channels
+from pose_reference import basis_channels, forward_kinematics
+from walktune import rotations
 
 
 def _random_rotations(count, seed=3):
@@ -15,17 +16,17 @@ def _random_rotations(count, seed=3):
 
 def test_quaternion_matrix_round_trip_matches_mathutils():
     q = _random_rotations(50)
-    m = pose_channels.quaternions_to_matrices(q)
+    m = rotations.quaternions_to_matrices(q)
     for qi, mi in zip(q, m):
         np.testing.assert_allclose(mi, np.array(Quaternion(qi).to_matrix()), atol=1e-6)
-    back = pose_channels.matrices_to_quaternions(m)
+    back = rotations.matrices_to_quaternions(m)
     np.testing.assert_allclose(np.abs(np.einsum("ik,ik->i", back, q)), 1.0, atol=1e-12)
 
 
-@pytest.mark.parametrize("mode", pose_channels.EULER_MODES)
+@pytest.mark.parametrize("mode", rotations.EULER_MODES)
 def test_euler_angles_rebuild_the_matrix_in_blender_convention(mode):
-    m = pose_channels.quaternions_to_matrices(_random_rotations(200))
-    angles = pose_channels.matrices_to_eulers(m[:, None], mode)[:, 0]
+    m = rotations.quaternions_to_matrices(_random_rotations(200))
+    angles = rotations.matrices_to_eulers(m[:, None], mode)[:, 0]
     for a, mi in zip(angles, m):
         np.testing.assert_allclose(np.array(Euler(a, mode).to_matrix()), mi, atol=1e-5)
 
@@ -33,33 +34,18 @@ def test_euler_angles_rebuild_the_matrix_in_blender_convention(mode):
 def test_euler_tracks_are_unwrapped():
     yaw = np.linspace(0.0, 6 * np.pi, 100)
     m = np.array([np.array(Euler((0.0, 0.0, a), 'XYZ').to_matrix()) for a in yaw])
-    angles = pose_channels.matrices_to_eulers(m, 'XYZ')
+    angles = rotations.matrices_to_eulers(m, 'XYZ')
     np.testing.assert_allclose(angles[:, 2], yaw, atol=1e-5)
 
 
 def test_continuous_quaternions_stay_in_one_hemisphere():
     q = _random_rotations(100)
     q[1::2] *= -1.0
-    c = pose_channels.continuous_quaternions(q[:, None])[:, 0]
+    c = rotations.continuous_quaternions(q[:, None])[:, 0]
     assert np.all(np.abs(np.abs(np.einsum("ik,ik->i", c, q)) - 1.0) < 1e-12)
     # Consecutive random rotations still jump, but never by the sign alone.
     flipped = np.einsum("ik,ik->i", c[1:], c[:-1]) < 0
     assert not flipped.any()
-
-
-def _fk(parents, translations, rotations):
-    """World positions and rotations (frames, joints) from local T(t) * R(q), as the core's FK."""
-    frames, joints = translations.shape[:2]
-    local = pose_channels.quaternions_to_matrices(rotations)
-    pos = np.empty((frames, joints, 3))
-    rot = np.empty((frames, joints, 3, 3))
-    for j, p in enumerate(parents):
-        if p < 0:
-            pos[:, j], rot[:, j] = translations[:, j], local[:, j]
-        else:
-            pos[:, j] = pos[:, p] + np.einsum("fab,fb->fa", rot[:, p], translations[:, j])
-            rot[:, j] = rot[:, p] @ local[:, j]
-    return pos, rot
 
 
 @pytest.mark.parametrize("with_rest_rotations", [False, True])
@@ -73,13 +59,13 @@ def test_basis_reproduces_the_world_pose_through_blenders_bone_formula(with_rest
     translations = np.repeat(rest_t[None], frames, axis=0)
     moving = [0, 3]  # Joints with position channels.
     translations[:, moving] += rng.normal(size=(frames, len(moving), 3))
-    local_q = pose_channels.quaternion_multiply(rest_q[None], pose_q)
-    world_pos, world_rot = _fk(parents, translations, local_q)
-    rest_heads, rest_rot = pose_channels.rest_world(parents, rest_t, rest_q)
-    bone = pose_channels.quaternions_to_matrices(_random_rotations(joints, seed=13))  # Any bone rolls.
+    local_q = rotations.quaternion_multiply(rest_q[None], pose_q)
+    world_pos, world_rot = forward_kinematics(parents, translations, local_q)
+    rest_heads, rest_rot = rotations.rest_world(parents, rest_t, rest_q)
+    bone = rotations.quaternions_to_matrices(_random_rotations(joints, seed=13))  # Any bone rolls.
 
-    locations, basis_q = pose_channels.basis_channels(parents, translations, pose_q, rest_t, rest_rot, bone, moving)
-    basis_rot = pose_channels.quaternions_to_matrices(basis_q)
+    locations, basis_q = basis_channels(parents, translations, pose_q, rest_t, rest_rot, bone, moving)
+    basis_rot = rotations.quaternions_to_matrices(basis_q)
 
     def rest4(j):
         m = np.eye(4)
@@ -98,11 +84,3 @@ def test_basis_reproduces_the_world_pose_through_blenders_bone_formula(with_rest
             np.testing.assert_allclose(pose[j][:3, 3], world_pos[f, j], atol=1e-9)
             expected = world_rot[f, j] @ rest_rot[j].T @ bone[j]
             np.testing.assert_allclose(pose[j][:3, :3], expected, atol=1e-9)
-
-
-@pytest.mark.parametrize("mode", pose_channels.EULER_MODES)
-def test_quaternion_eulers_equal_matrix_eulers(mode):
-    q = _random_rotations(300, seed=5)[:, None]
-    np.testing.assert_allclose(pose_channels.quaternions_to_eulers(q, mode),
-                               pose_channels.matrices_to_eulers(pose_channels.quaternions_to_matrices(q), mode),
-                               atol=1e-9)

@@ -10,7 +10,7 @@ import pytest
 
 import support
 from walktune.blender import rig_skeleton
-from walktune.blender.pose_channels import quaternions_to_matrices
+from walktune.rotations import quaternions_to_matrices
 from walktune.blender.rig_skeleton import RigError, RigSkeleton
 
 CMU_LIKE = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")

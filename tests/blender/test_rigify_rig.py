@@ -14,7 +14,7 @@ from mathutils import Matrix
 import rigify_fixture
 import support
 from walktune.blender import rigify_rig, walk_bake
-from walktune.blender.pose_channels import quaternions_to_matrices
+from walktune.rotations import quaternions_to_matrices
 from walktune.blender.rig_skeleton import KIND_RIGIFY_GENERATED, RigError
 from walktune.native import _native
 

@@ -9,7 +9,8 @@ import pytest
 
 import support
 from walktune.blender import fcurves, rig_skeleton, walk_bake
-from walktune.blender import pose_channels as pc
+from pose_reference import forward_kinematics
+from walktune.rotations import matrices_to_quaternions, quaternion_multiply
 from walktune.blender.walk_bake import BakeError
 from walktune.native import _native
 
@@ -198,18 +199,9 @@ class _MotionClip:
         self.rotations, self.translations = rotations, translations
 
     def model_transforms(self):
-        frames, joints = self.rotations.shape[:2]
-        rest = pc.quaternions_to_matrices(self.rest_rotations)
-        pose = pc.quaternions_to_matrices(self.rotations)
-        pos, rot = np.zeros((frames, joints, 3)), np.zeros((frames, joints, 3, 3))
-        for j, par in enumerate(self.parents):
-            local = rest[j][None] @ pose[:, j]
-            if par < 0:
-                pos[:, j], rot[:, j] = self.translations[:, j], local
-            else:
-                pos[:, j] = pos[:, par] + np.einsum("fab,fb->fa", rot[:, par], self.translations[:, j])
-                rot[:, j] = rot[:, par] @ local
-        return pos, pc.matrices_to_quaternions(rot)
+        local = quaternion_multiply(np.asarray(self.rest_rotations)[None], self.rotations)
+        pos, rot = forward_kinematics(self.parents, self.translations, local)
+        return pos, matrices_to_quaternions(rot)
 
     def model_positions(self):
         return self.model_transforms()[0]

@@ -22,6 +22,10 @@ SHARED_SKIP_MESSAGE = ("shared MoCap folder not found (expected ../shared/mocap 
 
 if ADDON_DIR not in sys.path:
     sys.path.insert(0, ADDON_DIR)
+# tests/ itself, for the reference math shared with the Blender-side tests (pose_reference.py).
+TESTS_DIR = os.path.join(REPO_ROOT, "tests")
+if TESTS_DIR not in sys.path:
+    sys.path.append(TESTS_DIR)
 
 
 def fixture_path(*parts):

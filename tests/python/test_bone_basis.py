@@ -1,24 +1,14 @@
-"""The native bone-basis job against the numpy reference in walktune.blender.pose_channels."""
-
-import importlib.util
-import os
+"""The native bone-basis job against the numpy reference in tests/pose_reference.py."""
 
 import numpy as np
 import pytest
 
 from walktune.native import _native
+from walktune.pose_channels import bone_frames
+from walktune.rotations import (continuous_quaternions, matrices_to_eulers, quaternion_multiply,
+                                quaternions_to_matrices)
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
-
-
-def _pose_channels():
-    # pose_channels needs numpy only; load it by path so that the bpy layer's package is not imported.
-    path = os.path.join(ROOT, "addon", "walktune", "blender", "pose_channels.py")
-    spec = importlib.util.spec_from_file_location("walktune_pose_channels_for_test", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from pose_reference import basis_channels
 
 
 def _random_rotations(rng, shape):
@@ -28,7 +18,6 @@ def _random_rotations(rng, shape):
 
 @pytest.mark.parametrize("mode", ["QUATERNION", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
 def test_native_basis_matches_numpy_reference(mode):
-    pc = _pose_channels()
     rng = np.random.default_rng(7)
     frames, joints = 50, 5
     # Smoothly varying poses (random walk) so that unwrapping and hemisphere flips both matter.
@@ -38,22 +27,22 @@ def test_native_basis_matches_numpy_reference(mode):
     rotations = np.empty_like(steps)
     rotations[0] = _random_rotations(rng, (joints,))
     for f in range(1, frames):
-        rotations[f] = pc.quaternion_multiply(rotations[f - 1], steps[f])
+        rotations[f] = quaternion_multiply(rotations[f - 1], steps[f])
     rotations[1::7] *= -1.0  # Same rotations, other sign: the keys must still be continuous.
-    bone_rest = pc.quaternions_to_matrices(_random_rotations(rng, (joints,)))
-    rest_world = pc.quaternions_to_matrices(_random_rotations(rng, (joints,)))
-    to_bone = pc.bone_frames(bone_rest, rest_world)
+    bone_rest = quaternions_to_matrices(_random_rotations(rng, (joints,)))
+    rest_world = quaternions_to_matrices(_random_rotations(rng, (joints,)))
+    to_bone = bone_frames(bone_rest, rest_world)
 
     native = _native.bone_basis(rotations, to_bone, [mode] * joints)
     assert native.shape == (frames, joints, 4) and native.dtype == np.float32
 
-    _, basis_q = pc.basis_channels([-1] * joints, np.zeros((frames, joints, 3)), rotations,
-                                   np.zeros((joints, 3)), rest_world, bone_rest, [])
+    _, basis_q = basis_channels([-1] * joints, np.zeros((frames, joints, 3)), rotations,
+                                np.zeros((joints, 3)), rest_world, bone_rest, [])
     if mode == "QUATERNION":
-        expected = pc.continuous_quaternions(basis_q)
+        expected = continuous_quaternions(basis_q)
         np.testing.assert_allclose(native, expected, atol=2e-6)
     else:
-        expected = pc.quaternions_to_eulers(basis_q, mode)
+        expected = matrices_to_eulers(quaternions_to_matrices(basis_q), mode)
         np.testing.assert_allclose(native[..., :3], expected, atol=2e-5)
         assert np.all(native[..., 3] == 0.0)
 

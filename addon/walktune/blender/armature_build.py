@@ -13,11 +13,11 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-from . import pose_channels
+from .. import rotations
 
 # Rotation modes offered by the importer, as in the bundled importer. NATIVE keeps each joint's own
 # channel order from the file.
-ROTATION_MODES = ("QUATERNION", "NATIVE") + pose_channels.EULER_MODES
+ROTATION_MODES = ("QUATERNION", "NATIVE") + rotations.EULER_MODES
 
 
 class BuiltArmature:
@@ -112,7 +112,7 @@ def build_armature(context, name, clip, rotate_mode, created):
     raw = clip.raw
     unit_scale = float(clip.unit_scale)
     conversion = np.asarray(clip.axis_conversion, dtype=np.float64)
-    heads, rest_rotations = pose_channels.rest_world(parents, clip.rest_translations, clip.rest_rotations)
+    heads, rest_rotations = rotations.rest_world(parents, clip.rest_translations, clip.rest_rotations)
     tails, padded = bone_tails(parents, heads, rest_rotations, list(clip.has_end_site),
                                np.asarray(clip.end_sites, dtype=np.float64), unit_scale,
                                conversion @ np.array([0.0, 1.0, 0.0]))

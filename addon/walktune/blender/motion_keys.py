@@ -8,7 +8,8 @@ native BoneBasisJob, locations with numpy in pose_channels), then written curve 
 import bpy
 import numpy as np
 
-from . import fcurves, pose_channels
+from .. import pose_channels
+from . import fcurves
 
 
 def key_times(frame_count, frame_start, time_scale=1.0):
@@ -36,7 +37,7 @@ def write_motion(built, clip, action_name, times, created, still_channels_one_ke
     writer = fcurves.ActionWriter(built.obj, action_name)
     created.append(writer.action)
     # The rotations of every bone on every frame are the importer's hot loop: the core computes them
-    # (the same math as pose_channels.basis_channels + quaternions_to_eulers, which tests compare).
+    # (the same math as tests/pose_reference.py's basis_channels, which tests compare).
     from ..native import _native
 
     to_bone = pose_channels.bone_frames(built.bone_rest, built.rest_rotations)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..native import _native
 from .fcurves import path_is_of_bone
-from .pose_channels import matrices_to_quaternions
+from ..rotations import matrices_to_quaternions
 
 # The kinds of RigSkeleton: a plain armature keyed bone by bone, or a rig whose controls are keyed.
 KIND_ARMATURE = "armature"

@@ -33,8 +33,8 @@ import numpy as np
 
 from ..native import _native
 from .fcurves import bone_path_prefix
-from .pose_channels import (continuous_quaternions, matrices_to_eulers, matrices_to_quaternions,
-                            quaternions_to_matrices)
+from ..rotations import (axis_angles, continuous_quaternions, matrices_to_eulers, matrices_to_quaternions,
+                         quaternions_to_matrices)
 from .rig_skeleton import (KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object, check_walk_fits,
                            map_roles_or_fail)
 
@@ -287,17 +287,6 @@ def _set_basis(arrays, control, basis):
     for prop, values in _channel_values(control, basis[None]):
         arrays.values[prop][control.index] = values[0]
     arrays.values["scale"][control.index] = 1.0
-
-
-def _axis_angles(q):
-    """(F, 4) continuous unit quaternions -> (F, 4) (angle, x, y, z), continuous where q is."""
-    q = np.asarray(q, dtype=np.float64)
-    w = np.clip(q[:, 0], -1.0, 1.0)
-    v = q[:, 1:]
-    s = np.linalg.norm(v, axis=1)
-    angle = 2.0 * np.arctan2(s, w)
-    axis = np.where(s[:, None] > 1e-12, v / np.maximum(s, 1e-12)[:, None], np.array([0.0, 1.0, 0.0]))
-    return np.concatenate([angle[:, None], axis], axis=1)
 
 
 class _RigState:
@@ -756,7 +745,7 @@ def _channel_values(control, bases):
     if control.mode == 'QUATERNION':
         out.append(("rotation_quaternion", continuous_quaternions(matrices_to_quaternions(rotation))))
     elif control.mode == 'AXIS_ANGLE':
-        out.append(("rotation_axis_angle", _axis_angles(continuous_quaternions(matrices_to_quaternions(rotation)))))
+        out.append(("rotation_axis_angle", axis_angles(continuous_quaternions(matrices_to_quaternions(rotation)))))
     else:
         out.append(("rotation_euler", matrices_to_eulers(rotation, control.mode)))
     return out

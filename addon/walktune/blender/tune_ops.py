@@ -298,7 +298,8 @@ def preview_action(obj):
 
 
 def _built_from_object(obj, clip):
-    from . import armature_build, pose_channels
+    from . import armature_build
+    from .. import rotations
 
     import numpy as np
 
@@ -309,7 +310,7 @@ def _built_from_object(obj, clip):
         raise OperatorFailed("%s lacks bones for the clip's joints %s; re-import the clip"
                              % (obj.name, ", ".join(missing[:3])))
     parents = [int(p) for p in clip.parents]
-    heads, rest_rotations = pose_channels.rest_world(parents, clip.rest_translations, clip.rest_rotations)
+    heads, rest_rotations = rotations.rest_world(parents, clip.rest_translations, clip.rest_rotations)
     bone_rest = np.array([np.array(bones[n].matrix_local.to_3x3()) for n in names])
     has_location = np.array([any(c.lower().endswith("position") for c in chans) for chans in clip.raw.channels])
     modes = [obj.pose.bones[n].rotation_mode for n in names]

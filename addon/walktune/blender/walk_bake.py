@@ -22,7 +22,8 @@ import bpy
 import numpy as np
 
 from ..native import _native
-from . import fcurves, pose_channels
+from ..rotations import axis_angles, matrices_to_quaternions, quaternions_to_matrices
+from . import fcurves
 from .rig_skeleton import (KIND_ARMATURE, KIND_RIGIFY_GENERATED, RigError, RigSkeleton, check_armature_object,
                            check_walk_fits)
 
@@ -128,19 +129,6 @@ def _check_walk(obj, walk_clip, rig):
             raise BakeError("armature '%s': the walk's %s are not all finite" % (obj.name, label))
 
 
-def _axis_angles(q):
-    """(F, 4) continuous unit quaternions -> (F, 4) axis-angle (angle, x, y, z) as Blender stores it."""
-    w = np.clip(q[:, 0], -1.0, 1.0)
-    v = q[:, 1:]
-    norm = np.linalg.norm(v, axis=1)
-    angle = 2.0 * np.arctan2(norm, w)
-    axis = np.zeros_like(v)
-    axis[:, 1] = 1.0   # Blender's own axis for a zero rotation (0, 0, 1, 0).
-    moving = norm > 1e-12
-    axis[moving] = v[moving] / norm[moving, None]
-    return np.concatenate([angle[:, None], axis], axis=1)
-
-
 def _animated_paths(action, slot=None):
     if action is None:
         return set()
@@ -160,9 +148,9 @@ def armature_channels(obj, walk_clip, rig, previous_action=None, animated_elsewh
     translations = np.asarray(walk_clip.translations, dtype=np.float64)  # (F, J, 3)
     joint_count = rotations.shape[1]
     rest_t = np.asarray(rig.clip.rest_translations, dtype=np.float64)
-    rest_local = pose_channels.quaternions_to_matrices(rig.clip.rest_rotations)   # (J, 3, 3)
+    rest_local = quaternions_to_matrices(rig.clip.rest_rotations)   # (J, 3, 3)
     _, rest_world_q = rig.clip.model_transforms()
-    rest_world = pose_channels.quaternions_to_matrices(rest_world_q[0])           # bone rest, (J, 3, 3)
+    rest_world = quaternions_to_matrices(rest_world_q[0])           # bone rest, (J, 3, 3)
 
     bones = obj.data.bones
     pose_bones = obj.pose.bones
@@ -183,9 +171,9 @@ def armature_channels(obj, walk_clip, rig, previous_action=None, animated_elsewh
     # is B^T * W (W its world rotation) instead of the local pose rotation.
     if any(hinge):
         _, world_q = walk_clip.model_transforms()
-        world_rot = pose_channels.quaternions_to_matrices(world_q[:, hinge])
+        world_rot = quaternions_to_matrices(world_q[:, hinge])
         basis = np.swapaxes(rest_world[hinge], -1, -2)[None] @ world_rot
-        rotations[:, hinge] = pose_channels.matrices_to_quaternions(basis)
+        rotations[:, hinge] = matrices_to_quaternions(basis)
 
     modes = []
     for name in rig.bone_names:
@@ -204,7 +192,7 @@ def armature_channels(obj, walk_clip, rig, previous_action=None, animated_elsewh
             channels.append((prefix + ".rotation_quaternion", 4, name, basis[:, j, :4]))
         elif mode == "AXIS_ANGLE":
             quats = np.asarray(basis[:, j, :4], dtype=np.float64)
-            channels.append((prefix + ".rotation_axis_angle", 4, name, _axis_angles(quats)))
+            channels.append((prefix + ".rotation_axis_angle", 4, name, axis_angles(quats)))
         else:
             channels.append((prefix + ".rotation_euler", 3, name, basis[:, j, :3]))
 

@@ -34,49 +34,15 @@ def rest_height_m(clip):
     """
     import numpy as np
 
-    parents = clip.parents
-    offsets = clip.rest_translations
-    rest_rot = clip.rest_rotations
-    ends = clip.end_sites
-    has_end = clip.has_end_site
-    count = len(parents)
-    if count == 0:
+    from ..rotations import rest_world
+
+    if len(clip.parents) == 0:
         return 0.0
-    pos = np.zeros((count, 3))
-    rot = np.zeros((count, 4))
-    for j in range(count):
-        p = parents[j]
-        if p < 0:
-            pos[j] = offsets[j]
-            rot[j] = rest_rot[j]
-        else:
-            pos[j] = pos[p] + _rotate(rot[p], offsets[j])
-            rot[j] = _quat_mul(rot[p], rest_rot[j])
-    points = [pos]
-    tips = [pos[j] + _rotate(rot[j], ends[j]) for j in range(count) if has_end[j]]
-    if tips:
-        points.append(np.array(tips))
-    z = np.concatenate(points)[:, 2]
+    heads, rots = rest_world(clip.parents, clip.rest_translations, clip.rest_rotations)
+    has_end = np.asarray(clip.has_end_site, dtype=bool)
+    tips = heads[has_end] + np.einsum("jab,jb->ja", rots[has_end], np.asarray(clip.end_sites)[has_end])
+    z = np.concatenate([heads, tips])[:, 2]
     return float(z.max() - z.min())
-
-
-def _quat_mul(a, b):
-    import numpy as np
-
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw])
-
-
-def _rotate(q, v):
-    import numpy as np
-
-    w, u = q[0], np.asarray(q[1:])
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
 
 
 def _role_names(roles, names):

@@ -290,6 +290,8 @@ TEST(GaitLibraryIndex, NaturalNeighbourDiffersFromBarycentricInside) {
     LibraryQueryResult r;
     QueryGaitLibrary(index, c.x(), c.y(), InterpolationMethod::kNaturalNeighbor, &r);
     if (r.weights.size() > 3) ++more_than_three;
+    // Inside the hull CGAL always answers; a fallback to the triangle would be reported by this flag.
+    EXPECT_FALSE(r.has(kQueryNaturalFellBack));
   }
   EXPECT_GT(more_than_three, 0);
 }

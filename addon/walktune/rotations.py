@@ -1,15 +1,9 @@
-"""Pose-bone channels (location, rotation) for every frame of a clip, vectorised over frames.
+"""Rotation and rest-pose FK math of the Python side, vectorised with numpy (no bpy, no core).
 
-This module needs numpy only (no bpy), so its math is testable outside Blender. Blender stores a pose
-bone's animation relative to the bone's rest matrix: its armature-space pose matrix is
-
-    P_j = P_parent * Rest_parent^-1 * Rest_j * Basis_j,
-
-so for the joint's world rotation G_j (and G_rest_j at rest), bone rest orientation B_j and
-D = G * G_rest^T the basis rotation is  B_j^T * D_parent^T * D_j * B_j , the conjugation Blender's
-bundled BVH importer does per key. With the core's local transforms (T(t) * R(rest * pose)) the
-parent terms cancel: D_parent^T * D_j = G_rest_j * pose_j * G_rest_j^T, so the basis needs only the
-local pose and per-joint constants, no forward kinematics, and is done for all frames at once.
+Quaternions are (..., 4) arrays w, x, y, z; matrices (..., 3, 3) act on column vectors. The core does
+the per-frame work (FK, bone bases); this module holds what the Python side still computes itself:
+conversions between quaternions, matrices, Euler angles and axis-angle for the keys Blender stores,
+and the forward kinematics of a rest pose.
 """
 
 import numpy as np
@@ -162,6 +156,15 @@ def rest_world(parents, rest_translations, rest_rotations):
     return heads, rots
 
 
+def quaternion_rotate(q, v):
+    """(..., 3) vectors v rotated by (..., 4) unit quaternions q (broadcasting)."""
+    # v + 2 w (u x v) + 2 u x (u x v), u the vector part.
+    q = np.asarray(q, dtype=np.float64)
+    u = q[..., 1:]
+    t = 2.0 * np.cross(u, v)
+    return v + q[..., :1] * t + np.cross(u, t)
+
+
 def quaternion_multiply(a, b):
     """Hamilton product a * b of (..., 4) quaternions w, x, y, z (broadcasting)."""
     aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
@@ -172,75 +175,16 @@ def quaternion_multiply(a, b):
                      aw * bz + ax * by - ay * bx + az * bw], axis=-1)
 
 
-def bone_frames(bone_rest, rest_world_rotations):
-    """M_j = B_j^T * G_rest_j (J, 3, 3): conjugating a local pose rotation by it gives the basis."""
-    bone_rest = np.asarray(bone_rest, dtype=np.float64)
-    return np.ascontiguousarray(np.swapaxes(bone_rest, -1, -2) @ np.asarray(rest_world_rotations, dtype=np.float64))
-
-
-def basis_channels(parents, translations, rotations, rest_translations, rest_world_rotations, bone_rest,
-                   location_joints):
-    """Basis rotations (F, J, 4 quaternions) of every bone and basis locations of some joints.
-
-    translations (F, J, 3) and rotations (F, J, 4) are the joints' local pose (the core's Motion:
-    local transform = T(translation) * R(rest_rotation * rotation)); rest_translations (J, 3) the
-    local rest offsets, rest_world_rotations (J, 3, 3) the joints' world rest rotations, bone_rest
-    (J, 3, 3) each bone's rest orientation (Bone.matrix_local). Returns (locations (F, L, 3) for the
-    L joints in `location_joints`, rotations (F, J, 4)).
-
-    With M_j = B_j^T * G_rest_j the world terms cancel (see the module docstring):
-        R_basis = M_j * rotation_j * M_j^T,
-        L_basis = B_j^T * G_rest_parent * (translation_j - rest_translation_j),
-    so no forward kinematics is needed and every product is one per joint, not per frame.
-    """
-    parents = np.asarray(parents, dtype=np.int64)
-    bone_rest = np.asarray(bone_rest, dtype=np.float64)
-    rest_world_rotations = np.asarray(rest_world_rotations, dtype=np.float64)
-    to_bone = np.swapaxes(bone_rest, -1, -2) @ rest_world_rotations             # M_j, (J, 3, 3)
-    # Conjugating a quaternion by a rotation M keeps w and rotates the vector part by M, so
-    # M * q * M^-1 is one 3x3 product per key instead of two quaternion products.
-    rotations = np.asarray(rotations, dtype=np.float64)
-    basis_q = np.empty_like(rotations)
-    basis_q[..., 0] = rotations[..., 0]
-    basis_q[..., 1:] = (rotations[..., None, 1:] @ np.swapaxes(to_bone, -1, -2)[None])[..., 0, :]
-
-    locations = basis_locations(parents, translations, rest_translations, rest_world_rotations, bone_rest,
-                                location_joints)
-    return locations, basis_q
-
-
-def basis_locations(parents, translations, rest_translations, rest_world_rotations, bone_rest, location_joints):
-    """Basis locations (F, L, 3) of the L joints in `location_joints` (see basis_channels)."""
-    parents = np.asarray(parents, dtype=np.int64)
-    bone_rest = np.asarray(bone_rest, dtype=np.float64)
-    rest_world_rotations = np.asarray(rest_world_rotations, dtype=np.float64)
-    location_joints = [int(j) for j in location_joints]
-    locations = np.zeros((np.shape(translations)[0], len(location_joints), 3))
-    for column, jnt in enumerate(location_joints):
-        par = parents[jnt]
-        parent_rest = rest_world_rotations[par] if par >= 0 else np.eye(3)
-        to_local = bone_rest[jnt].T @ parent_rest
-        offset = np.asarray(translations[:, jnt], dtype=np.float64) - np.asarray(rest_translations[jnt])
-        locations[:, column] = offset @ to_local.T
-    return locations
-
-
-def quaternions_to_eulers(q, mode):
-    """(F, ..., 4) unit quaternions -> (F, ..., 3) Euler angles in a Blender mode, unwrapped over frames.
-
-    Builds only the matrix entries the angles need, not the whole rotation matrix.
-    """
+def axis_angles(q):
+    """(F, 4) continuous unit quaternions -> (F, 4) axis-angle (angle, x, y, z) as Blender stores it,
+    continuous where q is."""
     q = np.asarray(q, dtype=np.float64)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    v = (x, y, z)
-
-    def element(r, c):
-        if r == c:
-            others = [v[a] for a in range(3) if a != r]
-            return 1.0 - 2.0 * (others[0] * others[0] + others[1] * others[1])
-        # Off-diagonal: 2 (v_r v_c -+ w v_k), + when (r, c) is a cyclic pair's transpose.
-        k = 3 - r - c
-        sign = -1.0 if (r, c) in ((0, 1), (1, 2), (2, 0)) else 1.0
-        return 2.0 * (v[r] * v[c] + sign * w * v[k])
-
-    return _eulers_from_elements(element, mode)
+    w = np.clip(q[:, 0], -1.0, 1.0)
+    v = q[:, 1:]
+    norm = np.linalg.norm(v, axis=1)
+    angle = 2.0 * np.arctan2(norm, w)
+    axis = np.zeros_like(v)
+    axis[:, 1] = 1.0   # Blender's own axis for a zero rotation (0, 0, 1, 0).
+    moving = norm > 1e-12
+    axis[moving] = v[moving] / norm[moving, None]
+    return np.concatenate([angle[:, None], axis], axis=1)
