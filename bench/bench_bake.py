@@ -9,7 +9,7 @@ the whole walk_bake.bake_walk (channels computed from the clip, the Action set u
 with foreach_set), best of --repeat; the other side writes exactly the same keys with
 pose_bone.keyframe_insert, frame by frame, bone by bone, as a script without bulk access would (the
 values are set on the pose bone, then keyed), best of --insert-repeat. Both results are then compared
-key by key. Target (docs: DESIGN section 8): >= 100x at 1000 frames x 60 bones.
+key by key. Target: >= 100x at 1000 frames x 60 bones.
 """
 
 import argparse

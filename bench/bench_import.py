@@ -5,7 +5,7 @@
 Default clip: the longest shared one, ../shared/mocap/cmu_03_04_walk_uneven_terrain.bvh. Each importer
 runs N times (default 3) through its operator in a fresh empty scene with the same options (CMU unit
 scale, -Z forward, Y up, native rotation order, scene settings untouched); the best time of each is
-reported with their ratio, then the joint positions of the two results are compared on every frame. Target (docs: DESIGN section 8): >= 5x.
+reported with their ratio, then the joint positions of the two results are compared on every frame. Target: >= 5x.
 """
 
 import argparse

@@ -1,15 +1,19 @@
-"""Objective of eq. 1: C++ versus a vectorised numpy implementation of the same computation.
+"""Objective of eq. 1: C++ versus vectorised numpy implementations of the same computation.
 
 Run from the repository root:  PYTHONPATH=addon /usr/bin/python3 bench/bench_objective.py [CLIP.bvh]
 
-One clip (default ../shared/mocap/cmu_02_01_walk.bvh), its middle gait cycle resampled to 60 frames,
+One clip (default ../shared/mocap/cmu_02_01_walk.bvh), its default gait cycle resampled to 60 frames,
 31 joints. What each side computes, per evaluation:
 
   numpy FK+distance  from the procedure's local poses (translations and pose quaternions, K x J, taken
                      from C++ once, before timing): forward kinematics over the skeleton (vectorised
                      over frames and over all joints of one tree depth, one depth at a time), removal
                      of the walking frame's progression, and the weighted sum of Euclidean distances to
-                     the MoCap target.
+                     the MoCap target. Two variants, both timed:
+                       quaternions: a quaternion product and a quaternion rotation per depth;
+                       matrices:    one quaternion-to-matrix conversion of all K x J local rotations,
+                                    then one batched matmul per depth.
+                     The faster of the two is the baseline every ratio is taken against.
   C++ FK+distance    exactly the same work on the same local poses, as the objective holds them
                      (joint-major arrays over frames, which the pose job writes directly;
                      WalkObjective::FkDistanceOfState), in the widest registers the CPU has.
@@ -19,8 +23,8 @@ One clip (default ../shared/mocap/cmu_02_01_walk.bvh), its middle gait cycle res
                      frames, joint groups and FK subtrees it influences and resampling only the
                      channels it enters.
 
-The numpy value must agree with the C++ value to 1e-6 relative; the script fails otherwise.
-Targets (docs/DESIGN.md section 8): C++ >= 300x numpy; one-parameter re-evaluation <= 0.3x a full one.
+Both numpy values must agree with the C++ value to 1e-6 relative; the script fails otherwise.
+Targets: C++ FK+distance >= 300x the faster numpy; one-parameter re-evaluation <= 0.3x a full one.
 """
 
 import os
@@ -34,25 +38,12 @@ sys.path.insert(0, os.path.join(ROOT, "addon"))
 MOCAP = os.path.join(ROOT, "..", "shared", "mocap")
 
 
-def quat_mul(a, b):
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw], axis=-1)
-
-
-def quat_rotate(q, v):
-    # v + 2 w (u x v) + 2 u x (u x v), u the vector part.
-    u = q[..., 1:]
-    w = q[..., :1]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+from walktune.rotations import quaternion_multiply, quaternion_rotate, quaternions_to_matrices  # noqa: E402
 
 
 class NumpyObjective:
-    """FK + distance of eq. 1 in numpy, vectorised over frames and over the joints of one depth."""
+    """FK + distance of eq. 1 in numpy with quaternions, vectorised over frames and over the joints of one
+    depth."""
 
     def __init__(self, parents, weights, target):
         self.parents = np.asarray(parents)
@@ -74,11 +65,32 @@ class NumpyObjective:
         wq[:, root] = q[:, root]
         for idx, par in zip(self.levels[1:], self.level_parents[1:]):
             pq = wq[:, par]
-            wp[:, idx] = wp[:, par] + quat_rotate(pq, t[:, idx])
-            wq[:, idx] = quat_mul(pq, q[:, idx])
+            wp[:, idx] = wp[:, par] + quaternion_rotate(pq, t[:, idx])
+            wq[:, idx] = quaternion_multiply(pq, q[:, idx])
+        return self.distance(wp, step_length_m)
+
+    def distance(self, wp, step_length_m):
         e = wp - self.target
         e[:, :, 1] -= (2.0 * step_length_m * self.phase)[:, None]
         return float(np.sum(np.sqrt(np.einsum("kjc,kjc->kj", e, e)) @ self.weights))
+
+
+class NumpyMatrixObjective(NumpyObjective):
+    """The same FK + distance with rotation matrices: the local quaternions become matrices once, then
+    each depth is one batched matmul for the world rotations and one for the offsets."""
+
+    def __call__(self, t, q, step_length_m):
+        r = quaternions_to_matrices(q)  # (K, J, 3, 3)
+        wp = np.empty_like(t)
+        wr = np.empty_like(r)
+        root = self.levels[0]
+        wp[:, root] = t[:, root]
+        wr[:, root] = r[:, root]
+        for idx, par in zip(self.levels[1:], self.level_parents[1:]):
+            pr = wr[:, par]
+            wp[:, idx] = wp[:, par] + np.matmul(pr, t[:, idx, :, None])[..., 0]
+            wr[:, idx] = np.matmul(pr, r[:, idx])
+        return self.distance(wp, step_length_m)
 
 
 def rate(fn, min_seconds=1.0):
@@ -112,43 +124,48 @@ def main(argv):
     f_cpp = objective(x)
     t, q = objective.local_poses()
     step_length_m = x[objective.parameter_names.index("step_length")] * objective.leg_length_m
-    npo = NumpyObjective(objective.parents, objective.weights, objective.target_positions)
-    f_np = npo(t, q, step_length_m)
+    variants = [("quaternions", NumpyObjective(objective.parents, objective.weights, objective.target_positions)),
+                ("matrices", NumpyMatrixObjective(objective.parents, objective.weights, objective.target_positions))]
+    f_np = {name: fn(t, q, step_length_m) for name, fn in variants}
     f_fk = objective.fk_distance(t, q, step_length_m)
-    rel = abs(f_np - f_cpp) / abs(f_cpp)
+    rel = max(abs(f - f_cpp) / abs(f_cpp) for f in f_np.values())
     info = objective.target_info
     print("clip %s, cycle %d (%s foot, frames %d..%d), %d frames x %d joints"
           % (os.path.basename(clip_path), cycle, info["foot"], info["start_frame"], info["end_frame"],
              objective.frames_per_cycle, objective.joint_count))
-    print("f: C++ full %.9f, C++ FK+distance %.9f, numpy FK+distance %.9f (relative difference %.2e)"
-          % (f_cpp, f_fk, f_np, rel))
+    print("f: C++ full %.12f, C++ FK+distance %.12f, numpy quaternions %.12f, numpy matrices %.12f "
+          "(largest relative difference to C++ %.2e; numpy variants differ by %.2e)"
+          % (f_cpp, f_fk, f_np["quaternions"], f_np["matrices"], rel,
+             abs(f_np["quaternions"] - f_np["matrices"]) / abs(f_cpp)))
     if rel > 1e-6 or abs(f_fk - f_cpp) > 1e-9 * abs(f_cpp):
         print("bench_objective: FAILED: the implementations disagree")
         return 1
 
-    numpy_rate = rate(lambda n: [npo(t, q, step_length_m) for _ in range(n)])
+    numpy_rates = {name: rate(lambda n, fn=fn: [fn(t, q, step_length_m) for _ in range(n)]) for name, fn in variants}
+    fastest = max(numpy_rates, key=numpy_rates.get)
+    numpy_rate = numpy_rates[fastest]
     fk_rate = rate(lambda n: objective.fk_distance_repeat(n))
     full_rate = rate(lambda n: objective.reset_repeat(x, n))
     objective(x)
     one_rate = rate(lambda n: objective.propose_repeat(n))
     objective(x)
 
-    rows = [
-        ("numpy FK+distance", numpy_rate, "1.0x"),
-        ("C++ FK+distance", fk_rate, "%.0fx numpy" % (fk_rate / numpy_rate)),
-        ("C++ full (procedure+FK+distance)", full_rate, "%.0fx numpy" % (full_rate / numpy_rate)),
+    rows = [("numpy FK+distance, %s" % name, r, "%.2fx the faster numpy%s" % (r / numpy_rate, " (baseline)"
+                                                                             if name == fastest else ""))
+            for name, r in numpy_rates.items()]
+    rows += [
+        ("C++ FK+distance", fk_rate, "%.0fx the faster numpy" % (fk_rate / numpy_rate)),
+        ("C++ full (procedure+FK+distance)", full_rate, "%.1fx the faster numpy's FK+distance" % (full_rate / numpy_rate)),
         ("C++ one-parameter re-evaluation", one_rate, "%.2fx the cost of a full one" % (full_rate / one_rate)),
     ]
     print()
-    print("%-36s %14s  %s" % ("evaluation", "per second", "ratio"))
-    print("%-36s %14s  %s" % ("-" * 36, "-" * 14, "-" * 30))
+    print("%-36s %14s %12s  %s" % ("evaluation", "per second", "us each", "ratio"))
+    print("%-36s %14s %12s  %s" % ("-" * 36, "-" * 14, "-" * 12, "-" * 40))
     for name, r, ratio in rows:
-        print("%-36s %14.0f  %s" % (name, r, ratio))
+        print("%-36s %14.0f %12.2f  %s" % (name, r, 1e6 / r, ratio))
     print()
-    print("time per evaluation: numpy %.1f us, C++ FK+distance %.1f us, C++ full %.1f us, one-parameter %.1f us"
-          % (1e6 / numpy_rate, 1e6 / fk_rate, 1e6 / full_rate, 1e6 / one_rate))
     print("C++ FK kernel: %d doubles a register" % objective.fk_width)
-    print("targets: C++ FK+distance >= 300x numpy: %s; one-parameter <= 0.3x full: %s"
+    print("targets: C++ FK+distance >= 300x the faster numpy: %s; one-parameter <= 0.3x full: %s"
           % ("met" if fk_rate / numpy_rate >= 300 else "NOT met",
              "met" if full_rate / one_rate <= 0.3 else "NOT met"))
     print("machine load average (1 min): %.1f" % os.getloadavg()[0])

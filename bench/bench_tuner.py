@@ -10,9 +10,10 @@ the peers call it as a Python callable (a full evaluation each call, GIL release
 its cheap one-parameter re-evaluation, so its wall time per evaluation is lower by design.
 
 Printed per clip and method, over the seeds: median final f, median MPJPE, median number of
-evaluations after which the method's best f first reached the final f of its peer (the annealer's peer
-is dual_annealing with local search; every other method's peer is the annealer; "-" = never within the
-budget), and median wall time. Then 1 versus 2 threads evaluations per second for the annealer (whose
+evaluations after which the method's best f first reached the median final f of its peer (the
+annealer's peer is the best other method on that clip, the one with the lowest median final f; every
+other method's peer is the annealer; "-" = not reached on most seeds within the budget), and median
+wall time. Then 1 versus 2 threads evaluations per second for the annealer (whose
 result does not depend on the thread count, which is checked).
 
 Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
@@ -115,7 +116,6 @@ METHODS = [
     ("dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
     ("CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
 ]
-PEER = {"walktune annealer": "dual_annealing (local search)"}
 
 
 def mpjpe(objective, x):
@@ -164,8 +164,9 @@ def main(argv):
         header = ("method", "median f", "median MPJPE cm", "evals to peer's f", "median wall s")
         print("%-34s %10s %16s %18s %14s" % header)
         print("%-34s %10s %16s %18s %14s" % tuple("-" * len(h) if i else "-" * 34 for i, h in enumerate(header)))
+        best_peer = min((name for name in medians if name != "walktune annealer"), key=medians.get)
         for name, runs in results.items():
-            peer = PEER.get(name, "walktune annealer")
+            peer = best_peer if name == "walktune annealer" else "walktune annealer"
             reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
             reached = [v for v in reach if v is not None]
             reach_text = ("%d" % statistics.median(reached)) if len(reached) * 2 > len(reach) else "-"
@@ -173,7 +174,7 @@ def main(argv):
             print("%-34s %10.3f %16.2f %18s %14.2f" % (name, medians[name],
                                                        100 * statistics.median(r["mpjpe"] for r in runs),
                                                        reach_text, statistics.median(r["wall"] for r in runs)))
-        print("(peer of the annealer: dual_annealing with local search; of the others: the annealer)")
+        print("(peer of the annealer: the best other method here, %s; of the others: the annealer)" % best_peer)
         print()
 
     # Thread scaling of the annealer on the first clip; the result must not depend on the threads.

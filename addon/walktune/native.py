@@ -7,7 +7,7 @@ all, when the ABI tag differs), so the version recorded at build time is compare
 import sys
 
 _HINT = (
-    "Build it with the project's build script (scripts/build.sh), which builds for the Python "
+    "Build it with the project's setup script (scripts/setup.sh), which builds for the Python "
     "that Blender embeds."
 )
 

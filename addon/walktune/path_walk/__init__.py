@@ -1,4 +1,4 @@
-"""The walk along a path (DESIGN.md §7), without Blender.
+"""The walk along a path (docs/walk.md), without Blender.
 
     from walktune import path_walk
     segments = path_walk.segments_from_json(doc, "SEG.json")

@@ -9,7 +9,7 @@
 #include "walktune/procedure/walk_procedure.h"
 #include "walktune/skeleton/skeleton.h"
 
-// The walk along a path (DESIGN.md §7): footsteps from the planner, parameters per step from the gait
+// The walk along a path (docs/walk.md): footsteps from the planner, parameters per step from the gait
 // library, the procedure run step by step with the parameters blended across step boundaries, the body
 // carried along the path and every stance foot exactly on its footprint.
 namespace walktune {
