@@ -82,7 +82,7 @@ def test_build_default_writes_library_and_log(built):
 
 def test_validate_reports_leave_one_out_with_motion(built, mocap):
     lib, _ = built
-    r = run_cli("library", "validate", str(lib), "--mocap", str(mocap), "--json")
+    r = run_cli("library", "validate", str(lib), "--by", "sample", "--mocap", str(mocap), "--json")
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
     summary = report["summary"]
@@ -97,7 +97,7 @@ def test_validate_reports_leave_one_out_with_motion(built, mocap):
         assert row["id"] not in row["blend"]["sample_ids"]
         assert sum(row["blend"]["weights"]) == pytest.approx(1.0)
     assert summary["mpjpe_ratio"] == pytest.approx(summary["median_loo_mpjpe_m"] / summary["median_own_mpjpe_m"])
-    text = run_cli("library", "validate", str(lib), "--mocap", str(mocap))
+    text = run_cli("library", "validate", str(lib), "--by", "sample", "--mocap", str(mocap))
     assert text.returncode == 0, text.stderr
     assert "median LOO MPJPE" in text.stdout and "ratio" in text.stdout
 
@@ -106,12 +106,12 @@ def test_validate_without_clips_gives_parameter_errors_and_names_missing_clips(b
     lib, _ = built
     moved = tmp_path / "alone.json"
     moved.write_text(lib.read_text())
-    r = run_cli("library", "validate", str(moved), "--json")
+    r = run_cli("library", "validate", str(moved), "--by", "sample", "--json")
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)["summary"]
     assert summary["with_motion"] == 0 and len(summary["missing_clips"]) == 3
     assert summary["median_param_error"] is not None and summary["mpjpe_ratio"] is None
-    r = run_cli("library", "validate", str(moved), "--mocap", str(tmp_path / "nowhere"))
+    r = run_cli("library", "validate", str(moved), "--by", "sample", "--mocap", str(tmp_path / "nowhere"))
     assert r.returncode == 2 and "--mocap" in r.stderr and "not a folder" in r.stderr
 
 

@@ -4,7 +4,9 @@
     walktune library build-default --mocap DIR -o LIB.json [--budget N] [--seed S] [--threads T]
                            [--max-cycles-per-clip K] [--max-mpjpe M] [--consistency reference|none] [--[no-]neighbour-pass]
                            [--log LOG.txt]
-    walktune library validate LIB.json [--json] [--mocap DIR ...] [--method barycentric|natural]
+    walktune library validate LIB.json --mocap DIR [--by clip|subject] [--budget N] [--threads T]
+                           [--score-subjects S,S] [--method barycentric|natural] [--json] [--quiet]
+    walktune library validate LIB.json --by sample [--mocap DIR ...] [--no-motion] [--json]
     walktune library query LIB.json --step-length L --step-height H [--leg-length M | --relative]
                            [--method barycentric|natural] [--json] [-o P.json]
     walktune library plot LIB.json -o tri.png [--title T] [--leg-length M]
@@ -75,11 +77,36 @@ def register(subparsers):
     default.set_defaults(func=run_build_default)
 
     validate = sub.add_parser("validate", prog="walktune library validate",
-                              help="leave-one-out: each sample interpolated from the others")
+                              help="leave whole clips or subjects out, rebuild, and score the left-out cycles",
+                              description="--by clip / --by subject: for each clip (each CMU subject), rebuild "
+                                          "the library of the other clips from scratch with the library's "
+                                          "build-default settings, answer each left-out cycle at its measured "
+                                          "step length and height, and compare the MPJPE on that cycle with the "
+                                          "cycle's own tuned set, the fold library's mean set and its nearest "
+                                          "sample. --by sample: each sample interpolated from the other samples "
+                                          "of the library as it is (siblings of its take stay in: optimistic).")
     validate.add_argument("library", metavar="LIB.json")
+    validate.add_argument("--by", choices=("clip", "subject", "sample"), default="clip",
+                          help="what one fold leaves out (default clip; subject: every clip of one CMU "
+                               "subject, from the file name cmu_SUBJECT_TAKE_...bvh)")
     validate.add_argument("--mocap", action="append", default=[], metavar="DIR",
-                          help="folder to find the samples' clips in by file name (repeatable); clips are "
-                               "first looked up as given and beside the library file")
+                          help="the folder of BVH walks the library was built from (--by clip/subject: one, "
+                               "required); --by sample: folders to find the samples' clips in by file name "
+                               "(repeatable; clips are first looked up as given and beside the library file)")
+    validate.add_argument("--budget", type=int, default=None, metavar="EVALS",
+                          help="--by clip/subject: evaluations per cycle of every rebuild (default: the "
+                               "library's own, from its samples)")
+    validate.add_argument("--threads", type=int, default=None, help="annealing threads (default: min(2, CPUs))")
+    validate.add_argument("--max-cycles-per-clip", type=int, default=None, metavar="K",
+                          help="--by clip/subject: the build's per-clip cap (default %d, build-default's)"
+                               % db.DEFAULT_MAX_CYCLES_PER_CLIP)
+    validate.add_argument("--max-mpjpe", type=float, default=None, metavar="M",
+                          help="--by clip/subject: the build's poor-fit limit, metres (default %g)"
+                               % db.DEFAULT_MAX_MPJPE_M)
+    validate.add_argument("--score-subjects", default=None, metavar="S,S",
+                          help="--by clip/subject: score only the left-out cycles of these subjects (e.g. "
+                               "02,05,07), so build settings can be chosen on the others")
+    validate.add_argument("--quiet", action="store_true", help="--by clip/subject: no progress line per fold")
     validate.add_argument("--method", choices=METHODS, default="barycentric",
                           help="interpolation of the held-out sample (default barycentric)")
     validate.add_argument("--frames-per-cycle", type=int, default=60, metavar="K",
@@ -234,6 +261,11 @@ def run_validate(args):
     for d in args.mocap:
         if not os.path.isdir(d):
             raise CliError("--mocap %s: not a folder" % d)
+    if args.by != "sample":
+        return _run_validate_folds(args, library)
+    for option in ("budget", "threads", "score_subjects", "max_cycles_per_clip", "max_mpjpe"):
+        if getattr(args, option) is not None:
+            raise CliError("--%s: only with --by clip or --by subject" % option.replace("_", "-"))
     clips = None
     if not args.no_motion:
         clips = leave_one_out.make_clip_cache(args.mocap, os.path.dirname(os.path.abspath(args.library)),
@@ -279,6 +311,100 @@ def run_validate(args):
         if summary["missing_clips"]:
             print("clips not found (pass --mocap DIR): %s" % ", ".join(summary["missing_clips"]))
     return 0
+
+
+def _run_validate_folds(args, library):
+    from ..library_build import leave_one_out
+
+    if len(args.mocap) != 1:
+        raise CliError("--by %s: give the MoCap folder the library was built from, once (--mocap DIR)" % args.by)
+    if args.no_motion:
+        raise CliError("--no-motion: only with --by sample (a fold is scored by its motion)")
+    if args.budget is not None and args.budget <= 0:
+        raise CliError("--budget: %d must be a positive number of evaluations" % args.budget)
+    threads = args.threads if args.threads is not None else max(1, min(2, os.cpu_count() or 1))
+    if threads < 1:
+        raise CliError("--threads: %d must be at least 1" % threads)
+    if args.max_cycles_per_clip is not None and args.max_cycles_per_clip < 1:
+        raise CliError("--max-cycles-per-clip: %d must be at least 1" % args.max_cycles_per_clip)
+    _positive(args.max_mpjpe, "--max-mpjpe")
+    score = None
+    if args.score_subjects is not None:
+        score = [s.strip() for s in args.score_subjects.split(",") if s.strip()]
+        if not score or not all(s.isdigit() for s in score):
+            raise CliError("--score-subjects %s: expected CMU subject numbers separated by commas (e.g. 02,05)"
+                           % args.score_subjects)
+    say = None if (args.quiet or args.json) else (lambda text: print(text, flush=True))
+    try:
+        report = leave_one_out.validate_folds(library, args.mocap[0], by=args.by, method=args.method,
+                                              budget=args.budget, threads=threads,
+                                              max_cycles_per_clip=args.max_cycles_per_clip, max_mpjpe_m=args.max_mpjpe,
+                                              frames_per_cycle=args.frames_per_cycle, score=score, say=say)
+    except ValueError as exc:
+        raise CliError(str(exc))
+    report["library"] = args.library
+    if args.json:
+        print_json(report)
+        return 0
+    print_fold_report(report)
+    return 0
+
+
+def print_fold_report(report):
+    """The text of `library validate --by clip|subject`: per fold, per cycle, then the medians."""
+    st = report["settings"]
+    s = report["summary"]
+    full = report["full"]
+    rep = full["reproduces_library"]
+    print()
+    print("leave-one-%s-out on %s (%s): %d folds, each rebuilt from scratch (budget %d, seed %d, consistency %s)"
+          % (report["by"], report["library"], report["method"], s["folds"], st["budget"], st["seed"],
+             st["consistency"]))
+    print("full rebuild: %d samples, reference %s; %s the library's cycles, largest parameter difference %.3g"
+          % (full["samples"], full["reference"], "same as" if rep["same_cycles"] else
+             "NOT the same as (%d only in the library, %d only in the rebuild)" % (rep["library_only"],
+                                                                                   rep["rebuild_only"]),
+             rep["max_parameter_difference"]))
+    if report["score_subjects"]:
+        print("scored: the left-out cycles of subjects %s only" % ", ".join(report["score_subjects"]))
+
+    def r2(v):
+        return "-" if v is None else "%.2f" % v
+
+    rows = []
+    for f in report["folds"]:
+        if "skipped" in f:
+            rows.append([f["fold"], f["left_out"], "-", "-", "-", "-", "-", "-", "skipped: " + f["skipped"]])
+            continue
+        rows.append([f["fold"], f["left_out"], f["samples"], f["reference"], f["cycles"],
+                     r2(f["median_library_ratio"]), r2(f["median_mean_ratio"]), r2(f["median_nearest_ratio"]),
+                     "%d tuned, %d cached, %.0f s" % (f["tuned"], f["reused"], f["seconds"])])
+    print(format_table(["fold", "left out", "samples", "reference", "cycles", "library", "mean set", "nearest",
+                        "work"], rows, align=[">", "<", ">", "<", ">", ">", ">", ">", "<"]))
+    print()
+    rows = []
+    for c in report["cycles"]:
+        rows.append([c["clip"], "%d-%d" % tuple(c["cycle"]), "%.3f %.3f" % tuple(c["measured_site_m"]),
+                     "%.3f %.3f" % tuple(c["tuned_site_m"]), "%.2f" % (100 * c["own_mpjpe_m"]),
+                     "%.2f" % (100 * c["library_mpjpe_m"]), "%.2f" % (100 * c["mean_mpjpe_m"]),
+                     "%.2f" % (100 * c["nearest_mpjpe_m"]),
+                     ", ".join(c["flags"]) if c["flags"] else ""])
+    print(format_table(["clip", "frames", "measured L H m", "tuned L H m", "own cm", "library cm", "mean set cm",
+                        "nearest cm", "flags"], rows,
+                       align=["<", ">", ">", ">", ">", ">", ">", ">", "<"]))
+    print()
+
+    def cm(v):
+        return "-" if v is None else "%.2f cm" % (100 * v)
+
+    print("%d left-out cycles (%d outside their fold's hull); queried at the measured site (median |measured - "
+          "tuned| step length %s)" % (s["cycles"], s["outside_hull"], cm(s["median_abs_site_difference_m"])))
+    print("median MPJPE: own sets %s, library %s, mean set %s, nearest sample %s"
+          % (cm(s["median_own_mpjpe_m"]), cm(s["median_library_mpjpe_m"]), cm(s["median_mean_mpjpe_m"]),
+             cm(s["median_nearest_mpjpe_m"])))
+    print("median ratio to the own set's MPJPE: library %s, mean set %s, nearest sample %s"
+          % (r2(s["median_library_ratio"]), r2(s["median_mean_ratio"]), r2(s["median_nearest_ratio"])))
+    print("anneals run %d, reused from the cache %d; %.0f s" % (s["tuned"], s["reused"], s["seconds"]))
 
 
 def run_query(args):

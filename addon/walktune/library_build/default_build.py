@@ -25,6 +25,8 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
    its tuned step length and height (always positive: the parameter bounds are).
 
 All cycles use the same seed and a fixed chain count, so a build is reproducible whatever --threads.
+Every anneal goes through a ``Tuner`` (``tuner=``), which ``library validate`` shares between the
+builds of its folds: a cycle tuned from the same start with the same settings is tuned once.
 Parameters are rounded to ``SIGNIFICANT_DIGITS`` significant digits before the fit is measured (the
 reported fit is that of the stored values), which keeps the shipped file small.
 """
@@ -174,14 +176,54 @@ def _vector(objective, doc):
     return np.array([doc["parameters"][n] for n in objective.parameter_names], dtype=float)
 
 
-def _tune(objective, start, budget, seed, threads, warm_options, clip_path, start_label):
-    """Tunes one cycle; returns its walktune.params document (parameters rounded, fit of those)."""
+class Tuner:
+    """Tunes cycles for the builds, remembering each result under everything that determines it.
+
+    The key is the clip's file name, the cycle's frames, the frames per cycle, the start vector (its
+    bytes: a warm start from another reference is another key), the budget, the seed, the chain count,
+    the warm-start options and the held parameters. The thread count is not in it: the annealer gives
+    bit-identical results whatever the threads (tested). ``tuned`` and ``reused`` count the anneals
+    run and the results handed out again.
+    """
+
+    def __init__(self):
+        self._done = {}
+        self.tuned = 0
+        self.reused = 0
+
+    @staticmethod
+    def key(clip_name, entry, frames_per_cycle, start, budget, seed, warm_options):
+        import hashlib
+
+        import numpy as np
+
+        digest = hashlib.sha256(np.ascontiguousarray(start, dtype=np.float64).tobytes()).hexdigest()
+        return (clip_name, int(entry["start_frame"]), int(entry["end_frame"]), int(frames_per_cycle), digest,
+                int(budget), int(seed), CHAINS, tuple(sorted((warm_options or {}).items())), HELD_PARAMETERS)
+
+    def tune(self, objective, start, budget, seed, threads, warm_options, clip_path, start_label, key=None):
+        """Tunes one cycle (or hands back the result of the same key); returns its walktune.params
+        document (parameters rounded, fit of those), a copy the caller may change."""
+        import copy
+
+        if key is not None and key in self._done:
+            self.reused += 1
+            doc = copy.deepcopy(self._done[key])
+        else:
+            doc = _tune(objective, start, budget, seed, threads, warm_options, clip_path)
+            self.tuned += 1
+            if key is not None:
+                self._done[key] = copy.deepcopy(doc)
+        doc["fit"]["start"] = start_label
+        return doc
+
+
+def _tune(objective, start, budget, seed, threads, warm_options, clip_path):
     from ..cli.cmd_tune import param_set_document
 
     result = tune_cycle(objective, start, budget, seed, threads, warm_options)
     x = _round(result["best_x"], objective.lower, objective.upper)
     doc = param_set_document(objective, x, result, seed, threads, clip_path)
-    doc["fit"]["start"] = start_label
     doc["fit"]["budget"] = int(budget)
     return doc
 
@@ -199,7 +241,8 @@ def _judge(entry, doc, max_mpjpe_m, stats):
     return True
 
 
-def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say):
+def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say, tuner,
+                    frames_per_cycle):
     """Second pass: each sample re-tuned (warm) from the blend the other samples give at its site.
 
     All starts come from the first pass's samples (not from already re-tuned ones), so the pass does
@@ -216,8 +259,9 @@ def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_
         answer = held_out.query(site["step_length_rel"], site["step_height_rel"])
         objective = objectives[id(entry)]
         start = _vector(objective, {"parameters": answer["parameters"]})
-        second = _tune(objective, start, budget, seed, threads, warm_options, fits[entry["clip"]]["path"],
-                       "neighbours")
+        second = tuner.tune(objective, start, budget, seed, threads, warm_options, fits[entry["clip"]]["path"],
+                            "neighbours", Tuner.key(entry["clip"], entry, frames_per_cycle, start, budget, seed,
+                                                    warm_options))
         before = entry["mpjpe_m"]
         if second["fit"]["mpjpe_m"] <= max_mpjpe_m:
             doc = second
@@ -230,22 +274,8 @@ def _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_
     return out
 
 
-def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
-                  max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
-                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None):
-    """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
-
-    ``clip_names`` restricts the build to those file names of the folder (benches, tests).
-    ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
-    ``warm_options`` replaces WARM_OPTIONS (benches).
-    """
-    from ..native import _native
-
-    warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
-    if consistency not in CONSISTENCY_MODES:
-        raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
-    say = say or (lambda text: None)
-    began = time.time()
+def select_clips(mocap_dir, clip_names=None):
+    """The BVH files of the folder, or of those file names in it; ValueError naming what is missing."""
     paths = list_clips(mocap_dir)
     if clip_names is not None:
         wanted = set(clip_names)
@@ -253,7 +283,41 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
         missing = wanted - {os.path.basename(p) for p in paths}
         if missing:
             raise ValueError("--mocap %s: no clip(s) %s" % (mocap_dir, ", ".join(sorted(missing))))
-    clips, entries = plan_cycles(paths, max_cycles_per_clip)
+    return paths
+
+
+def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
+                  max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
+                  tuner=None):
+    """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
+
+    ``clip_names`` restricts the build to those file names of the folder (benches, tests).
+    ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
+    ``warm_options`` replaces WARM_OPTIONS (benches); ``tuner`` a Tuner shared with other builds.
+    """
+    began = time.time()
+    clips, entries = plan_cycles(select_clips(mocap_dir, clip_names), max_cycles_per_clip)
+    return build_from_plan(clips, entries, budget=budget, seed=seed, threads=threads, consistency=consistency,
+                           max_cycles_per_clip=max_cycles_per_clip, max_mpjpe_m=max_mpjpe_m, say=say,
+                           frames_per_cycle=frames_per_cycle, neighbour_pass=neighbour_pass,
+                           warm_options=warm_options, tuner=tuner, began=began, source="--mocap %s" % mocap_dir)
+
+
+def build_from_plan(clips, entries, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
+                    max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M, say=None,
+                    frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None, tuner=None,
+                    began=None, source="the clips"):
+    """Steps 3 to 5 of the build on planned cycles (plan_cycles's clips and entries, whose entries get
+    their decisions); returns what build_default returns."""
+    from ..native import _native
+
+    warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
+    if consistency not in CONSISTENCY_MODES:
+        raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
+    say = say or (lambda text: None)
+    tuner = tuner or Tuner()
+    began = time.time() if began is None else began
     fits = {c["clip"]: c for c in clips}
     candidates = [e for e in entries if e["decision"] == "candidate"]
     stats = {"clips": len(clips), "cycles": len(entries),
@@ -263,8 +327,8 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
              "threads": threads, "consistency": consistency, "max_mpjpe_m": max_mpjpe_m,
              "max_cycles_per_clip": max_cycles_per_clip, "reference": None}
     if not candidates:
-        raise ValueError("--mocap %s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
-                         % (mocap_dir, len(clips)))
+        raise ValueError("%s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
+                         % (source, len(clips)))
     reference = choose_reference(candidates)
     order = [reference] + [e for e in candidates if e is not reference]
     reference_x = None
@@ -281,8 +345,10 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
         warm = consistency == "reference" and not is_reference
         start = reference_x.copy() if warm else objective.state.copy()
         cycle_budget = budget * REFERENCE_BUDGET_FACTOR if (is_reference and consistency == "reference") else budget
-        doc = _tune(objective, start, cycle_budget, seed, threads, warm_options if warm else None, fit["path"],
-                    "reference" if warm else "defaults")
+        doc = tuner.tune(objective, start, cycle_budget, seed, threads, warm_options if warm else None, fit["path"],
+                         "reference" if warm else "defaults",
+                         Tuner.key(entry["clip"], entry, frames_per_cycle, start, cycle_budget, seed,
+                                   warm_options if warm else None))
         if is_reference:
             reference_x = _vector(objective, doc)
             stats["reference"] = "%s cycle %d (frames %d-%d)" % (entry["clip"], entry["cycle"],
@@ -295,9 +361,10 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
             entry["clip"], entry["cycle"], 100 * entry["mpjpe_m"], entry["seconds"], entry["decision"],
             (": " + entry["reason"]) if entry["reason"] else ""))
     if not samples:
-        raise ValueError("--mocap %s: every tuned cycle was dropped (see the log)" % mocap_dir)
+        raise ValueError("%s: every tuned cycle was dropped (see the log)" % source)
     if neighbour_pass and len(samples) > 1:
-        samples = _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say)
+        samples = _neighbour_pass(samples, objectives, budget, seed, threads, fits, max_mpjpe_m, warm_options, say,
+                                  tuner, frames_per_cycle)
     # Ids follow the clips' sorted order and the cycles' order within a clip, not the tuning order.
     clip_rank = {c["clip"]: i for i, c in enumerate(clips)}
     samples.sort(key=lambda s: (clip_rank[s[0]["clip"]], s[0]["cycle"]))
