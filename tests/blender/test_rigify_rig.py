@@ -13,10 +13,11 @@ from mathutils import Matrix
 
 import rigify_fixture
 import support
+from walktune import path_walk, walk_checks
 from walktune.blender import rigify_rig, walk_bake
-from walktune.rotations import quaternions_to_matrices
 from walktune.blender.rig_skeleton import KIND_RIGIFY_GENERATED, RigError
 from walktune.native import _native
+from walktune.rotations import quaternions_to_matrices
 
 # Acceptance: feet within 1 cm; the solve is exact up to Blender's single precision, so every mapped
 # bone is held to a tenth of a millimetre and a thousandth of a radian.
@@ -227,8 +228,6 @@ def _pose_snapshot(obj):
 
 
 def test_a_path_walk_baked_on_the_rig_keeps_its_feet_on_the_footprints(generated):
-    path_walk = pytest.importorskip("walktune.path_walk")
-    walk_checks = pytest.importorskip("walktune.walk_checks")
     obj, _ = generated
     skeleton = rigify_rig.walk_skeleton(obj)
     points = [[0.0, 0.0, 0.0], [0.0, 1.5, 0.0], [0.6, 3.0, 0.0]]

@@ -8,30 +8,19 @@ import numpy as np
 import pytest
 
 import support
-from walktune.blender import fcurves, rig_skeleton, walk_bake
 from pose_reference import forward_kinematics
-from walktune.rotations import matrices_to_quaternions, quaternion_multiply
+from walktune import path_walk
+from walktune.blender import fcurves, rig_skeleton, walk_bake
 from walktune.blender.walk_bake import BakeError
 from walktune.native import _native
+from walktune.rotations import matrices_to_quaternions, quaternion_multiply
 
 CMU_LIKE = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
 TOLERANCE_M = 1e-4
 
 
-def _path_walk():
-    try:
-        from walktune import path_walk
-    except ImportError:
-        return None
-    return path_walk if hasattr(path_walk, "walk") else None
-
-
 def _walk(rig, cycles=2):
-    """A walk on the rig's own skeleton: along a straight path when the path walk exists, else the
-    straight procedural walk."""
-    path_walk = _path_walk()
-    if path_walk is None:
-        return _native.synthesize(rig.clip, _native.default_params(), cycles, 32, 30.0)
+    """A walk on the rig's own skeleton along a straight path."""
     rest = rig.clip.model_positions()[0]
     leg = float(_native.leg_length(rig.clip))
     pelvis = rest[rig.roles["pelvis"]]

@@ -93,11 +93,15 @@ def _fixture_files(kind):
     return sorted(glob.glob(os.path.join(TEST_DATA_DIR, "bvh", kind, "*.bvh")))
 
 
-@pytest.mark.parametrize("path", _fixture_files("valid") or [None],
-                         ids=lambda p: os.path.basename(p) if p else "none")
+def test_the_reader_fixtures_are_there():
+    # The parametrised tests below would silently run on nothing if the fixture folders went missing.
+    assert _fixture_files("valid") and _fixture_files("malformed")
+    # Every malformed fixture says where its error is, and EXPECTED.tsv names no file that is gone.
+    assert set(_expected_malformed()) == {os.path.basename(p) for p in _fixture_files("malformed")}
+
+
+@pytest.mark.parametrize("path", _fixture_files("valid"), ids=os.path.basename)
 def test_valid_fixtures_are_consistent(native, path):
-    if path is None:
-        pytest.skip("no fixtures in tests/data/bvh/valid yet")
     raw = native.read_bvh(path)
     count = raw.joint_count
     assert len(raw.joint_names) == len(raw.parents) == len(raw.channels) == count
@@ -113,32 +117,27 @@ def _expected_malformed():
     # tests/data/bvh/malformed/EXPECTED.tsv (the BVH reader's fixtures): file, line, message fragment.
     table = os.path.join(TEST_DATA_DIR, "bvh", "malformed", "EXPECTED.tsv")
     rows = {}
-    if os.path.isfile(table):
-        with open(table, encoding="utf-8") as f:
-            for line in f:
-                if line.startswith("#") or not line.strip():
-                    continue
-                name, expected_line, fragment = line.rstrip("\n").split("\t")[:3]
-                rows[name] = (int(expected_line), fragment)
+    with open(table, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            name, expected_line, fragment = line.rstrip("\n").split("\t")[:3]
+            rows[name] = (int(expected_line), fragment)
     return rows
 
 
 _EXPECTED = _expected_malformed()
 
 
-@pytest.mark.parametrize("path", _fixture_files("malformed") or [None],
-                         ids=lambda p: os.path.basename(p) if p else "none")
+@pytest.mark.parametrize("path", _fixture_files("malformed"), ids=os.path.basename)
 def test_malformed_fixtures_raise_error_naming_file_and_line(native, path):
-    if path is None:
-        pytest.skip("no fixtures in tests/data/bvh/malformed yet")
     with pytest.raises(native.Error) as info:
         native.read_bvh(path)
     e = info.value
     assert os.path.basename(path) in e.file
     assert e.message and str(e).startswith(e.file)
-    expected = _EXPECTED.get(os.path.basename(path))
-    if expected is not None:
-        assert (e.line, expected[1] in e.message) == (expected[0], True), str(e)
+    expected = _EXPECTED[os.path.basename(path)]
+    assert (e.line, expected[1] in e.message) == (expected[0], True), str(e)
 
 
 def test_detect_unit_scale_unknown_is_zero(native):

@@ -67,20 +67,12 @@ def test_query_text_and_interpolated_params_file(built, tmp_path):
     assert set(doc) == {"format", "version", "parameters", "coordinates"}
     assert doc["coordinates"]["step_length_m"] == pytest.approx(0.70 * 0.9)
     assert doc["coordinates"]["step_height_m"] == pytest.approx(0.106 * 0.9)
-    try:
-        from walktune.io import params_file
+    from walktune.io import params_file
 
-        params_file.parameter_table()
-    except (ImportError, AttributeError):
-        return  # Without the native table the parameter-set module cannot check the file.
     assert params_file.read_params(str(out))["parameters"]["step_length"] == 0.70
 
 
 def test_query_outside_the_parameter_bounds_is_refused_when_writing(built, tmp_path):
-    from walktune.native import _native
-
-    if not hasattr(_native, "param_table"):
-        pytest.skip("the native parameter table is not bound yet; bounds cannot be checked")
     r = run_cli("library", "query", str(built[0]), "--step-length", "3.0", "--step-height", "0.1",
                 "--relative", "-o", str(tmp_path / "q.json"))
     assert r.returncode == 2 and "parameters.step_length" in r.stderr and "outside its bounds" in r.stderr

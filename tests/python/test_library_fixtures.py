@@ -1,8 +1,8 @@
 """Small generated parameter sets for the library tests (no tuner needed); helpers only, no tests.
 
-Parameter names come from the native table when it is bound (``_native.param_table``), otherwise
-194 made-up names that start with the two independent ones. Each value is an affine function of the
-sample's site in leg lengths, so any interpolation inside the hull must reproduce it exactly.
+Parameter names and bounds come from the native table (``_native.param_table``). Each value is an
+affine function of the sample's site in leg lengths, so any interpolation inside the hull must
+reproduce it exactly.
 """
 
 import json
@@ -10,14 +10,10 @@ import os
 
 
 def parameter_table():
-    """(name, lower, upper) per parameter: the native table when bound, else made-up rows."""
-    try:
-        from walktune.native import _native
+    """(name, lower, upper) per parameter of the native table."""
+    from walktune.native import _native
 
-        return [(row["name"], row["lower"], row["upper"]) for row in _native.param_table()]
-    except (ImportError, AttributeError):
-        return [("step_length", 0.25, 1.45), ("step_height", 0.02, 0.5)] + \
-            [("made_up_%03d" % i, -1.0, 1.0) for i in range(192)]
+    return [(row["name"], row["lower"], row["upper"]) for row in _native.param_table()]
 
 
 def parameter_names():

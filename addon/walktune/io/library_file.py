@@ -111,22 +111,13 @@ def _provenance(obj, field, source):
     return out
 
 
-def _table_available():
-    """Whether the native parameter table is bound (the parameter-set module validates against it)."""
-    try:
-        from ..native import _native
-    except ImportError:
-        return False
-    return hasattr(_native, "param_table")
-
-
 def load_params(path):
     """Reads and validates a ``walktune.params`` file for the library; returns the document.
 
     The library needs more than the format makes mandatory: ``fit`` (the sample's fit error) and
-    ``provenance`` (clip, cycle frames, leg length) must be present. When the native parameter table is
-    bound, the whole document is also checked by walktune.io.params_file (names and bounds of all
-    parameters); without it only the fields used here are checked.
+    ``provenance`` (clip, cycle frames, leg length) must be present, and the whole document is checked
+    by walktune.io.params_file against the native parameter table (names and bounds of all parameters;
+    without the native module it cannot be checked, and loading fails with NativeModuleError).
     """
     source = str(path)
     doc = read_json(path)
@@ -139,21 +130,17 @@ def load_params(path):
     require(doc, "fit", dict, source)
     require(doc, "provenance", dict, source)
     _provenance(doc, "provenance", source)
-    if _table_available():
-        from .params_file import validate_params_document
+    from .params_file import validate_params_document
 
-        doc = validate_params_document(doc, source)
-    return doc
+    return validate_params_document(doc, source)
 
 
 def write_interpolated_params(path, doc):
-    """Writes an interpolated parameter set atomically, validated as a parameter set when the native
-    table is bound (so a query whose step lies outside the parameters' bounds is refused, named)."""
-    if _table_available():
-        from .params_file import write_params
+    """Writes an interpolated parameter set atomically, validated as a parameter set against the native
+    table (so a query whose step lies outside the parameters' bounds is refused, named)."""
+    from .params_file import write_params
 
-        return write_params(path, doc)
-    return write_json_atomic(path, doc)
+    return write_params(path, doc)
 
 
 def find_params_files(inputs):
