@@ -1,7 +1,8 @@
 """The annealer against scipy's dual_annealing and CMA-ES on exactly the same C++ objective.
 
 Run from the repository root:
-    PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [CLIP.bvh ...]
+    PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [--methods M ...]
+                                                           [CLIP.bvh ...]
 
 Every method starts from the default parameters, works in the same bounded box of 194 parameters and
 gets the same number of objective evaluations (--budget, default 24000, a quarter of the CLI's) on the
@@ -111,10 +112,10 @@ def run_cmaes(objective, x0, seed, budget):
 
 
 METHODS = [
-    ("walktune annealer", lambda o, x0, s, b: run_annealer(o, x0, s, b)),
-    ("dual_annealing (no local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, False)),
-    ("dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
-    ("CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
+    ("annealer", "walktune annealer", lambda o, x0, s, b: run_annealer(o, x0, s, b)),
+    ("da", "dual_annealing (no local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, False)),
+    ("da-local", "dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
+    ("cmaes", "CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
 ]
 
 
@@ -131,7 +132,13 @@ def main(argv):
     ap.add_argument("clips", nargs="*")
     ap.add_argument("--budget", type=int, default=24000)
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--methods", nargs="+", choices=[key for key, _, _ in METHODS], default=None,
+                    help="methods to run (default: all; the annealer always runs). CMA-ES costs minutes a run")
     args = ap.parse_args(argv[1:])
+    chosen = [(name, method) for key, name, method in METHODS
+              if args.methods is None or key in args.methods or key == "annealer"]
+    if len(chosen) < 2:
+        ap.error("--methods: name at least one peer of the annealer")
     clips = args.clips or [os.path.join(MOCAP, c) for c in DEFAULT_CLIPS]
     missing = [c for c in clips if not os.path.exists(c)]
     if missing:
@@ -148,7 +155,7 @@ def main(argv):
         x0 = objective.state.copy()
         f0 = objective(x0)
         results = {}
-        for name, method in METHODS:
+        for name, method in chosen:
             runs = []
             for seed in seeds:
                 best_x, best_f, evals, wall, trace = method(objective, x0, seed, args.budget)

@@ -1,10 +1,20 @@
-"""Tunes the default (steadiest) gait cycle of every shared clip with the CLI's default settings and prints the fit.
+"""Tunes the gait cycles of every shared clip with the CLI's default settings and prints the fit: the
+steadiest cycle of each clip (what `walktune tune` tunes by default) and every cycle of every clip.
 
-    PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--threads 2] [--budget N] [--mocap ../shared/mocap]
+    PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--cycles all|steadiest] [--threads 2]
+                                                            [--budget N] [--mocap ../shared/mocap] [CLIP.bvh ...]
 
-One `walktune tune` process per clip (default budget and seed, 2 threads), timed from outside (wall
-time a user waits, interpreter start included); MPJPE and worst-joint error come from the written
-parameter-set file. Prints a row per clip, then the median and worst MPJPE and the slowest clip.
+One `walktune tune` process per clip (default budget and seed, 2 threads); MPJPE and worst-joint error
+come from the written parameter-set files.
+
+--cycles all (default): `tune --all-cycles`, every gait cycle of the clip tuned from the defaults with
+the same seed and budget. The steadiest cycle's row is that cycle's result, which is the plain `tune`'s
+(same start, seed and budget: the same parameters). Prints a row per clip (steadiest cycle, then the
+clip's cycles: count, median, worst), then the median and worst MPJPE over the steadiest cycles and the
+median and 90th percentile over every cycle of every clip.
+
+--cycles steadiest: the plain `tune` of each clip, timed from outside (wall time a user waits,
+interpreter start included); prints a row per clip, the median and worst MPJPE and the slowest clip.
 """
 
 import argparse
@@ -20,41 +30,111 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def main():
-    parser = argparse.ArgumentParser(prog="fit_all_clips")
-    parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--budget", type=int, default=0, help="evaluations per clip (default: the CLI's)")
-    parser.add_argument("--mocap", default=os.path.join(ROOT, "..", "shared", "mocap"))
-    args = parser.parse_args()
-    clips = sorted(glob.glob(os.path.join(args.mocap, "*.bvh")))
-    if not clips:
-        sys.exit("fit_all_clips: no .bvh files in %s" % args.mocap)
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+def percentile(values, q):
+    """The q-th percentile (0..100) with linear interpolation between order statistics."""
+    v = sorted(values)
+    pos = (len(v) - 1) * q / 100.0
+    lo = int(pos)
+    hi = min(lo + 1, len(v) - 1)
+    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
+
+
+def _tune(clip, out, args, env, all_cycles):
+    command = [sys.executable, "-m", "walktune", "tune", clip, "-o", out, "--threads", str(args.threads), "--quiet"]
+    command += ["--budget", str(args.budget)] if args.budget else []
+    command += ["--all-cycles", "--json"] if all_cycles else []
+    started = time.perf_counter()
+    proc = subprocess.run(command, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - started
+    if proc.returncode != 0:
+        print("%-40s failed (exit %d): %s" % (os.path.basename(clip), proc.returncode,
+                                            (proc.stderr + proc.stdout).strip()[-300:]), flush=True)
+        return None, wall
+    return proc.stdout, wall
+
+
+def _steadiest_cycle(clip):
+    from walktune.cli.common import load_clip
+    from walktune.native import _native
+
+    return _native.default_cycle(_native.prepare_clip_fit(load_clip(clip)))
+
+
+def run_steadiest(clips, args, env, tmp):
     rows = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for clip in clips:
-            out = os.path.join(tmp, os.path.basename(clip) + ".json")
-            started = time.perf_counter()
-            proc = subprocess.run([sys.executable, "-m", "walktune", "tune", clip, "-o", out,
-                                   "--threads", str(args.threads)]
-                                  + (["--budget", str(args.budget)] if args.budget else []), env=env, capture_output=True, text=True)
-            wall = time.perf_counter() - started
-            if proc.returncode != 0:
-                print("%-40s failed (exit %d): %s" % (os.path.basename(clip), proc.returncode, (proc.stderr + proc.stdout).strip()[-300:]))
-                continue
-            with open(out) as handle:
-                doc = json.load(handle)
-            fit = doc["fit"]
-            rows.append((os.path.basename(clip), fit["mpjpe_m"] * 100, fit["max_joint_error_m"] * 100,
-                         fit["seconds"], wall))
+    for clip in clips:
+        out = os.path.join(tmp, os.path.basename(clip) + ".json")
+        stdout, wall = _tune(clip, out, args, env, False)
+        if stdout is None:
+            continue
+        with open(out) as handle:
+            fit = json.load(handle)["fit"]
+        rows.append((os.path.basename(clip), fit["mpjpe_m"] * 100, fit["max_joint_error_m"] * 100,
+                     fit["seconds"], wall))
     print("%-40s %10s %12s %10s %10s" % ("clip", "MPJPE cm", "worst cm", "tune s", "wall s"))
     for name, mpjpe, worst, seconds, wall in rows:
         print("%-40s %10.2f %12.2f %10.2f %10.2f" % (name, mpjpe, worst, seconds, wall))
     mpjpes = [r[1] for r in rows]
-    print("median MPJPE %.2f cm over %d clips (target <= 3 cm); worst %.2f cm (%s)"
+    print("steadiest cycles: median MPJPE %.2f cm over %d clips (target <= 3 cm); worst %.2f cm (%s)"
           % (statistics.median(mpjpes), len(rows), max(mpjpes), max(rows, key=lambda r: r[1])[0]))
     slowest = max(rows, key=lambda r: r[4])
     print("slowest clip %.2f s wall (%s; target <= 10 s)" % (slowest[4], slowest[0]))
+
+
+def run_all(clips, args, env, tmp):
+    rows, every = [], []
+    for clip in clips:
+        out = os.path.join(tmp, os.path.basename(clip) + ".json")
+        stdout, wall = _tune(clip, out, args, env, True)
+        if stdout is None:
+            continue
+        cycles = json.loads(stdout)["cycles"]
+        steadiest = _steadiest_cycle(clip)
+        own = next(c for c in cycles if c["cycle"] == steadiest)
+        with open(own["output"]) as handle:
+            fit = json.load(handle)["fit"]
+        mpjpes = [100 * c["mpjpe_m"] for c in cycles]
+        every.extend((os.path.basename(clip), c["cycle"], 100 * c["mpjpe_m"]) for c in cycles)
+        rows.append((os.path.basename(clip), steadiest, fit["mpjpe_m"] * 100, fit["max_joint_error_m"] * 100,
+                     fit["seconds"], len(cycles), statistics.median(mpjpes), max(mpjpes), wall))
+        print("%-40s %d cycles tuned in %.1f s" % (os.path.basename(clip), len(cycles), wall), flush=True)
+    print()
+    print("%-40s %6s %10s %10s %8s | %7s %11s %10s" % ("clip", "cycle", "MPJPE cm", "worst cm", "tune s",
+                                                       "cycles", "median cm", "worst cm"))
+    for name, cycle, mpjpe, worst, seconds, count, median, top, _ in rows:
+        print("%-40s %6d %10.2f %10.2f %8.2f | %7d %11.2f %10.2f" % (name, cycle, mpjpe, worst, seconds, count,
+                                                                   median, top))
+    steady = [r[2] for r in rows]
+    print("steadiest cycles: median MPJPE %.2f cm over %d clips (target <= 3 cm); worst %.2f cm (%s)"
+          % (statistics.median(steady), len(rows), max(steady), max(rows, key=lambda r: r[2])[0]))
+    values = [e[2] for e in every]
+    worst = max(every, key=lambda e: e[2])
+    print("every cycle: median MPJPE %.2f cm, 90th percentile %.2f cm over %d cycles of %d clips; worst %.2f cm "
+          "(%s cycle %d); %d cycles above 8 cm"
+          % (statistics.median(values), percentile(values, 90), len(values), len(rows), worst[2], worst[0],
+             worst[1], sum(v > 8.0 for v in values)))
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="fit_all_clips")
+    parser.add_argument("clips", nargs="*", metavar="CLIP.bvh", help="clips to tune (default: every .bvh of --mocap)")
+    parser.add_argument("--cycles", choices=("all", "steadiest"), default="all",
+                        help="all: every cycle of each clip, and the steadiest among them (default); "
+                             "steadiest: only the cycle `tune` picks, timed from outside")
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--budget", type=int, default=0, help="evaluations per cycle (default: the CLI's)")
+    parser.add_argument("--mocap", default=os.path.join(ROOT, "..", "shared", "mocap"))
+    args = parser.parse_args()
+    clips = args.clips or sorted(glob.glob(os.path.join(args.mocap, "*.bvh")))
+    if not clips:
+        sys.exit("fit_all_clips: no .bvh files in %s" % args.mocap)
+    missing = [c for c in clips if not os.path.isfile(c)]
+    if missing:
+        sys.exit("fit_all_clips: not found: %s" % ", ".join(missing))
+    sys.path.insert(0, os.path.join(ROOT, "addon"))
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+    with tempfile.TemporaryDirectory() as tmp:
+        (run_all if args.cycles == "all" else run_steadiest)(clips, args, env, tmp)
 
 
 if __name__ == "__main__":
