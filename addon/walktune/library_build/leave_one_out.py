@@ -229,6 +229,8 @@ def _fold_build(clips, entries, names, settings, threads, tuner, frames_per_cycl
     fold_entries = [copy.deepcopy(e) for e in entries if e["clip"] in keep]
     return db.build_from_plan(fold_clips, fold_entries, budget=settings["budget"], seed=settings["seed"],
                               threads=threads, consistency=settings["consistency"],
+                              neighbour_pass=settings.get("neighbour_pass", False),
+                              warm_options=settings.get("warm_options"),
                               max_cycles_per_clip=settings["max_cycles_per_clip"],
                               max_mpjpe_m=settings["max_mpjpe_m"], frames_per_cycle=frames_per_cycle,
                               tuner=tuner, source="fold without %s" % ", ".join(sorted(set(c["clip"] for c in clips)
@@ -237,7 +239,7 @@ def _fold_build(clips, entries, names, settings, threads, tuner, frames_per_cycl
 
 def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=None, threads=2,
                    frames_per_cycle=60, score=None, say=None, tuner=None, max_cycles_per_clip=None,
-                   max_mpjpe_m=None):
+                   max_mpjpe_m=None, settings=None):
     """Leave-one-clip-out (``by="clip"``) or leave-one-subject-out (``by="subject"``) of a library made by
     ``library build-default`` from the clips of ``mocap_dir``.
 
@@ -253,7 +255,10 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
     parameter set, and the set of its sample nearest the measured site (normalised units).
 
     ``score``: subjects whose left-out cycles are scored (None: all), so settings can be chosen on
-    other subjects than the ones reported. ``tuner``: a default_build.Tuner (shared cache). Returns
+    other subjects than the ones reported. ``tuner``: a default_build.Tuner (shared cache).
+    ``settings``: build settings to use instead of the library's (benches comparing builds: budget,
+    seed, consistency, max_cycles_per_clip, max_mpjpe_m, and optionally neighbour_pass and
+    warm_options); the library then only names the clips and is compared with the full rebuild. Returns
     {"by", "method", "settings", "full": {...}, "folds": [...], "cycles": [...], "summary": {...}}.
     """
     from ..native import _native
@@ -263,7 +268,8 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
         raise ValueError("by must be one of %s, not %r" % (", ".join(FOLD_MODES), by))
     say = say or (lambda text: None)
     tuner = tuner or db.Tuner()
-    settings = build_settings(library, budget, max_cycles_per_clip, max_mpjpe_m)
+    if settings is None:
+        settings = build_settings(library, budget, max_cycles_per_clip, max_mpjpe_m)
     clip_names = sorted({s["provenance"]["clip"] for s in library.samples})
     if score is not None:
         score = {str(x) for x in score}
