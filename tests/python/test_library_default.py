@@ -62,7 +62,7 @@ def test_default_library_query_cli_writes_a_parameter_set(tmp_path):
     assert json.loads(out.read_text())["format"] == "walktune.params"
 
 
-def test_default_library_leave_one_out_meets_the_acceptance(library):
+def test_default_library_per_sample_leave_one_out_keeps_its_ratio(library):
     from walktune.library_build import leave_one_out
 
     if not os.path.isdir(SHARED_MOCAP_DIR):
@@ -70,7 +70,9 @@ def test_default_library_leave_one_out_meets_the_acceptance(library):
     report = leave_one_out.validate(library, "barycentric", leave_one_out.make_clip_cache([SHARED_MOCAP_DIR], None))
     summary = report["summary"]
     assert summary["missing_clips"] == [] and summary["with_motion"] == len(library.samples)
-    # The acceptance: interpolated sets fit the held-out cycles nearly as well as their own.
+    # Per-sample leave-one-out (the other cycles of the same take stay in, so it is the optimistic
+    # figure; `library validate --by clip|subject` gives the honest one): a regression guard on the
+    # shipped library, the ratio it had when it was built.
     assert summary["mpjpe_ratio"] <= 1.5, summary
     # Each own set re-measured is the fit the build recorded (same objective, same cycle).
     fits = {s["id"]: s["fit"]["mpjpe_m"] for s in library.samples}

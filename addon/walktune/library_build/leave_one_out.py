@@ -297,6 +297,7 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
         started, tuned0, reused0 = time.time(), tuner.tuned, tuner.reused
         rest = [c for c in names if c not in members]
         fold = {"left_out": group, "clips": members, "fold": n}
+        say("fold %d/%d without %s: rebuilding from %d clips..." % (n, len(groups), group, len(rest)))
         if not rest:
             fold["skipped"] = "no other clip to build a library from"
             folds.append(fold)
