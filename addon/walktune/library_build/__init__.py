@@ -5,7 +5,8 @@
 - ``default_build``: ``walktune library build-default``: tune every usable cycle of every clip of a
   folder, warm-started from one shared reference set so neighbouring samples are consistent, drop
   poor fits, and make the library document and its log.
-- ``leave_one_out``: ``walktune library validate``: each sample interpolated from the others, the
-  parameter error and, when the clip is at hand, the motion error (MPJPE) against the sample's cycle.
+- ``leave_one_out``: ``walktune library validate``: whole clips or subjects left out and each fold's
+  library rebuilt, the left-out cycles scored at their measured sites against their own sets and two
+  baselines; or each sample interpolated from the others (``--by sample``).
 - ``clip_cache``: finds a sample's clip (as given or by name in MoCap folders) and prepares it once.
 """

@@ -1,7 +1,15 @@
 """Leave-one-out validation of a gait library (``walktune library validate``).
 
-Each sample is held out, the library of the other samples is queried at its site, and the answer is
-compared with the held-out sample:
+``validate_folds`` (``--by clip``, ``--by subject``, the figure to quote): whole clips, or every clip of
+one CMU subject, are left out; the library of the remaining clips is rebuilt from scratch with the
+library's build-default settings (its warm-start reference chosen again), each left-out cycle is
+answered at the step length and height its gait analysis measured, and the MPJPE on the cycle of the
+answer, of the fold library's mean set and of its nearest sample is compared with the cycle's own
+tuned set. See docs/library.md.
+
+``validate`` (``--by sample``, optimistic: the other cycles of the same take and the shared reference
+stay in, and the query uses the sample's tuned site): each sample is held out, the library of the
+other samples is queried at its site, and the answer is compared with the held-out sample:
 
 - parameter error: |interpolated - own| / (upper - lower) per dependent parameter (the parameter's
   range in the native table), averaged over the dependent parameters; the independent step length
@@ -10,7 +18,7 @@ compared with the held-out sample:
   own MoCap cycle, next to the MPJPE of the sample's own tuned set on that cycle (the tuner's fit,
   re-measured with the same objective).
 
-The summary holds the medians and the acceptance figure median(LOO MPJPE) / median(own MPJPE).
+Its summary holds the medians and median(LOO MPJPE) / median(own MPJPE).
 """
 
 import math
