@@ -11,10 +11,13 @@ the peers call it as a Python callable (a full evaluation each call, GIL release
 its cheap one-parameter re-evaluation, so its wall time per evaluation is lower by design.
 
 Printed per clip and method, over the seeds: median final f, median MPJPE, median number of
-evaluations after which the method's best f first reached the median final f of its peer (the
-annealer's peer is the best other method on that clip, the one with the lowest median final f; every
-other method's peer is the annealer; "-" = not reached on most seeds within the budget), and median
-wall time. Then 1 versus 2 threads evaluations per second for the annealer (whose
+evaluations the method needed to reach the median final f of its peer (the annealer's peer is the best
+other method on that clip, the one with the lowest median final f; every other method's peer is the
+annealer; "-" = not reached on most seeds within the budget), and median wall time. For the peers it
+is read from their trace (every call is seen). The annealer reports progress only when its chains
+exchange states (every few thousand evaluations), too coarse for a trace, so for it the figure is the
+smallest budget, on a grid of --budget/12 steps, whose whole run (its cooling laid out over that
+budget) ends at or below the peer's f. Then 1 versus 2 threads evaluations per second for the annealer (whose
 result does not depend on the thread count, which is checked).
 
 Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
@@ -65,6 +68,17 @@ def evaluations_to_reach(trace, target):
     for calls, f in trace:
         if f <= target:
             return calls
+    return None
+
+
+def annealer_budget_to_reach(objective, x0, seed, budget, target, steps=12):
+    """Smallest budget on a grid of budget/steps whose annealer run ends at or below target; None if none."""
+    from walktune.native import _native
+
+    for k in range(1, steps + 1):
+        b = max(1, budget * k // steps)
+        if _native.anneal(objective, x0, seed=seed, threads=2, max_evaluations=b)["best_f"] <= target:
+            return b
     return None
 
 
@@ -174,7 +188,10 @@ def main(argv):
         best_peer = min((name for name in medians if name != "walktune annealer"), key=medians.get)
         for name, runs in results.items():
             peer = best_peer if name == "walktune annealer" else "walktune annealer"
-            reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
+            if name == "walktune annealer":
+                reach = [annealer_budget_to_reach(objective, x0, seed, args.budget, medians[peer]) for seed in seeds]
+            else:
+                reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
             reached = [v for v in reach if v is not None]
             reach_text = ("%d" % statistics.median(reached)) if len(reached) * 2 > len(reach) else "-"
             reach_text += " (%d/%d)" % (len(reached), len(reach))
