@@ -286,12 +286,12 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
     paths = db.select_clips(mocap_dir, [os.path.basename(c) for c in clip_names])
     clips, entries = db.plan_cycles(paths, settings["max_cycles_per_clip"])
     names = [c["clip"] for c in clips]
-    began, tuned0, reused0 = time.time(), tuner.tuned, tuner.reused
+    began, run_tuned0, run_reused0 = time.time(), tuner.tuned, tuner.reused
     full = _fold_build(clips, entries, names, settings, threads, tuner, frames_per_cycle)
     full_lib = lf.validate_library(full["doc"], "<full rebuild>")
     say("full rebuild: %d samples, reference %s, %.0f s (%d tuned, %d from the cache)"
-        % (len(full_lib.samples), full["stats"]["reference"], time.time() - began, tuner.tuned - tuned0,
-           tuner.reused - reused0))
+        % (len(full_lib.samples), full["stats"]["reference"], time.time() - began, tuner.tuned - run_tuned0,
+           tuner.reused - run_reused0))
     reproduced = _compare_with(library, full_lib)
     kept = {(e["clip"], e["start_frame"], e["end_frame"]): e for e in full["entries"] if e["decision"] == "kept"}
     own = {(s["provenance"]["clip"], s["provenance"]["cycle_start_frame"], s["provenance"]["cycle_end_frame"]): s
@@ -365,7 +365,8 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
                "median_own_mpjpe_m": _median([r["own_mpjpe_m"] for r in cycles]),
                "median_abs_site_difference_m": _median([abs(r["measured_site_m"][0] - r["tuned_site_m"][0])
                                                         for r in cycles]),
-               "tuned": tuner.tuned - tuned0, "reused": tuner.reused - reused0, "seconds": time.time() - began}
+               "tuned": tuner.tuned - run_tuned0, "reused": tuner.reused - run_reused0,
+               "seconds": time.time() - began}
     for b in BASELINES:
         summary["median_%s_mpjpe_m" % b] = _median([r[b + "_mpjpe_m"] for r in cycles])
         summary["median_%s_ratio" % b] = _median([r[b + "_ratio"] for r in cycles])
