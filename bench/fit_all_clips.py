@@ -97,7 +97,9 @@ def run_all(clips, args, env, tmp):
         every.extend((os.path.basename(clip), c["cycle"], 100 * c["mpjpe_m"]) for c in cycles)
         rows.append((os.path.basename(clip), steadiest, fit["mpjpe_m"] * 100, fit["max_joint_error_m"] * 100,
                      fit["seconds"], len(cycles), statistics.median(mpjpes), max(mpjpes), wall))
-        print("%-40s %d cycles tuned in %.1f s" % (os.path.basename(clip), len(cycles), wall), flush=True)
+        print("%-40s %d cycles tuned in %.1f s: steadiest (cycle %d) %.2f cm, cycles %s cm"
+              % (os.path.basename(clip), len(cycles), wall, steadiest, fit["mpjpe_m"] * 100,
+                 " ".join("%.2f" % m for m in mpjpes)), flush=True)
     print()
     print("%-40s %6s %10s %10s %8s | %7s %11s %10s" % ("clip", "cycle", "MPJPE cm", "worst cm", "tune s",
                                                        "cycles", "median cm", "worst cm"))
