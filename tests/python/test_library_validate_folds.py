@@ -117,6 +117,8 @@ def test_fold_validation_refuses_bad_input(library, mocap, tmp_path):
     assert r.returncode == 2 and "--budget" in r.stderr
     r = run_cli("library", "validate", str(library), "--mocap", str(mocap), "--score-subjects", "x")
     assert r.returncode == 2 and "--score-subjects" in r.stderr
+    r = run_cli("library", "validate", str(library), "--mocap", str(mocap), "--score-subjects", "9")
+    assert r.returncode == 2 and "no clip of subject(s) 9" in r.stderr and "91, 92, 93" in r.stderr
     empty = tmp_path / "empty"
     empty.mkdir()
     r = run_cli("library", "validate", str(library), "--mocap", str(empty))

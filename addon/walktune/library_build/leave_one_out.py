@@ -280,9 +280,13 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
         settings = build_settings(library, budget, max_cycles_per_clip, max_mpjpe_m)
     clip_names = sorted({s["provenance"]["clip"] for s in library.samples})
     if score is not None:
+        # Every clip must have a subject to be scored or not, and every subject asked for must exist.
         score = {str(x) for x in score}
-        for clip in clip_names:
-            subject_of(clip)
+        subjects = {subject_of(clip) for clip in clip_names}
+        unknown = sorted(score - subjects)
+        if unknown:
+            raise ValueError("--score-subjects: no clip of subject(s) %s in %s (its subjects: %s)"
+                             % (", ".join(unknown), library.source, ", ".join(sorted(subjects))))
     paths = db.select_clips(mocap_dir, [os.path.basename(c) for c in clip_names])
     clips, entries = db.plan_cycles(paths, settings["max_cycles_per_clip"])
     names = [c["clip"] for c in clips]
