@@ -34,7 +34,7 @@ py::list FlagNames(std::uint32_t flags) {
       {kQueryOutsideHull, "outside_hull"}, {kQuerySingleSite, "single_site"},
       {kQueryTwoSites, "two_sites"},       {kQueryCollinear, "collinear"},
       {kQueryOnVertex, "on_vertex"},       {kQueryOnEdge, "on_edge"},
-      {kQueryMergedSite, "merged_site"}};
+      {kQueryMergedSite, "merged_site"},   {kQueryNaturalFellBack, "natural_fell_back_to_barycentric"}};
   py::list out;
   for (const auto& [flag, name] : kNames) {
     if (flags & flag) out.append(name);
@@ -230,7 +230,7 @@ void BindLibrary(py::module_& m) {
            py::arg("points"), py::arg("method") = "barycentric",
            "Queries a sequence of points with one cursor. Returns (values (k, d), hull_distance (k,), "
            "flags (k,) as QueryFlag bits: 1 outside hull, 2 single site, 4 two sites, 8 collinear, "
-           "16 on vertex, 32 on edge, 64 merged site).");
+           "16 on vertex, 32 on edge, 64 merged site, 128 natural neighbour fell back to barycentric).");
 }
 
 }  // namespace walktune::python

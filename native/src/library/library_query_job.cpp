@@ -145,9 +145,10 @@ void Barycentric(FaceHandle f, const Eigen::Vector2d& q, Contributions& out) {
   }
 }
 
-// Returns the answer point (normalised) and fills the contributions.
+// Returns the answer point (normalised), fills the contributions and may add kQueryNaturalFellBack.
 Eigen::Vector2d AnswerTriangulated(const GaitLibraryIndex& index, const Eigen::Vector2d& q,
-                                   InterpolationMethod method, QueryCursor* cursor, Contributions& out) {
+                                   InterpolationMethod method, QueryCursor* cursor, Contributions& out,
+                                   std::uint32_t& flags) {
   const GaitLibraryIndex::Impl& impl = index.impl();
   const Delaunay& dt = impl.dt;
   FaceHandle hint;
@@ -199,8 +200,10 @@ Eigen::Vector2d AnswerTriangulated(const GaitLibraryIndex& index, const Eigen::V
   const auto coordinates = CGAL::natural_neighbor_coordinates_2(dt, p, std::back_inserter(out), VertexToSite(),
                                                                 hole.begin(), hole.end());
   if (!coordinates.third || !(coordinates.second > 0.0)) {
-    // CGAL declines only outside the hull, which was handled above; fall back to the triangle.
+    // CGAL declines only outside the hull, which was handled above; should it decline here, the
+    // triangle answers and the caller is told.
     out.clear();
+    flags |= kQueryNaturalFellBack;
     Barycentric(f, q, out);
     return q;
   }
@@ -266,7 +269,7 @@ void LibraryQueryJob::Run() const {
       flags |= index->shape() == LibraryShape::kTwoSites ? kQueryTwoSites : kQueryCollinear;
       break;
     case LibraryShape::kTriangulated:
-      at = AnswerTriangulated(*index, q, method, cursor, contributions);
+      at = AnswerTriangulated(*index, q, method, cursor, contributions, flags);
       break;
   }
 

@@ -25,6 +25,9 @@ enum QueryFlag : std::uint32_t {
   kQueryOnVertex = 1u << 4,     // The answer is one site's values exactly.
   kQueryOnEdge = 1u << 5,       // The answer blends the two ends of one edge.
   kQueryMergedSite = 1u << 6,   // A contributing site is a merge of near-duplicate samples.
+  // Natural neighbour was asked for but CGAL gave no coordinates, so the triangle's barycentric
+  // weights were used instead (reported rather than hidden: it would mean a defect of the index).
+  kQueryNaturalFellBack = 1u << 7,
 };
 
 // Remembers the face of the last query so that a sequence of queries along a path walks a few faces
