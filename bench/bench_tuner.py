@@ -1,7 +1,8 @@
 """The annealer against scipy's dual_annealing and CMA-ES on exactly the same C++ objective.
 
 Run from the repository root:
-    PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [CLIP.bvh ...]
+    PYTHONPATH=addon /usr/bin/python3 bench/bench_tuner.py [--budget N] [--seeds S] [--methods M ...]
+                                                           [CLIP.bvh ...]
 
 Every method starts from the default parameters, works in the same bounded box of 194 parameters and
 gets the same number of objective evaluations (--budget, default 24000, a quarter of the CLI's) on the
@@ -10,9 +11,13 @@ the peers call it as a Python callable (a full evaluation each call, GIL release
 its cheap one-parameter re-evaluation, so its wall time per evaluation is lower by design.
 
 Printed per clip and method, over the seeds: median final f, median MPJPE, median number of
-evaluations after which the method's best f first reached the final f of its peer (the annealer's peer
-is dual_annealing with local search; every other method's peer is the annealer; "-" = never within the
-budget), and median wall time. Then 1 versus 2 threads evaluations per second for the annealer (whose
+evaluations the method needed to reach the median final f of its peer (the annealer's peer is the best
+other method on that clip, the one with the lowest median final f; every other method's peer is the
+annealer; "-" = not reached on most seeds within the budget), and median wall time. For the peers it
+is read from their trace (every call is seen). The annealer reports progress only when its chains
+exchange states (every few thousand evaluations), too coarse for a trace, so for it the figure is the
+smallest budget, on a grid of --budget/12 steps, whose whole run (its cooling laid out over that
+budget) ends at or below the peer's f. Then 1 versus 2 threads evaluations per second for the annealer (whose
 result does not depend on the thread count, which is checked).
 
 Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
@@ -66,6 +71,17 @@ def evaluations_to_reach(trace, target):
     return None
 
 
+def annealer_budget_to_reach(objective, x0, seed, budget, target, steps=12):
+    """Smallest budget on a grid of budget/steps whose annealer run ends at or below target; None if none."""
+    from walktune.native import _native
+
+    for k in range(1, steps + 1):
+        b = max(1, budget * k // steps)
+        if _native.anneal(objective, x0, seed=seed, threads=2, max_evaluations=b)["best_f"] <= target:
+            return b
+    return None
+
+
 def run_annealer(objective, x0, seed, budget, threads=2):
     from walktune.native import _native
 
@@ -110,12 +126,11 @@ def run_cmaes(objective, x0, seed, budget):
 
 
 METHODS = [
-    ("walktune annealer", lambda o, x0, s, b: run_annealer(o, x0, s, b)),
-    ("dual_annealing (no local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, False)),
-    ("dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
-    ("CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
+    ("annealer", "walktune annealer", lambda o, x0, s, b: run_annealer(o, x0, s, b)),
+    ("da", "dual_annealing (no local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, False)),
+    ("da-local", "dual_annealing (local search)", lambda o, x0, s, b: run_dual_annealing(o, x0, s, b, True)),
+    ("cmaes", "CMA-ES", lambda o, x0, s, b: run_cmaes(o, x0, s, b)),
 ]
-PEER = {"walktune annealer": "dual_annealing (local search)"}
 
 
 def mpjpe(objective, x):
@@ -131,7 +146,13 @@ def main(argv):
     ap.add_argument("clips", nargs="*")
     ap.add_argument("--budget", type=int, default=24000)
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--methods", nargs="+", choices=[key for key, _, _ in METHODS], default=None,
+                    help="methods to run (default: all; the annealer always runs). CMA-ES costs minutes a run")
     args = ap.parse_args(argv[1:])
+    chosen = [(name, method) for key, name, method in METHODS
+              if args.methods is None or key in args.methods or key == "annealer"]
+    if len(chosen) < 2:
+        ap.error("--methods: name at least one peer of the annealer")
     clips = args.clips or [os.path.join(MOCAP, c) for c in DEFAULT_CLIPS]
     missing = [c for c in clips if not os.path.exists(c)]
     if missing:
@@ -148,7 +169,7 @@ def main(argv):
         x0 = objective.state.copy()
         f0 = objective(x0)
         results = {}
-        for name, method in METHODS:
+        for name, method in chosen:
             runs = []
             for seed in seeds:
                 best_x, best_f, evals, wall, trace = method(objective, x0, seed, args.budget)
@@ -164,16 +185,20 @@ def main(argv):
         header = ("method", "median f", "median MPJPE cm", "evals to peer's f", "median wall s")
         print("%-34s %10s %16s %18s %14s" % header)
         print("%-34s %10s %16s %18s %14s" % tuple("-" * len(h) if i else "-" * 34 for i, h in enumerate(header)))
+        best_peer = min((name for name in medians if name != "walktune annealer"), key=medians.get)
         for name, runs in results.items():
-            peer = PEER.get(name, "walktune annealer")
-            reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
+            peer = best_peer if name == "walktune annealer" else "walktune annealer"
+            if name == "walktune annealer":
+                reach = [annealer_budget_to_reach(objective, x0, seed, args.budget, medians[peer]) for seed in seeds]
+            else:
+                reach = [evaluations_to_reach(r["trace"], medians[peer]) for r in runs]
             reached = [v for v in reach if v is not None]
             reach_text = ("%d" % statistics.median(reached)) if len(reached) * 2 > len(reach) else "-"
             reach_text += " (%d/%d)" % (len(reached), len(reach))
             print("%-34s %10.3f %16.2f %18s %14.2f" % (name, medians[name],
                                                        100 * statistics.median(r["mpjpe"] for r in runs),
                                                        reach_text, statistics.median(r["wall"] for r in runs)))
-        print("(peer of the annealer: dual_annealing with local search; of the others: the annealer)")
+        print("(peer of the annealer: the best other method here, %s; of the others: the annealer)" % best_peer)
         print()
 
     # Thread scaling of the annealer on the first clip; the result must not depend on the threads.

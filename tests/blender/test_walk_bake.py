@@ -8,29 +8,19 @@ import numpy as np
 import pytest
 
 import support
+from pose_reference import forward_kinematics
+from walktune import path_walk
 from walktune.blender import fcurves, rig_skeleton, walk_bake
-from walktune.blender import pose_channels as pc
 from walktune.blender.walk_bake import BakeError
 from walktune.native import _native
+from walktune.rotations import matrices_to_quaternions, quaternion_multiply
 
 CMU_LIKE = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
 TOLERANCE_M = 1e-4
 
 
-def _path_walk():
-    try:
-        from walktune import path_walk
-    except ImportError:
-        return None
-    return path_walk if hasattr(path_walk, "walk") else None
-
-
 def _walk(rig, cycles=2):
-    """A walk on the rig's own skeleton: along a straight path when the path walk exists, else the
-    straight procedural walk."""
-    path_walk = _path_walk()
-    if path_walk is None:
-        return _native.synthesize(rig.clip, _native.default_params(), cycles, 32, 30.0)
+    """A walk on the rig's own skeleton along a straight path."""
     rest = rig.clip.model_positions()[0]
     leg = float(_native.leg_length(rig.clip))
     pelvis = rest[rig.roles["pelvis"]]
@@ -198,18 +188,9 @@ class _MotionClip:
         self.rotations, self.translations = rotations, translations
 
     def model_transforms(self):
-        frames, joints = self.rotations.shape[:2]
-        rest = pc.quaternions_to_matrices(self.rest_rotations)
-        pose = pc.quaternions_to_matrices(self.rotations)
-        pos, rot = np.zeros((frames, joints, 3)), np.zeros((frames, joints, 3, 3))
-        for j, par in enumerate(self.parents):
-            local = rest[j][None] @ pose[:, j]
-            if par < 0:
-                pos[:, j], rot[:, j] = self.translations[:, j], local
-            else:
-                pos[:, j] = pos[:, par] + np.einsum("fab,fb->fa", rot[:, par], self.translations[:, j])
-                rot[:, j] = rot[:, par] @ local
-        return pos, pc.matrices_to_quaternions(rot)
+        local = quaternion_multiply(np.asarray(self.rest_rotations)[None], self.rotations)
+        pos, rot = forward_kinematics(self.parents, self.translations, local)
+        return pos, matrices_to_quaternions(rot)
 
     def model_positions(self):
         return self.model_transforms()[0]

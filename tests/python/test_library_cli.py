@@ -67,12 +67,8 @@ def test_query_text_and_interpolated_params_file(built, tmp_path):
     assert set(doc) == {"format", "version", "parameters", "coordinates"}
     assert doc["coordinates"]["step_length_m"] == pytest.approx(0.70 * 0.9)
     assert doc["coordinates"]["step_height_m"] == pytest.approx(0.106 * 0.9)
-    try:
-        from walktune.io import params_file
+    from walktune.io import params_file
 
-        params_file.parameter_table()
-    except (ImportError, AttributeError):
-        return  # Without the native table the parameter-set module cannot check the file.
     assert params_file.read_params(str(out))["parameters"]["step_length"] == 0.70
 
 

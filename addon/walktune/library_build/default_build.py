@@ -27,6 +27,9 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
 All cycles use the same seed and a fixed chain count, so a build is reproducible whatever --threads.
 Parameters are rounded to ``SIGNIFICANT_DIGITS`` significant digits before the fit is measured (the
 reported fit is that of the stored values), which keeps the shipped file small.
+
+Every anneal goes through a ``Tuner`` (``tuner=``), which ``library validate`` shares between the
+builds of its folds: a cycle tuned from the same start with the same settings is tuned once.
 """
 
 import os
@@ -162,29 +165,84 @@ def _vector(names, doc):
     return [doc["parameters"][n] for n in names]
 
 
+class Tuner:
+    """Remembers each tuned cycle of the builds under everything that determines it.
+
+    The key is the clip's file name, the cycle's frames, the frames per cycle, the start vector (its
+    bytes: a warm start from another reference is another key; None for the defaults), the budget, the
+    seed, the chain count, the warm-start options and the held parameters. The thread count is not in
+    it: the annealer gives bit-identical results whatever the threads (tested). ``tuned`` and
+    ``reused`` count the anneals run and the results handed out again.
+    """
+
+    def __init__(self):
+        self._done = {}
+        self.tuned = 0
+        self.reused = 0
+
+    @staticmethod
+    def key(clip_name, entry, frames_per_cycle, start, budget, seed, warm_options):
+        import hashlib
+
+        import numpy as np
+
+        digest = "defaults" if start is None else hashlib.sha256(
+            np.ascontiguousarray(start, dtype=np.float64).tobytes()).hexdigest()
+        return (clip_name, int(entry["start_frame"]), int(entry["end_frame"]), int(frames_per_cycle), digest,
+                int(budget), int(seed), CHAINS, tuple(sorted((warm_options or {}).items())), HELD_PARAMETERS)
+
+    def cached(self, key):
+        """A copy of the document tuned under ``key``, or None."""
+        import copy
+
+        if key not in self._done:
+            return None
+        self.reused += 1
+        return copy.deepcopy(self._done[key])
+
+    def store(self, key, doc):
+        import copy
+
+        self.tuned += 1
+        self._done[key] = copy.deepcopy(doc)
+
+
 def _job(entry, clip_texts, start, budget, seed, threads, warm_options, frames_per_cycle, start_label):
     """The task tuning one cycle of the build (a fixed chain count, the held parameters, parameters
     rounded to SIGNIFICANT_DIGITS before their fit is measured)."""
+    key = Tuner.key(entry["clip"], entry, frames_per_cycle, start, budget, seed, warm_options)
     return Job(clip_texts[entry["clip"]],
                make_task(entry["fit_cycle"], seed, CHAINS, budget, frames_per_cycle, threads=threads,
                          start=start, held={name: _default_value(name) for name in HELD_PARAMETERS},
                          anneal_options=warm_options, significant_digits=SIGNIFICANT_DIGITS),
-               "%s cycle %d" % (entry["clip"], entry["cycle"]), (entry, start_label, budget))
+               "%s cycle %d" % (entry["clip"], entry["cycle"]), (entry, start_label, budget, key))
 
 
-def _run(runner, jobs, on_doc):
-    """Runs the jobs; on_doc(entry, doc) per finished cycle, in the order they finish. Ctrl-C raises
-    KeyboardInterrupt once the runner has stopped (nothing of the build is written)."""
+def _run(runner, tuner, jobs, on_doc):
+    """Runs the jobs the tuner has no result for; on_doc(entry, doc) per cycle, the cached ones first,
+    then in the order the others finish. Ctrl-C raises KeyboardInterrupt once the runner has stopped
+    (nothing of the build is written)."""
+    todo = []
+    for job in jobs:
+        entry, start_label, budget, key = job.extra
+        doc = tuner.cached(key)
+        if doc is None:
+            todo.append(job)
+            continue
+        doc["fit"]["start"] = start_label
+        on_doc(entry, doc)
+
     def on_result(job, result):
-        entry, start_label, budget = job.extra
+        entry, start_label, budget, key = job.extra
         if result["interrupted"]:
             return
         doc = result["doc"]
         doc["fit"]["start"] = start_label
         doc["fit"]["budget"] = int(budget)
+        tuner.store(key, doc)
         on_doc(entry, doc)
 
-    if runner.run(jobs, on_result):
+    if todo and runner.run(todo, on_result):
         raise KeyboardInterrupt
 
 
@@ -201,7 +259,7 @@ def _judge(entry, doc, max_mpjpe_m, stats):
     return True
 
 
-def _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
+def _neighbour_pass(samples, runner, tuner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
                     frames_per_cycle, say):
     """Second pass: each sample re-tuned (warm) from the blend the other samples give at its site.
 
@@ -221,7 +279,7 @@ def _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjp
         jobs.append(_job(entry, clip_texts, _vector(table_names, {"parameters": answer["parameters"]}), budget,
                          seed, threads, warm_options, frames_per_cycle, "neighbours"))
     second = {}
-    _run(runner, jobs, lambda entry, doc: second.__setitem__(id(entry), doc))
+    _run(runner, tuner, jobs, lambda entry, doc: second.__setitem__(id(entry), doc))
     out = []
     for entry, doc in samples:
         retuned = second[id(entry)]
@@ -237,24 +295,8 @@ def _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjp
     return out
 
 
-def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
-                  max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
-                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
-                  runner=None):
-    """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
-
-    ``clip_names`` restricts the build to those file names of the folder (benches, tests).
-    ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
-    ``warm_options`` replaces WARM_OPTIONS (benches). ``runner`` (cluster.runner) runs the cycle
-    tasks: the reference alone first, then every other cycle at once, then the neighbour pass; default
-    this process. ``threads`` None lets each worker choose. The library is the same wherever it runs.
-    """
-    warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
-    if consistency not in CONSISTENCY_MODES:
-        raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
-    say = say or (lambda text: None)
-    runner = runner or SerialRunner()
-    began = time.time()
+def select_clips(mocap_dir, clip_names=None):
+    """The BVH files of the folder, or of those file names in it; ValueError naming what is missing."""
     paths = list_clips(mocap_dir)
     if clip_names is not None:
         wanted = set(clip_names)
@@ -262,7 +304,44 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
         missing = wanted - {os.path.basename(p) for p in paths}
         if missing:
             raise ValueError("--mocap %s: no clip(s) %s" % (mocap_dir, ", ".join(sorted(missing))))
-    clips, entries = plan_cycles(paths, max_cycles_per_clip)
+    return paths
+
+
+def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
+                  max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
+                  runner=None, tuner=None):
+    """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
+
+    ``clip_names`` restricts the build to those file names of the folder (benches, tests).
+    ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
+    ``warm_options`` replaces WARM_OPTIONS (benches). ``runner`` (cluster.runner) runs the cycle
+    tasks: the reference alone first, then every other cycle at once, then the neighbour pass; default
+    this process. ``threads`` None lets each worker choose. The library is the same wherever it runs.
+    ``tuner``: a Tuner shared with other builds.
+    """
+    began = time.time()
+    clips, entries = plan_cycles(select_clips(mocap_dir, clip_names), max_cycles_per_clip)
+    return build_from_plan(clips, entries, budget=budget, seed=seed, threads=threads, consistency=consistency,
+                           max_cycles_per_clip=max_cycles_per_clip, max_mpjpe_m=max_mpjpe_m, say=say,
+                           frames_per_cycle=frames_per_cycle, neighbour_pass=neighbour_pass,
+                           warm_options=warm_options, runner=runner, tuner=tuner, began=began,
+                           source="--mocap %s" % mocap_dir)
+
+
+def build_from_plan(clips, entries, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
+                    max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M, say=None,
+                    frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None, runner=None,
+                    tuner=None, began=None, source="the clips"):
+    """Steps 3 to 5 of the build on planned cycles (plan_cycles's clips and entries, whose entries get
+    their decisions); returns what build_default returns."""
+    warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
+    if consistency not in CONSISTENCY_MODES:
+        raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
+    say = say or (lambda text: None)
+    runner = runner or SerialRunner()
+    tuner = tuner or Tuner()
+    began = time.time() if began is None else began
     clip_texts = {c["clip"]: ClipText.from_file(c["path"]) for c in clips}
     candidates = [e for e in entries if e["decision"] == "candidate"]
     stats = {"clips": len(clips), "cycles": len(entries),
@@ -272,8 +351,8 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
              "threads": threads, "consistency": consistency, "max_mpjpe_m": max_mpjpe_m,
              "max_cycles_per_clip": max_cycles_per_clip, "reference": None}
     if not candidates:
-        raise ValueError("--mocap %s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
-                         % (mocap_dir, len(clips)))
+        raise ValueError("%s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
+                         % (source, len(clips)))
     reference = choose_reference(candidates)
     docs, kept = {}, set()
 
@@ -293,19 +372,19 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
 
     # The reference first (with consistency "reference" every other cycle starts from it), then the rest.
     reference_budget = budget * REFERENCE_BUDGET_FACTOR if consistency == "reference" else budget
-    _run(runner, [_job(reference, clip_texts, None, reference_budget, seed, threads, None, frames_per_cycle,
+    _run(runner, tuner, [_job(reference, clip_texts, None, reference_budget, seed, threads, None, frames_per_cycle,
                        "defaults")], on_doc)
     warm = consistency == "reference"
     reference_start = _vector(_parameter_names(), docs[id(reference)]) if warm else None
     others = [e for e in candidates if e is not reference]
-    _run(runner, [_job(e, clip_texts, reference_start, budget, seed, threads, warm_options if warm else None,
+    _run(runner, tuner, [_job(e, clip_texts, reference_start, budget, seed, threads, warm_options if warm else None,
                        frames_per_cycle, "reference" if warm else "defaults") for e in others], on_doc)
     # Candidates' order (clip by clip), not the order the cycles finished in.
     samples = [(e, docs[id(e)]) for e in [reference] + others if id(e) in kept]
     if not samples:
-        raise ValueError("--mocap %s: every tuned cycle was dropped (see the log)" % mocap_dir)
+        raise ValueError("%s: every tuned cycle was dropped (see the log)" % source)
     if neighbour_pass and len(samples) > 1:
-        samples = _neighbour_pass(samples, runner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
+        samples = _neighbour_pass(samples, runner, tuner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
                                   frames_per_cycle, say)
     # Ids follow the clips' sorted order and the cycles' order within a clip, not the tuning order.
     clip_rank = {c["clip"]: i for i, c in enumerate(clips)}
