@@ -13,7 +13,7 @@ import types
 
 import numpy as np
 
-from .pose_channels import quaternion_multiply
+from ..rotations import quaternion_multiply
 
 # Below this much horizontal travel a cycle has no direction worth turning to (a walk on the spot).
 _MIN_TRAVEL_M = 1e-3
