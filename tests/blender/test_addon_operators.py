@@ -155,7 +155,8 @@ def test_preview_adds_an_action_beside_the_mocap_one(walk_clips):
     walk = _native.synthesize(source, params_file.params_vector(entry["params"]), 2,
                               prov["cycle_end_frame"] - prov["cycle_start_frame"], info["fps"])
     # Placed over the MoCap: one turn about Z and one shift for the whole walk.
-    placed = preview_place.placed_walk(walk, source, prov["cycle_start_frame"], prov["cycle_end_frame"])
+    pelvis = _native.map_roles(list(source.joint_names), list(source.parents))["pelvis"]
+    placed = preview_place.placed_walk(walk, source, prov["cycle_start_frame"], prov["cycle_end_frame"], pelvis)
     turn = np.array(Matrix.Rotation(placed.yaw_rad, 3, 'Z'))
     positions = walk.model_positions()
     shift = placed.translations[0, 0] - turn @ positions[0, 0]
@@ -175,7 +176,7 @@ def test_preview_adds_an_action_beside_the_mocap_one(walk_clips):
 
 def _hips_travel(obj, action, first, last):
     """(x, y) the armature's root bone moves, in world space, from frame `first` to `last` of `action`."""
-    tune_ops._assign(obj, action)
+    fcurves.assign_action(obj, action)
     scene = bpy.context.scene
     heads = []
     for frame in (first, last):

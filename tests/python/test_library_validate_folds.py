@@ -1,8 +1,9 @@
 """`walktune library validate --by clip|subject` on a small synthetic MoCap folder.
 
 The walks are made by `walktune synth` on the project's CMU-like test skeleton and named like CMU takes
-(subject 91 has two clips, subjects 92 and 93 one each), so the folds are real folds of the rule and the
-test needs no shared clips; a small budget keeps it to seconds.
+(subject 91 has three clips, subjects 92 and 93 one each), so the folds are real folds of the rule and the
+test needs no shared clips; a small budget keeps it to seconds. cmu_91_03 walks at the middle of the
+others' sites, so it stays the warm-start reference when another clip is left out.
 """
 
 import json
@@ -14,7 +15,7 @@ from conftest import TEST_DATA_DIR, run_cli
 
 SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 # File name -> (step length m, step height m); the sites span a quadrilateral.
-WALKS = {"cmu_91_01_walk.bvh": (0.55, 0.08), "cmu_91_02_walk.bvh": (0.62, 0.13),
+WALKS = {"cmu_91_01_walk.bvh": (0.55, 0.08), "cmu_91_02_walk.bvh": (0.62, 0.13), "cmu_91_03_walk.bvh": (0.69, 0.105),
          "cmu_92_01_walk.bvh": (0.85, 0.09), "cmu_93_04_walk.bvh": (0.72, 0.11)}
 BUDGET = "300"
 
@@ -87,14 +88,15 @@ def test_leave_one_clip_out_rebuilds_each_fold_without_the_clip(library, mocap):
     # reference did not change reuse the full rebuild's anneals instead of re-tuning them.
     folds = [f for f in report["folds"] if "skipped" not in f]
     assert all(f["tuned"] + f["reused"] == f["cycles_tuned"] for f in folds)
-    assert s["reused"] > 0
+    same_reference = [f for f in folds if f["reference"] == report["full"]["reference"]]
+    assert same_reference and all(f["reused"] > 0 for f in same_reference)
 
 
 def test_leave_one_subject_out_keeps_a_subjects_clips_together(library, mocap):
     report = _validate(library, mocap, "--by", "subject")
     folds = {f["left_out"]: f for f in report["folds"]}
     assert sorted(folds) == ["91", "92", "93"]
-    assert folds["91"]["clips"] == ["cmu_91_01_walk.bvh", "cmu_91_02_walk.bvh"]
+    assert folds["91"]["clips"] == ["cmu_91_01_walk.bvh", "cmu_91_02_walk.bvh", "cmu_91_03_walk.bvh"]
     for c in report["cycles"]:
         assert not any(clip.startswith("cmu_%s_" % c["subject"]) for clip in c["blend_clips"])
     scored = _validate(library, mocap, "--by", "subject", "--score-subjects", "92,93")
@@ -106,7 +108,7 @@ def test_text_report_and_progress(library, mocap):
     r = run_cli("library", "validate", str(library), "--mocap", str(mocap), "--by", "clip", "--threads", "1",
                 "--budget", "200", "--max-cycles-per-clip", "2")
     assert r.returncode == 0, r.stderr
-    assert "fold 1/4 without cmu_91_01_walk.bvh" in r.stdout
+    assert "fold 1/5 without cmu_91_01_walk.bvh" in r.stdout
     assert "median ratio to the own set's MPJPE: library" in r.stdout and "nearest sample" in r.stdout
 
 

@@ -347,7 +347,8 @@ class WALKTUNE_OT_preview(bpy.types.Operator):
             walk = native.synthesize(clip, params_file.params_vector(entry["params"]), self.cycles,
                                      frames_per_cycle, fps)
             # Over the MoCap and heading its way, so switching MoCap / Procedure compares like with like.
-            walk = preview_place.placed_walk(walk, clip, prov["cycle_start_frame"], prov["cycle_end_frame"])
+            pelvis = native.map_roles(list(clip.joint_names), list(clip.parents))["pelvis"]
+            walk = preview_place.placed_walk(walk, clip, prov["cycle_start_frame"], prov["cycle_end_frame"], pelvis)
             built = _built_from_object(obj, clip)
             mocap = mocap_action(obj)
             if mocap is not None:
