@@ -115,7 +115,7 @@ def test_undo_step_and_options_are_declared():
     assert op.bl_options == {'REGISTER', 'UNDO'}
     assert op.bl_label and op.bl_description
     props = bpy.ops.walktune.import_bvh.get_rna_type().properties
-    for name in ("scale", "axis_forward", "axis_up", "rotate_mode", "frame_start", "use_fps_scale",
+    for name in ("unit", "scale", "axis_forward", "axis_up", "rotate_mode", "frame_start", "use_fps_scale",
                  "update_scene_fps", "update_scene_duration"):
         assert props[name].description, name
     assert props["axis_forward"].default == "AUTO" and props["axis_up"].default == "AUTO"
@@ -135,3 +135,7 @@ def test_a_z_up_centimetre_file_with_a_folded_rest_imports_with_the_detected_axe
     obj = support.walktune_import(path, axis_up="Y", axis_forward="-Z")
     info = clip_info.load(obj)
     assert (info["axis_up"], info["axis_forward"], info["axis_up_detected"]) == ("Y", "-Z", False)
+    # A unit picked from the Unit menu is used as given, not detected.
+    obj = support.walktune_import(path, unit='CENTIMETRE')
+    info = clip_info.load(obj)
+    assert (info["unit_scale"], info["unit_detected"]) == (0.01, False)

@@ -72,14 +72,23 @@ def test_redo_panels_hide_the_object_names_and_batch_options():
     assert not bpy.ops.walktune.tune.get_rna_type().properties["budget"].is_hidden  # Worth redoing with another.
 
 
-def test_the_importer_says_a_scale_of_0_is_automatic():
-    from walktune.blender.import_bvh import WALKTUNE_OT_import_bvh
+def test_the_importer_says_its_unit_in_words_and_a_given_scale_wins():
+    from walktune.blender.import_bvh import WALKTUNE_OT_import_bvh, unit_scale_of
 
-    def field_text(scale):
+    def drawn(unit):
         log = []
-        operator = types.SimpleNamespace(layout=_Layout(log), scale=scale, update_scene_fps=True)
+        operator = types.SimpleNamespace(layout=_Layout(log), unit=unit, scale=0.0, update_scene_fps=True)
         WALKTUNE_OT_import_bvh.draw(operator, bpy.context)
-        return [kwargs.get("text") for name, args, kwargs in log if name == "prop" and args[1] == "scale"]
+        return [args[1] for name, args, kwargs in log if name == "prop" and args[1] in ("unit", "scale")]
 
-    assert field_text(0.0) == ["Scale (Automatic)"]
-    assert field_text(0.01) == ["Scale"]
+    # Automatic is a word in the menu, not a 0.000000 in a number field; the number shows for Custom only.
+    assert drawn('AUTO') == ["unit"]
+    assert drawn('CUSTOM') == ["unit", "scale"]
+    items = {i.identifier: i.name for i in bpy.ops.walktune.import_bvh.get_rna_type().properties["unit"].enum_items}
+    assert items['AUTO'] == "Automatic"
+    assert unit_scale_of('AUTO', 0.0) == 0.0
+    assert unit_scale_of('CENTIMETRE', 0.0) == 0.01
+    assert unit_scale_of('CMU', 0.0) == 0.056444
+    assert unit_scale_of('AUTO', 0.0254) == 0.0254  # A script's scale= wins.
+
+

@@ -191,6 +191,32 @@ def _same_axis(forward, up):
     return "AUTO" not in (forward, up) and forward[-1] == up[-1]
 
 
+# The importer's Unit menu: metres per file unit of each choice (Automatic detects it, Custom is the
+# Scale field). A number field alone cannot say "automatic", it shows 0.000000.
+_UNITS = (
+    ('AUTO', "Automatic", "Detect the unit from the leg bones, checked against the pelvis height over the motion", 0.0),
+    ('CMU', "CMU", "CMU cgspeed conversions: 1 unit = 0.056444 m", 0.056444),
+    ('CENTIMETRE', "Centimetres", "1 unit = 0.01 m", 0.01),
+    ('METRE', "Metres", "1 unit = 1 m", 1.0),
+    ('MILLIMETRE', "Millimetres", "1 unit = 0.001 m", 0.001),
+    ('INCH', "Inches", "1 unit = 0.0254 m", 0.0254),
+    ('CUSTOM', "Custom", "Metres per file unit given in the Scale field", 0.0),
+)
+_UNIT_METRES = {u[0]: u[3] for u in _UNITS}
+
+
+def _unit_changed(self, _context):
+    # A Scale left from a custom choice would otherwise outrank the unit picked now.
+    if self.unit != 'CUSTOM':
+        self.scale = 0.0
+
+
+def unit_scale_of(unit, scale):
+    """Metres per file unit the import uses: a given Scale (scripts set it) wins, else the Unit menu's
+    (0 = detect)."""
+    return float(scale) if scale > 0.0 else _UNIT_METRES[unit]
+
+
 def _forward_changed(self, _context):
     if _same_axis(self.axis_forward, self.axis_up):
         self.axis_up = _next_axis(self.axis_up)
@@ -213,11 +239,16 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
     filename_ext = ".bvh"
     filter_glob: StringProperty(default="*.bvh", options={'HIDDEN'})
 
+    unit: EnumProperty(
+        name="Unit",
+        description="Length unit of the file",
+        items=[u[:3] for u in _UNITS], default='AUTO', update=_unit_changed,
+    )
     scale: FloatProperty(
         name="Scale",
-        description=("Metres per file unit; 0 detects the unit from the leg bones, checked against the "
-                     "pelvis height over the motion (CMU units, centimetres, inches, millimetres or metres)"),
-        default=0.0, min=0.0, soft_max=10.0, precision=6,
+        description=("Metres per file unit (Unit: Custom). From a script, a value above 0 wins over "
+                     "Unit; 0 leaves it to Unit"),
+        default=0.0, min=0.0, soft_max=10.0, precision=6, options={'SKIP_SAVE'},
     )
     axis_forward: EnumProperty(
         name="Forward",
@@ -276,7 +307,7 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         try:
             obj, info, warnings = import_bvh_file(
-                context, self.filepath, scale=self.scale, axis_forward=self.axis_forward,
+                context, self.filepath, scale=unit_scale_of(self.unit, self.scale), axis_forward=self.axis_forward,
                 axis_up=self.axis_up, rotate_mode=self.rotate_mode, frame_start=self.frame_start,
                 use_fps_scale=self.use_fps_scale, update_scene_fps=self.update_scene_fps,
                 update_scene_duration=self.update_scene_duration,
@@ -300,8 +331,9 @@ class WALKTUNE_OT_import_bvh(bpy.types.Operator, ImportHelper):
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        # 0 is "detect the unit", which the number alone (0.000000) does not say.
-        layout.prop(self, "scale", text="Scale (Automatic)" if self.scale == 0.0 else "Scale")
+        layout.prop(self, "unit")
+        if self.unit == 'CUSTOM':
+            layout.prop(self, "scale")
         layout.prop(self, "axis_forward")
         layout.prop(self, "axis_up")
         layout.prop(self, "rotate_mode")
