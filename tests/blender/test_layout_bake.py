@@ -11,7 +11,7 @@ import pytest
 
 import support
 from walktune import path_walk
-from walktune.blender import clip_info, rig_skeleton, walk_bake
+from walktune.blender import clip_info, fcurves, rig_skeleton, walk_bake
 from walktune.native import _native
 
 sys.path.insert(0, os.path.join(support.REPO_ROOT, "tests", "support"))
@@ -83,7 +83,7 @@ def test_tuning_a_studio_armature_in_the_panel_fits_as_the_original(tmp_path):
         (entry,) = tuned_sets.load(obj)
         fits.append(entry["params"]["fit"]["mpjpe_m"])
         assert bpy.ops.walktune.preview(cycles=1) == {'FINISHED'}
-        frames = sorted({int(k.co[0]) for fc in obj.animation_data.action.fcurves for k in fc.keyframe_points})
+        frames = sorted({int(k.co[0]) for fc in fcurves.action_fcurves(obj) for k in fc.keyframe_points})
         heads.append(support.world_heads([obj], frames, bones)[obj.name])
     assert abs(fits[0] - fits[1]) < TOLERANCE_M, fits
     # The previewed walks (the tuned sets on each armature) move the bones alike.
