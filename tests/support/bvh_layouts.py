@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from walktune.native import _native
+from walktune.rotations import quaternions_to_matrices
 
 LAYOUTS = ("studio", "mixamo", "zup", "apose")
 
@@ -53,14 +54,6 @@ def axis_conversion(axis_forward, axis_up):
     f, u = unit(axis_forward), unit(axis_up)
     r = np.cross(f, u)
     return np.outer([0, 1, 0], f) + np.outer([0, 0, 1], u) + np.outer([1, 0, 0], r)
-
-
-def _quat_to_matrix(q):
-    w, x, y, z = q
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 def _from_two_vectors(a, b):
@@ -146,7 +139,7 @@ class _Source:
             raise ValueError("%s: roles are incomplete (%s)" % (path, ", ".join(self.roles["missing"])))
         positions, rotations = self.clip.model_transforms()
         self.P = positions                                            # (F, J, 3) metres
-        self.W = np.array([[_quat_to_matrix(q) for q in frame] for frame in rotations])  # (F, J, 3, 3)
+        self.W = quaternions_to_matrices(rotations)                   # (F, J, 3, 3)
         self.offsets = np.array(self.clip.rest_translations)          # Core rest offsets (identity rests).
         self.end_sites = np.array(self.clip.end_sites)
         self.has_end = list(self.clip.has_end_site)
