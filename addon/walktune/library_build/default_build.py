@@ -170,7 +170,8 @@ class Tuner:
 
     The key is the clip's file name, the cycle's frames, the frames per cycle, the start vector (its
     bytes: a warm start from another reference is another key; None for the defaults), the budget, the
-    seed, the chain count, the warm-start options and the held parameters. The thread count is not in
+    seed, the chain count, the warm-start options and the held parameters with the values they are
+    held at (a build holding another set, or none, is another key). The thread count is not in
     it: the annealer gives bit-identical results whatever the threads (tested). ``tuned`` and
     ``reused`` count the anneals run and the results handed out again.
     """
@@ -181,7 +182,7 @@ class Tuner:
         self.reused = 0
 
     @staticmethod
-    def key(clip_name, entry, frames_per_cycle, start, budget, seed, warm_options):
+    def key(clip_name, entry, frames_per_cycle, start, budget, seed, warm_options, held):
         import hashlib
 
         import numpy as np
@@ -189,7 +190,8 @@ class Tuner:
         digest = "defaults" if start is None else hashlib.sha256(
             np.ascontiguousarray(start, dtype=np.float64).tobytes()).hexdigest()
         return (clip_name, int(entry["start_frame"]), int(entry["end_frame"]), int(frames_per_cycle), digest,
-                int(budget), int(seed), CHAINS, tuple(sorted((warm_options or {}).items())), HELD_PARAMETERS)
+                int(budget), int(seed), CHAINS, tuple(sorted((warm_options or {}).items())),
+                tuple(sorted(held.items())))
 
     def cached(self, key):
         """A copy of the document tuned under ``key``, or None."""
@@ -207,14 +209,23 @@ class Tuner:
         self._done[key] = copy.deepcopy(doc)
 
 
-def _job(entry, clip_texts, start, budget, seed, threads, warm_options, frames_per_cycle, start_label):
-    """The task tuning one cycle of the build (a fixed chain count, the held parameters, parameters
-    rounded to SIGNIFICANT_DIGITS before their fit is measured)."""
-    key = Tuner.key(entry["clip"], entry, frames_per_cycle, start, budget, seed, warm_options)
+def held_values(names):
+    """{name: table default} of the parameters a build holds; ValueError naming an unknown one."""
+    known = set(_parameter_names())
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ValueError("held parameter(s) %s: not in the native parameter table" % ", ".join(unknown))
+    return {name: _default_value(name) for name in names}
+
+
+def _job(entry, clip_texts, start, budget, seed, threads, warm_options, held, frames_per_cycle, start_label):
+    """The task tuning one cycle of the build (a fixed chain count, the held parameters ``held``
+    {name: value}, parameters rounded to SIGNIFICANT_DIGITS before their fit is measured)."""
+    key = Tuner.key(entry["clip"], entry, frames_per_cycle, start, budget, seed, warm_options, held)
     return Job(clip_texts[entry["clip"]],
                make_task(entry["fit_cycle"], seed, CHAINS, budget, frames_per_cycle, threads=threads,
-                         start=start, held={name: _default_value(name) for name in HELD_PARAMETERS},
-                         anneal_options=warm_options, significant_digits=SIGNIFICANT_DIGITS),
+                         start=start, held=held, anneal_options=warm_options,
+                         significant_digits=SIGNIFICANT_DIGITS),
                "%s cycle %d" % (entry["clip"], entry["cycle"]), (entry, start_label, budget, key))
 
 
@@ -260,7 +271,7 @@ def _judge(entry, doc, max_mpjpe_m, stats):
 
 
 def _neighbour_pass(samples, runner, tuner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
-                    frames_per_cycle, say):
+                    held, frames_per_cycle, say):
     """Second pass: each sample re-tuned (warm) from the blend the other samples give at its site.
 
     All starts come from the first pass's samples (not from already re-tuned ones), so the pass does
@@ -277,7 +288,7 @@ def _neighbour_pass(samples, runner, tuner, clip_texts, budget, seed, threads, m
         site = lib_samples[i]["coordinates"]
         answer = held_out.query(site["step_length_rel"], site["step_height_rel"])
         jobs.append(_job(entry, clip_texts, _vector(table_names, {"parameters": answer["parameters"]}), budget,
-                         seed, threads, warm_options, frames_per_cycle, "neighbours"))
+                         seed, threads, warm_options, held, frames_per_cycle, "neighbours"))
     second = {}
     _run(runner, tuner, jobs, lambda entry, doc: second.__setitem__(id(entry), doc))
     out = []
@@ -310,12 +321,12 @@ def select_clips(mocap_dir, clip_names=None):
 def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
                   max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
                   clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
-                  runner=None, tuner=None):
+                  held_parameters=HELD_PARAMETERS, runner=None, tuner=None):
     """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
 
     ``clip_names`` restricts the build to those file names of the folder (benches, tests).
     ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
-    ``warm_options`` replaces WARM_OPTIONS (benches). ``runner`` (cluster.runner) runs the cycle
+    ``warm_options`` replaces WARM_OPTIONS and ``held_parameters`` HELD_PARAMETERS (benches). ``runner`` (cluster.runner) runs the cycle
     tasks: the reference alone first, then every other cycle at once, then the neighbour pass; default
     this process. ``threads`` None lets each worker choose. The library is the same wherever it runs.
     ``tuner``: a Tuner shared with other builds.
@@ -325,17 +336,19 @@ def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consisten
     return build_from_plan(clips, entries, budget=budget, seed=seed, threads=threads, consistency=consistency,
                            max_cycles_per_clip=max_cycles_per_clip, max_mpjpe_m=max_mpjpe_m, say=say,
                            frames_per_cycle=frames_per_cycle, neighbour_pass=neighbour_pass,
-                           warm_options=warm_options, runner=runner, tuner=tuner, began=began,
+                           warm_options=warm_options, held_parameters=held_parameters, runner=runner, tuner=tuner,
+                           began=began,
                            source="--mocap %s" % mocap_dir)
 
 
 def build_from_plan(clips, entries, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
                     max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M, say=None,
-                    frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None, runner=None,
-                    tuner=None, began=None, source="the clips"):
+                    frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
+                    held_parameters=HELD_PARAMETERS, runner=None, tuner=None, began=None, source="the clips"):
     """Steps 3 to 5 of the build on planned cycles (plan_cycles's clips and entries, whose entries get
     their decisions); returns what build_default returns."""
     warm_options = dict(WARM_OPTIONS if warm_options is None else warm_options)
+    held = held_values(tuple(held_parameters))
     if consistency not in CONSISTENCY_MODES:
         raise ValueError("consistency must be one of %s, not %r" % (", ".join(CONSISTENCY_MODES), consistency))
     say = say or (lambda text: None)
@@ -349,7 +362,7 @@ def build_from_plan(clips, entries, budget=DEFAULT_BUDGET, seed=1, threads=2, co
              "capped": sum(e["decision"] == "not tuned" for e in entries), "tuned": 0, "kept": 0, "poor_fit": 0,
              "neighbour_pass": bool(neighbour_pass), "warm_options": warm_options, "budget": budget, "seed": seed,
              "threads": threads, "consistency": consistency, "max_mpjpe_m": max_mpjpe_m,
-             "max_cycles_per_clip": max_cycles_per_clip, "reference": None}
+             "max_cycles_per_clip": max_cycles_per_clip, "held": held, "reference": None}
     if not candidates:
         raise ValueError("%s: no usable gait cycle in %d clip(s) (see the reasons in the log)"
                          % (source, len(clips)))
@@ -372,20 +385,20 @@ def build_from_plan(clips, entries, budget=DEFAULT_BUDGET, seed=1, threads=2, co
 
     # The reference first (with consistency "reference" every other cycle starts from it), then the rest.
     reference_budget = budget * REFERENCE_BUDGET_FACTOR if consistency == "reference" else budget
-    _run(runner, tuner, [_job(reference, clip_texts, None, reference_budget, seed, threads, None, frames_per_cycle,
-                       "defaults")], on_doc)
+    _run(runner, tuner, [_job(reference, clip_texts, None, reference_budget, seed, threads, None, held,
+                              frames_per_cycle, "defaults")], on_doc)
     warm = consistency == "reference"
     reference_start = _vector(_parameter_names(), docs[id(reference)]) if warm else None
     others = [e for e in candidates if e is not reference]
     _run(runner, tuner, [_job(e, clip_texts, reference_start, budget, seed, threads, warm_options if warm else None,
-                       frames_per_cycle, "reference" if warm else "defaults") for e in others], on_doc)
+                              held, frames_per_cycle, "reference" if warm else "defaults") for e in others], on_doc)
     # Candidates' order (clip by clip), not the order the cycles finished in.
     samples = [(e, docs[id(e)]) for e in [reference] + others if id(e) in kept]
     if not samples:
         raise ValueError("%s: every tuned cycle was dropped (see the log)" % source)
     if neighbour_pass and len(samples) > 1:
         samples = _neighbour_pass(samples, runner, tuner, clip_texts, budget, seed, threads, max_mpjpe_m, warm_options,
-                                  frames_per_cycle, say)
+                                  held, frames_per_cycle, say)
     # Ids follow the clips' sorted order and the cycles' order within a clip, not the tuning order.
     clip_rank = {c["clip"]: i for i, c in enumerate(clips)}
     samples.sort(key=lambda s: (clip_rank[s[0]["clip"]], s[0]["cycle"]))
@@ -413,7 +426,7 @@ def format_log(outcome, command=None):
                     s["seed"], CHAINS, s["consistency"], " + neighbour pass" if s["neighbour_pass"] else "",
                     ", ".join("%s %g" % kv for kv in sorted(s["warm_options"].items())),
                     s["max_cycles_per_clip"], 100 * s["max_mpjpe_m"],
-                    ", ".join("%s %g" % (name, _default_value(name)) for name in HELD_PARAMETERS) or "none"))
+                    ", ".join("%s %g" % kv for kv in sorted(s["held"].items())) or "none"))
     lines.append("reference cycle: %s" % s["reference"])
     lines.append("clips %d, cycles %d: %d dropped by the screen, %d not tuned (cap), %d tuned, %d dropped "
                  "for a poor fit, %d kept as samples; %.0f s (%s threads)"

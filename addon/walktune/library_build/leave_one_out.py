@@ -239,6 +239,7 @@ def _fold_build(clips, entries, names, settings, threads, tuner, frames_per_cycl
                               threads=threads, consistency=settings["consistency"],
                               neighbour_pass=settings.get("neighbour_pass", False),
                               warm_options=settings.get("warm_options"),
+                              held_parameters=settings.get("held_parameters", db.HELD_PARAMETERS),
                               max_cycles_per_clip=settings["max_cycles_per_clip"],
                               max_mpjpe_m=settings["max_mpjpe_m"], frames_per_cycle=frames_per_cycle,
                               tuner=tuner, source="fold without %s" % ", ".join(sorted(set(c["clip"] for c in clips)
@@ -265,8 +266,8 @@ def validate_folds(library, mocap_dir, by="clip", method="barycentric", budget=N
     ``score``: subjects whose left-out cycles are scored (None: all), so settings can be chosen on
     other subjects than the ones reported. ``tuner``: a default_build.Tuner (shared cache).
     ``settings``: build settings to use instead of the library's (benches comparing builds: budget,
-    seed, consistency, max_cycles_per_clip, max_mpjpe_m, and optionally neighbour_pass and
-    warm_options); the library then only names the clips and is compared with the full rebuild. Returns
+    seed, consistency, max_cycles_per_clip, max_mpjpe_m, and optionally neighbour_pass, warm_options and
+    held_parameters); the library then only names the clips and is compared with the full rebuild. Returns
     {"by", "method", "settings", "full": {...}, "folds": [...], "cycles": [...], "summary": {...}}.
     """
     from ..native import _native
