@@ -18,8 +18,8 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
    every cycle from the defaults at the annealer's usual temperature (what ``tune --all-cycles``
    does), for the comparison in docs/library.md and bench/bench_library_loo.py. ``neighbour_pass``
    (``--neighbour-pass``) then re-tunes every kept sample, warm, from the blend the other samples give
-   at its site (measured on the full build: closer own fits, a worse left-out error, twice the time;
-   so not the default). In every tune the ``HELD_PARAMETERS`` stay at their table defaults (a
+   at its site (twice the time for no measured gain: per sample a worse left-out error, on the split
+   by subject a tie within noise; so not the default). In every tune the ``HELD_PARAMETERS`` stay at their table defaults (a
    walker's style that the library's two coordinates do not predict).
 5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"). A sample sits at
    its tuned step length and height (always positive: the parameter bounds are).
@@ -48,20 +48,22 @@ DEFAULT_MAX_CYCLES_PER_CLIP = 8
 DEFAULT_MAX_MPJPE_M = 0.08
 REFERENCE_BUDGET_FACTOR = 3
 # Warm starts: a third of the usual initial acceptance of uphill moves (0.3) and half the usual initial
-# step (0.1 of the range): enough to adapt the start to the cycle, not to wander off its basin. A
-# colder start (0.03 and 0.03) measured the same on the bench subset and leaves a cycle less room to
-# recover from a reference unlike it (docs/library.md, "Consistent samples").
+# step (0.1 of the range): enough to adapt the start to the cycle, not to wander off its basin. On the
+# split by subject a milder start (the usual 0.3 and 0.1) and a colder one (0.033 and 0.025) tie with
+# it within the seed-to-seed noise (docs/library.md, "Choosing the build settings").
 WARM_OPTIONS = {"initial_acceptance": 0.1, "initial_step": 0.05}
 CHAINS = 4
 # Parameters every sample holds at its table default instead of tuning. The pelvis lead is a style of
 # the walker more than a function of step length and height (free fits of the 17 flat CMU walks range
 # from -0.06 to +0.09 leg lengths, while the cycles of one take agree), so a sample's own value
-# misleads every blend it takes part in (leave-one-out, docs/library.md "Held parameters"). Its
-# default, 0.01, is about the median of the free fits of the library's cycles.
+# misleads every blend it takes part in (leave-one-out, docs/library.md "Held parameters"; on the split
+# by subject a free lead ties within noise but makes the library's error far less stable across seeds).
+# Its default, 0.01, is about the median of the free fits of the library's cycles.
 HELD_PARAMETERS = ("pelvis_lead",)
 SIGNIFICANT_DIGITS = 6
 CONSISTENCY_MODES = ("reference", "none")
-# What the shipped library is built with: measured best by leave-one-out (docs/library.md).
+# What the shipped library is built with: re-chosen on the split by subject (docs/library.md, "Choosing
+# the build settings").
 DEFAULT_CONSISTENCY = "reference"
 DEFAULT_NEIGHBOUR_PASS = False
 
