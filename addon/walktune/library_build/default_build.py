@@ -19,8 +19,8 @@ Steps (every cycle of every clip gets a line in the log saying what became of it
    does), for the comparison in docs/library.md and bench/bench_library_loo.py. ``neighbour_pass``
    (``--neighbour-pass``) then re-tunes every kept sample, warm, from the blend the other samples give
    at its site (twice the time for no measured gain: per sample a worse left-out error, on the split
-   by subject a tie within noise; so not the default). In every tune the ``HELD_PARAMETERS`` stay at their table defaults (a
-   walker's style that the library's two coordinates do not predict).
+   by subject a tie within noise; so not the default). In every tune the ``HELD_PARAMETERS`` stay at
+   their table defaults (a walker's style that the library's two coordinates do not predict).
 5. Keep: a tuned cycle whose MPJPE exceeds ``max_mpjpe_m`` is dropped ("poor fit"). A sample sits at
    its tuned step length and height (always positive: the parameter bounds are).
 
@@ -322,16 +322,16 @@ def select_clips(mocap_dir, clip_names=None):
 
 def build_default(mocap_dir, budget=DEFAULT_BUDGET, seed=1, threads=2, consistency=DEFAULT_CONSISTENCY,
                   max_cycles_per_clip=DEFAULT_MAX_CYCLES_PER_CLIP, max_mpjpe_m=DEFAULT_MAX_MPJPE_M,
-                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS, warm_options=None,
-                  held_parameters=HELD_PARAMETERS, runner=None, tuner=None):
+                  clip_names=None, say=None, frames_per_cycle=60, neighbour_pass=DEFAULT_NEIGHBOUR_PASS,
+                  warm_options=None, held_parameters=HELD_PARAMETERS, runner=None, tuner=None):
     """Runs the whole build; returns {"doc": library document, "entries": log records, "stats": {...}}.
 
     ``clip_names`` restricts the build to those file names of the folder (benches, tests).
     ``say(text)`` receives a line per tuned cycle. ``neighbour_pass`` adds the second pass;
-    ``warm_options`` replaces WARM_OPTIONS and ``held_parameters`` HELD_PARAMETERS (benches). ``runner`` (cluster.runner) runs the cycle
-    tasks: the reference alone first, then every other cycle at once, then the neighbour pass; default
-    this process. ``threads`` None lets each worker choose. The library is the same wherever it runs.
-    ``tuner``: a Tuner shared with other builds.
+    ``warm_options`` replaces WARM_OPTIONS and ``held_parameters`` HELD_PARAMETERS (benches).
+    ``runner`` (cluster.runner) runs the cycle tasks: the reference alone first, then every other cycle
+    at once, then the neighbour pass; default this process. ``threads`` None lets each worker choose.
+    The library is the same wherever it runs. ``tuner``: a Tuner shared with other builds.
     """
     began = time.time()
     clips, entries = plan_cycles(select_clips(mocap_dir, clip_names), max_cycles_per_clip)
