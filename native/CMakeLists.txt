@@ -33,6 +33,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
     string(APPEND _wt_fk_widths " avx512")
   endif()
 endif()
+# The pose job's joint pass (src/procedure/joint_pass.cpp) works on blocks of frames in loops the
+# compiler vectorises; that needs sqrt as an instruction (no errno) and selects it may compute both
+# sides of. None of these flags changes a result: IEEE operations round the same either way.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/procedure/joint_pass.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
 message(STATUS "walktune: FK kernels built: ${_wt_fk_widths} (the widest the CPU runs is used)")
 
 if(WALKTUNE_BUILD_PYTHON)

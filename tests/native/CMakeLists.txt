@@ -11,7 +11,8 @@ foreach(_dir ${_wt_areas})
     file(GLOB _srcs CONFIGURE_DEPENDS ${_dir}/*.cpp)
     if(_srcs)
       add_executable(test_${_area} ${_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cc)
-      target_include_directories(test_${_area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+      # native/src too: a few tests check internal kernels against the code they stand in for.
+      target_include_directories(test_${_area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/native/src)
       target_link_libraries(test_${_area} PRIVATE walktune_core GTest::gtest GTest::gtest_main)
       target_compile_definitions(test_${_area} PRIVATE
         WALKTUNE_TEST_DATA_DIR="${WALKTUNE_TEST_DATA_DIR}"

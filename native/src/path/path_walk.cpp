@@ -298,8 +298,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   m.fps = options.fps;
   m.translations.assign(size_t(frame_count) * size_t(rig.joint_count), Eigen::Vector3d::Zero());
   m.rotations.assign(size_t(frame_count) * size_t(rig.joint_count), Eigen::Quaterniond::Identity());
-  std::vector<Eigen::Quaterniond> W(size_t(rig.joint_count)), D(size_t(rig.joint_count));
-  std::vector<Eigen::Vector3d> pos(size_t(rig.joint_count));
+  std::vector<FrameTargets> frame_targets(static_cast<size_t>(frame_count));
   std::vector<double> params(kParamCount);
   ChannelCurves curves;
   FrameTargets f;
@@ -401,10 +400,13 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     f.pelvis = pelvis;
     f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
     procedure_internal::SetTrunkTargets(rig, curves, phase, &f);
-    const size_t row = size_t(frame) * size_t(rig.joint_count);
-    procedure_internal::EvaluateFrame(rig, f, kAllGroups, W.data(), pos.data(), D.data(), m.translations.data() + row,
-                                      m.rotations.data() + row);
+    frame_targets[size_t(frame)] = f;
   }
+  procedure_internal::PoseSink sink;
+  sink.t = m.translations.data();
+  sink.r = m.rotations.data();
+  sink.joint_count = size_t(rig.joint_count);
+  procedure_internal::EvaluateFrames(rig, frame_targets.data(), nullptr, frame_count, kAllGroups, sink);
 
   for (int k = 2; k < M; ++k) {
     PathWalkSwing sw;

@@ -9,19 +9,11 @@ namespace walktune {
 namespace procedure_internal {
 namespace {
 
-constexpr double kKeySpacing = 1.0 / kKeyCount;
-
 // Fritsch-Butland slope from the two neighbouring secants: their harmonic mean when they agree in
 // sign, else zero. It is at most twice the smaller secant, which keeps each Hermite piece monotone.
 double MonotoneSlope(double d0, double d1) {
   if (d0 * d1 <= 0.0) return 0.0;
   return 2.0 * d0 * d1 / (d0 + d1);
-}
-
-double Hermite(double p0, double p1, double m0, double m1, double s) {
-  const double s2 = s * s, s3 = s2 * s;
-  return (2.0 * s3 - 3.0 * s2 + 1.0) * p0 + (s3 - 2.0 * s2 + s) * m0 + (-2.0 * s3 + 3.0 * s2) * p1 +
-         (s3 - s2) * m1;
 }
 
 }  // namespace
@@ -58,22 +50,19 @@ void ChannelCurves::Build(const double* params) {
   }
 }
 
-double ChannelCurves::Left(int c, double phase) const {
+PhasePoint AtPhase(double phase) {
   const double cycle = std::floor(phase);
   const double t = (phase - cycle) * kKeyCount;
   int i = int(t);
   if (i >= kIntervalCount) i = kIntervalCount - 1;
-  const double u = t - i;
-  const double s = TimingCurve(u, ease[c][i][0], ease[c][i][1]);
-  const double v = Hermite(keys[c][i], keys[c][i + 1], tangents[c][i] * kKeySpacing,
-                           tangents[c][i + 1] * kKeySpacing, s);
-  return c == kChFootProgress ? v + cycle : v;
+  return {i, cycle, TimingBasisAt(t - i)};
 }
+
+double ChannelCurves::Left(int c, double phase) const { return Left(c, AtPhase(phase)); }
 
 double ChannelCurves::Value(int c, double phase) const {
   if (ChannelIsSided(c)) return Left(c, phase);
-  const double mirrored = Left(c, phase + 0.5);
-  return 0.5 * (Left(c, phase) + (ChannelIsOdd(c) ? -mirrored : mirrored));
+  return Value(c, AtPhase(phase), AtPhase(phase + 0.5));
 }
 
 }  // namespace procedure_internal

@@ -3,10 +3,8 @@
 namespace walktune {
 
 double TimingCurve(double u, double ease_out, double ease_in) {
-  const double m0 = 1.0 - ease_out, m1 = 1.0 - ease_in;
-  const double u2 = u * u, u3 = u2 * u;
-  // Cubic Hermite from (0, 0) to (1, 1): h01 + m0 * h10 + m1 * h11.
-  return (-2.0 * u3 + 3.0 * u2) + m0 * (u3 - 2.0 * u2 + u) + m1 * (u3 - u2);
+  // Cubic Hermite from (0, 0) to (1, 1).
+  return TimingCurve(TimingBasisAt(u), ease_out, ease_in);
 }
 
 double TimingCurveSlope(double u, double ease_out, double ease_in) {

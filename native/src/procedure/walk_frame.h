@@ -66,21 +66,23 @@ Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_r
 void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f);
 void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f);
 
-// Where EvaluateFrame writes one frame's local poses: Eigen arrays indexed by joint, or (when those
-// are null) joint-major fields as WalkPoseJob::out_fields lays them out, already offset to the frame.
+// Where EvaluateFrames writes local poses: Eigen arrays [frame * joint_count + joint], or (when those
+// are null) joint-major fields as WalkPoseJob::out_fields lays them out.
 struct PoseSink {
   Eigen::Vector3d* t = nullptr;
   Eigen::Quaterniond* r = nullptr;
+  size_t joint_count = 0;
   double* fields = nullptr;
   size_t stride = 0;
 
-  void Write(int j, const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation) const {
+  void Write(int frame, int j, const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation) const {
     if (t) {
-      t[j] = translation;
-      r[j] = rotation;
+      const size_t at = size_t(frame) * joint_count + size_t(j);
+      t[at] = translation;
+      r[at] = rotation;
       return;
     }
-    double* o = fields + size_t(j) * kPoseFieldCount * stride;
+    double* o = fields + size_t(j) * kPoseFieldCount * stride + size_t(frame);
     o[kPoseTx * stride] = translation.x();
     o[kPoseTy * stride] = translation.y();
     o[kPoseTz * stride] = translation.z();
@@ -91,18 +93,10 @@ struct PoseSink {
   }
 };
 
-// One pass over the joints in parent-first order (those rig.visit_joints lists for `groups`); writes
-// the joints of `groups`. W, pos and D are per-joint scratch (world rotation, world position, world
-// delta from the faced rest pose).
-void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
-                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, const PoseSink& out);
-inline void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
-                          Eigen::Vector3d* pos, Eigen::Quaterniond* D, Eigen::Vector3d* out_t,
-                          Eigen::Quaterniond* out_r) {
-  PoseSink sink;
-  sink.t = out_t;
-  sink.r = out_r;
-  EvaluateFrame(rig, f, groups, W, pos, D, sink);
-}
+// One pass over the joints in parent-first order (those rig.visit_joints lists for `groups`) for
+// `count` frames: targets[i] planned for frame frames[i] (i when frames is null). Writes the joints of
+// `groups` of those frames.
+void EvaluateFrames(const WalkRig& rig, const FrameTargets* targets, const int* frames, int count, uint32_t groups,
+                    const PoseSink& out);
 
 }  // namespace walktune::procedure_internal

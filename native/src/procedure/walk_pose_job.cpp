@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "channel_curves.h"
+#include "lane_math.h"
 #include "walk_actions.h"
 #include "walk_frame.h"
 #include "walktune/error.h"
@@ -16,38 +17,6 @@ using procedure_internal::AxisAngle;
 using procedure_internal::FrameTargets;
 using procedure_internal::kDeg;
 
-// Rotation of least angle taking `from` to `to` times `base` (both unit-free directions).
-Eigen::Quaterniond Aim(const Eigen::Quaterniond& base, const Eigen::Vector3d& from_local,
-                       const Eigen::Vector3d& to_world) {
-  const Eigen::Vector3d from = base * from_local;
-  if (to_world.squaredNorm() < 1e-24) return base;
-  // Products of unit quaternions stay unit to rounding; renormalising every joint costs a third of
-  // the job's time for nothing.
-  return Eigen::Quaterniond::FromTwoVectors(from, to_world) * base;
-}
-
-// Knee position of a two-bone chain hip -> knee -> ankle with bone lengths a, b, bending toward
-// `pole`. The target distance is clamped into the reachable shell.
-Eigen::Vector3d SolveKnee(const Eigen::Vector3d& hip, const Eigen::Vector3d& target, double a, double b,
-                          const Eigen::Vector3d& pole) {
-  Eigen::Vector3d axis = target - hip;
-  double d = axis.norm();
-  const double d_min = std::abs(a - b) + 1e-9, d_max = (a + b) * (1.0 - 1e-9);
-  if (d < 1e-12) {
-    axis = -Eigen::Vector3d::UnitZ();
-    d = d_min;
-  } else {
-    axis /= d;
-  }
-  d = std::min(std::max(d, d_min), d_max);
-  const double x = (a * a - b * b + d * d) / (2.0 * d);
-  const double h = std::sqrt(std::max(0.0, a * a - x * x));
-  Eigen::Vector3d n = pole - pole.dot(axis) * axis;
-  if (n.squaredNorm() < 1e-16) n = Eigen::Vector3d::UnitY() - axis.y() * axis;
-  n.normalize();
-  return hip + x * axis + h * n;
-}
-
 // Channels a frame's plan reads for `groups`: feet and pelvis always (the pelvis height depends on
 // the feet), the trunk for the trunk and the arms (which hang from the chest), the arms for the arms.
 uint32_t PlannedChannels(uint32_t groups) {
@@ -61,15 +30,19 @@ uint32_t PlannedChannels(uint32_t groups) {
   return channels;
 }
 
-// Samples `channels` of the frame at cycle time `time`.
+// Samples `channels` of the frame at cycle time `time`: the left side and the centre at `time`, the
+// right side half a cycle earlier, the centre's mirror half a cycle later.
 void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
+  const procedure_internal::PhasePoint at = procedure_internal::AtPhase(time);
+  const procedure_internal::PhasePoint before = procedure_internal::AtPhase(time - 0.5);
+  const procedure_internal::PhasePoint after = procedure_internal::AtPhase(time + 0.5);
   for (int ch = 0; ch < kChannelCount; ++ch) {
     if (!(channels & (1u << ch))) continue;
     if (ChannelIsSided(ch)) {
-      v->side[0][ch] = c.Left(ch, time);
-      v->side[1][ch] = c.Left(ch, time - 0.5);
+      v->side[0][ch] = c.Left(ch, at);
+      v->side[1][ch] = c.Left(ch, before);
     } else {
-      v->centre[ch] = c.Value(ch, time);
+      v->centre[ch] = c.Value(ch, at, after);
     }
   }
 }
@@ -134,101 +107,6 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
 }  // namespace
 
 namespace procedure_internal {
-namespace {
-
-bool ShouldWrite(uint32_t joint_group, uint32_t groups) {
-  return joint_group ? (joint_group & groups) != 0 : groups == kAllGroups;
-}
-
-}  // namespace
-
-// Joints of groups that are not evaluated but that an evaluated group reads (ancestors, the chest an
-// arm hangs from) just follow their parent (their result is not written); joints nothing reads are not
-// visited.
-void EvaluateFrame(const WalkRig& rig, const FrameTargets& f, uint32_t groups, Eigen::Quaterniond* W,
-                   Eigen::Vector3d* pos, Eigen::Quaterniond* D, const PoseSink& out) {
-  const bool legs[2] = {(groups & kGroupLeftLeg) != 0, (groups & kGroupRightLeg) != 0};
-  const bool arms[2] = {(groups & kGroupLeftArm) != 0, (groups & kGroupRightArm) != 0};
-  const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
-  const Skeleton& sk = *rig.skeleton;
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Z = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d knee_target[2];
-  // A rig built by hand may lack the visit lists; then every joint is visited.
-  const std::vector<int>& visit = rig.visit_joints[groups & kAllGroups];
-  const bool all = visit.empty() && groups != 0;
-  const int count = all ? rig.joint_count : int(visit.size());
-  for (int v = 0; v < count; ++v) {
-    const int j = all ? v : visit[size_t(v)];
-    const int parent = sk.parents[size_t(j)];
-    const Eigen::Quaterniond& rest_local = sk.rest_rotations[size_t(j)];
-    const Eigen::Quaterniond parent_rot = parent >= 0 ? W[parent] : Eigen::Quaterniond::Identity();
-    const Eigen::Vector3d parent_pos = parent >= 0 ? pos[parent] : Eigen::Vector3d::Zero();
-    const Eigen::Quaterniond inherit = parent_rot * rest_local;
-    const Eigen::Quaterniond& faced = rig.faced_rest_rotations[size_t(j)];
-    Eigen::Vector3d translation = sk.rest_translations[size_t(j)];
-    pos[j] = parent_pos + parent_rot * translation;
-    const int s = rig.side[size_t(j)];
-    Eigen::Quaterniond world = inherit;
-    switch (Action(rig.action[size_t(j)])) {
-      case Action::kNone: world = inherit; break;
-      case Action::kPelvis:
-        world = f.pelvis_delta * faced;
-        pos[j] = f.pelvis;
-        translation = parent >= 0 ? Eigen::Vector3d(parent_rot.conjugate() * (f.pelvis - parent_pos)) : f.pelvis;
-        break;
-      case Action::kSpine: {
-        if (!trunk) break;
-        Eigen::Quaterniond d = D[rig.roles.pelvis];
-        for (int k = 0; k <= rig.chain_index[size_t(j)]; ++k) d = d * f.spine_step;
-        world = d * faced;
-        break;
-      }
-      case Action::kNeck:
-      case Action::kHead: {
-        if (!trunk) break;
-        // Chest = the pelvis delta times the whole spine rotation; each neck joint adds one share.
-        Eigen::Quaterniond d = D[rig.roles.pelvis] * f.spine_total;
-        const int shares = rig.action[size_t(j)] == uint8_t(Action::kHead) ? int(rig.roles.neck.size()) + 1
-                                                                           : rig.chain_index[size_t(j)] + 1;
-        for (int k = 0; k < shares; ++k) d = d * f.neck_step;
-        world = d * faced;
-        break;
-      }
-      case Action::kHip: {
-        if (!legs[s]) break;
-        knee_target[s] = SolveKnee(pos[j], f.ankle[s], rig.thigh_m[s], rig.shin_m[s], f.pole[s]);
-        world = Aim(inherit, rig.aim_local[size_t(j)], knee_target[s] - pos[j]);
-        break;
-      }
-      case Action::kKnee:
-        if (!legs[s]) break;
-        world = Aim(inherit, rig.aim_local[size_t(j)], f.ankle[s] - pos[j]); break;
-      case Action::kAnkle: world = f.foot[s] * faced; break;
-      case Action::kToe: world = f.toe[s] * faced; break;
-      case Action::kClavicle:
-        if (!arms[s]) break;
-        world = D[rig.arm_reference[s]] * AxisAngle(-f.clavicle[s], Z) * faced;
-        break;
-      case Action::kShoulder:
-      case Action::kElbow:
-      case Action::kWrist: {
-        const Action a = Action(rig.action[size_t(j)]);
-        if (!arms[s] || !rig.has_aim[size_t(j)]) break;
-        double flex = f.swing[s];
-        if (a != Action::kShoulder) flex += f.elbow[s];
-        if (a == Action::kWrist) flex += f.wrist[s];
-        const Eigen::Vector3d dir =
-            D[rig.arm_reference[s]] * (AxisAngle(flex, X) * f.abducted_down[s]);
-        world = Aim(inherit, rig.aim_local[size_t(j)], dir);
-        break;
-      }
-    }
-    W[j] = world;
-    D[j] = world * faced.conjugate();
-    if (ShouldWrite(rig.group[size_t(j)], groups)) out.Write(j, translation, inherit.conjugate() * world);
-  }
-}
-
 
 void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
                       Eigen::Vector3d* pelvis) {
@@ -324,30 +202,33 @@ bool WalkPoseJob::Run() const {
   if (!Validate()) return false;
   ChannelCurves curves;
   curves.Build(params);
-  const int n = rig->joint_count;
-  Eigen::Quaterniond W[kMaxWalkJoints];
-  Eigen::Quaterniond D[kMaxWalkJoints];
-  Eigen::Vector3d pos[kMaxWalkJoints];
   const int count = frames ? frame_count : output_frames;
   const uint32_t planned = PlannedChannels(groups);
-  FrameTargets targets;
+  procedure_internal::PoseSink sink;
+  if (out_translations) {
+    sink.t = out_translations;
+    sink.r = out_rotations;
+    sink.joint_count = size_t(rig->joint_count);
+  } else {
+    sink.fields = out_fields;
+    sink.stride = size_t(field_stride);
+  }
+  // Frames are planned one by one and posed a block at a time.
+  constexpr int kBlock = 4 * procedure_internal::lanes::kLanes;
+  FrameTargets targets[kBlock];
+  int block_frames[kBlock];
   WalkChannelSamples local;
-  for (int k = 0; k < count; ++k) {
-    const int frame = frames ? frames[k] : k;
-    const double time = double(frame) / double(frames_per_cycle);
-    WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
-    SampleChannels(curves, time, channel_cache ? resample_channels : planned, samples);
-    PlanFrame(*rig, *samples, params, time, groups, &targets);
-    procedure_internal::PoseSink sink;
-    if (out_translations) {
-      const size_t row = size_t(frame) * size_t(n);
-      sink.t = out_translations + row;
-      sink.r = out_rotations + row;
-    } else {
-      sink.fields = out_fields + frame;
-      sink.stride = size_t(field_stride);
+  for (int first = 0; first < count; first += kBlock) {
+    const int n = std::min(kBlock, count - first);
+    for (int i = 0; i < n; ++i) {
+      const int frame = frames ? frames[first + i] : first + i;
+      const double time = double(frame) / double(frames_per_cycle);
+      WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
+      SampleChannels(curves, time, channel_cache ? resample_channels : planned, samples);
+      PlanFrame(*rig, *samples, params, time, groups, &targets[i]);
+      block_frames[i] = frame;
     }
-    procedure_internal::EvaluateFrame(*rig, targets, groups, W, pos, D, sink);
+    procedure_internal::EvaluateFrames(*rig, targets, block_frames, n, groups, sink);
   }
   return true;
 }

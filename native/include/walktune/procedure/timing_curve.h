@@ -11,6 +11,21 @@ namespace walktune {
 // fits of the CMU walks pressed a quarter of the timings against its ends; steeper slopes than 3 need a
 // non-cubic curve and, measured, made the fitted walks jerkier than the MoCap they fit.
 double TimingCurve(double u, double ease_out, double ease_in);
+
+// The three Hermite basis values of TimingCurve at one u. A frame's u does not depend on the eases, so
+// the pose job computes them once per frame and phase and every channel reuses them; TimingCurve of
+// the basis gives the same bits as TimingCurve(u, ...).
+struct TimingBasis {
+  double h01, h10, h11;
+};
+inline TimingBasis TimingBasisAt(double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return {-2.0 * u3 + 3.0 * u2, u3 - 2.0 * u2 + u, u3 - u2};
+}
+// s = h01 + m0 * h10 + m1 * h11 with m = 1 - ease.
+inline double TimingCurve(const TimingBasis& b, double ease_out, double ease_in) {
+  return b.h01 + (1.0 - ease_out) * b.h10 + (1.0 - ease_in) * b.h11;
+}
 // ds/du, for tests and for velocity bookkeeping.
 double TimingCurveSlope(double u, double ease_out, double ease_in);
 
