@@ -33,12 +33,21 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
     string(APPEND _wt_fk_widths " avx512")
   endif()
 endif()
-# The pose job's joint pass (src/procedure/joint_pass.cpp) works on blocks of frames in loops the
-# compiler vectorises; that needs sqrt as an instruction (no errno) and selects it may compute both
-# sides of. None of these flags changes a result: IEEE operations round the same either way.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/procedure/joint_pass.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
 message(STATUS "walktune: FK kernels built: ${_wt_fk_widths} (the widest the CPU runs is used)")
+
+# The pose job's joint pass, the same way: one file per width, no contraction. Its loops are vectorised
+# by the compiler, which needs sqrt as an instruction (no errno) and selects it may compute both sides
+# of (no trapping, and no rounding modes other than the default, which CGAL's flags would assume). None
+# of these changes a result: every operation rounds as written.
+set(_wt_jp ${CMAKE_CURRENT_SOURCE_DIR}/src/procedure/joint_pass)
+set(_wt_jp_flags "-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-fno-rounding-math")
+set_source_files_properties(${_wt_jp}_sse2.cpp PROPERTIES COMPILE_OPTIONS "${_wt_jp_flags}")
+if(WALKTUNE_HAVE_MAVX2)
+  set_source_files_properties(${_wt_jp}_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;${_wt_jp_flags}")
+endif()
+if(WALKTUNE_HAVE_MAVX512F)
+  set_source_files_properties(${_wt_jp}_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;${_wt_jp_flags}")
+endif()
 
 if(WALKTUNE_BUILD_PYTHON)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/find_blender_python.cmake)

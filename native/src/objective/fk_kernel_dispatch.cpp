@@ -2,20 +2,10 @@
 
 #include <initializer_list>
 
+#include "../math/cpu_width.h"
+
 namespace walktune::objective_internal {
 namespace {
-
-// Whether this CPU (and its operating system, which must save the wider registers) runs a width.
-// GCC's and Clang's __builtin_cpu_supports check both; __builtin_cpu_init makes them safe to ask even
-// from a static initialiser that runs before the runtime's own.
-bool CpuRuns(int width) {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_cpu_init();
-  if (width == 8) return __builtin_cpu_supports("avx512f");
-  if (width == 4) return __builtin_cpu_supports("avx2");
-#endif
-  return width <= 2;
-}
 
 const FkKernel* Compiled(int width) {
   switch (width) {
@@ -31,7 +21,7 @@ const FkKernel* Compiled(int width) {
 
 const FkKernel* FkKernelOfWidth(int width) {
   const FkKernel* k = Compiled(width);
-  return k && CpuRuns(width) ? k : nullptr;
+  return k && CpuRunsDoubleWidth(width) ? k : nullptr;
 }
 
 const FkKernel& BestFkKernel() {

@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "channel_curves.h"
-#include "lane_math.h"
+#include "joint_pass_kernel.h"
 #include "walk_actions.h"
 #include "walk_frame.h"
 #include "walktune/error.h"
@@ -214,7 +214,7 @@ bool WalkPoseJob::Run() const {
     sink.stride = size_t(field_stride);
   }
   // Frames are planned one by one and posed a block at a time.
-  constexpr int kBlock = 4 * procedure_internal::lanes::kLanes;
+  constexpr int kBlock = 4 * procedure_internal::kPassLanes;
   FrameTargets targets[kBlock];
   int block_frames[kBlock];
   WalkChannelSamples local;

@@ -6,22 +6,29 @@
 #include <cstring>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "procedure/lane_math.h"
 
 namespace walktune::procedure_internal::lanes {
 namespace {
+
+void Set(Quat* q, int l, const Eigen::Quaterniond& v) { q->w[l] = v.w(), q->x[l] = v.x(), q->y[l] = v.y(), q->z[l] = v.z(); }
+void Set(Vec* q, int l, const Eigen::Vector3d& v) { q->x[l] = v.x(), q->y[l] = v.y(), q->z[l] = v.z(); }
+Eigen::Quaterniond Get(const Quat& q, int l) { return Eigen::Quaterniond(q.w[l], q.x[l], q.y[l], q.z[l]); }
+Eigen::Vector3d Get(const Vec& v, int l) { return Eigen::Vector3d(v.x[l], v.y[l], v.z[l]); }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void ExpectSame(const Eigen::Quaterniond& want, const Quat& got, int l, const char* what) {
   EXPECT_TRUE(SameBits(want.w(), got.w[l]) && SameBits(want.x(), got.x[l]) && SameBits(want.y(), got.y[l]) &&
               SameBits(want.z(), got.z[l]))
-      << what << " lane " << l << ": Eigen " << want.coeffs().transpose() << ", lanes " << got.Get(l).coeffs().transpose();
+      << what << " lane " << l << ": Eigen " << want.coeffs().transpose() << ", lanes " << Get(got, l).coeffs().transpose();
 }
 
 void ExpectSame(const Eigen::Vector3d& want, const Vec& got, int l, const char* what) {
   EXPECT_TRUE(SameBits(want.x(), got.x[l]) && SameBits(want.y(), got.y[l]) && SameBits(want.z(), got.z[l]))
-      << what << " lane " << l << ": Eigen " << want.transpose() << ", lanes " << got.Get(l).transpose();
+      << what << " lane " << l << ": Eigen " << want.transpose() << ", lanes " << Get(got, l).transpose();
 }
 
 struct Random {
@@ -38,24 +45,27 @@ TEST(LaneMath, ProductsAndRotationsGiveEigensBits) {
     Vec v, rv, crv, rc;
     const Eigen::Quaterniond constant = r.Rotation();
     const Eigen::Vector3d constant_v = r.Vector();
-    for (int l = 0; l < kLanes; ++l) a.Set(l, r.Rotation()), b.Set(l, r.Rotation()), v.Set(l, r.Vector());
+    Quat pcc;
+    for (int l = 0; l < kLanes; ++l) Set(&a, l, r.Rotation()), Set(&b, l, r.Rotation()), Set(&v, l, r.Vector());
     Mul(a, b, &p);
     ConjugateMul(a, b, &cp);
-    Mul(a, constant, &pc);
+    Mul(a, constant.coeffs().data(), &pc);
+    MulConjugate(a, constant.coeffs().data(), &pcc);
     Rotate(a, v, &rv);
     ConjugateRotate(a, v, &crv);
-    Rotate(a, constant_v, &rc);
+    Rotate(a, constant_v.data(), &rc);
     for (int l = 0; l < kLanes; ++l) {
-      ExpectSame(a.Get(l) * b.Get(l), p, l, "a * b");
-      ExpectSame(a.Get(l).conjugate() * b.Get(l), cp, l, "a.conjugate() * b");
-      ExpectSame(a.Get(l) * constant, pc, l, "a * constant");
-      ExpectSame(a.Get(l) * v.Get(l), rv, l, "a * v");
-      ExpectSame(a.Get(l).conjugate() * v.Get(l), crv, l, "a.conjugate() * v");
-      ExpectSame(a.Get(l) * constant_v, rc, l, "a * constant v");
+      ExpectSame(Get(a, l) * Get(b, l), p, l, "a * b");
+      ExpectSame(Get(a, l).conjugate() * Get(b, l), cp, l, "a.conjugate() * b");
+      ExpectSame(Get(a, l) * constant, pc, l, "a * constant");
+      ExpectSame(Get(a, l) * constant.conjugate(), pcc, l, "a * constant.conjugate()");
+      ExpectSame(Get(a, l) * Get(v, l), rv, l, "a * v");
+      ExpectSame(Get(a, l).conjugate() * Get(v, l), crv, l, "a.conjugate() * v");
+      ExpectSame(Get(a, l) * constant_v, rc, l, "a * constant v");
     }
     // In place, as the spine's repeated shares use it.
     Mul(a, b, &a);
-    for (int l = 0; l < kLanes; ++l) ExpectSame(p.Get(l), a, l, "a *= b");
+    for (int l = 0; l < kLanes; ++l) ExpectSame(Get(p, l), a, l, "a *= b");
     if (HasFailure()) return;
   }
 }
@@ -87,15 +97,15 @@ TEST(LaneMath, AimIsFromTwoVectorsTimesBaseInEveryCase) {
         case 4: t *= 1e-13; break;
         default: break;
       }
-      base.Set(l, r.Rotation());
-      from.Set(l, f);
-      to.Set(l, t);
+      Set(&base, l, r.Rotation());
+      Set(&from, l, f);
+      Set(&to, l, t);
     }
     AimLanes(base, from, to, &got);
     for (int l = 0; l < kLanes; ++l) {
-      const Eigen::Vector3d f = from.Get(l), t = to.Get(l);
+      const Eigen::Vector3d f = Get(from, l), t = Get(to, l);
       const Eigen::Quaterniond want =
-          t.squaredNorm() < 1e-24 ? base.Get(l) : Eigen::Quaterniond::FromTwoVectors(f, t) * base.Get(l);
+          t.squaredNorm() < 1e-24 ? Get(base, l) : Eigen::Quaterniond::FromTwoVectors(f, t) * Get(base, l);
       ExpectSame(want, got, l, "aim");
     }
     if (HasFailure()) return;
