@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "../procedure/walk_frame.h"
 #include "fk_kernel.h"
 #include "walktune/error.h"
 
@@ -174,10 +175,14 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
     b->frame_sum.assign(K, 0.0);
     b->progression.assign(S, 0.0);
     b->channels.assign(K, WalkChannelSamples{});
+    b->targets.resize(size_t(K));
   }
   pending_indices_.reserve(16);
   Reset(DefaultParams());
 }
+
+WalkObjective::WalkObjective(const WalkObjective&) = default;
+WalkObjective::~WalkObjective() = default;
 
 const std::vector<double>& WalkObjective::lower() const { return lower_; }
 const std::vector<double>& WalkObjective::upper() const { return upper_; }
@@ -253,6 +258,8 @@ void WalkObjective::FullEvaluate(const std::vector<double>& x, Buffers* b) const
   job.out_fields = b->pose.data();
   job.field_stride = d.stride;
   job.channel_cache = b->channels.data();
+  job.target_cache = b->targets.data();
+  job.replan = true;
   if (!job.Run()) throw Error("walk objective: the walk procedure rejected its input");
   const double L = StepLengthMetres(x);
   UpdateFrames(d.all_ranges, d.all_joints, L, b);
@@ -300,6 +307,7 @@ void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
     }
     std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n * sizeof(double));
     std::memcpy(to->channels.data() + r.first, from.channels.data() + r.first, n * sizeof(WalkChannelSamples));
+    std::copy(from.targets.begin() + r.first, from.targets.begin() + r.end, to->targets.begin() + r.first);
   }
 }
 
@@ -344,6 +352,10 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     job.field_stride = d.stride;
     job.channel_cache = prop_.channels.data();
     job.resample_channels = channels;
+    job.target_cache = prop_.targets.data();
+    // The plan reads a few parameters directly, the others only through the channels resampled.
+    job.replan = false;
+    for (int i : pending_indices_) job.replan |= PlanReadsParam(i);
     if (!job.Run()) throw Error("walk objective: the walk procedure rejected a proposal (a value out of bounds?)");
     const double L = StepLengthMetres(xp_);
     UpdateFrames(*pending_ranges_, *pending_joints_, L, &prop_);

@@ -406,7 +406,9 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   sink.t = m.translations.data();
   sink.r = m.rotations.data();
   sink.joint_count = size_t(rig.joint_count);
-  procedure_internal::EvaluateFrames(rig, frame_targets.data(), nullptr, frame_count, kAllGroups, sink);
+  std::vector<const FrameTargets*> planned(frame_targets.size());
+  for (size_t k = 0; k < frame_targets.size(); ++k) planned[k] = &frame_targets[k];
+  procedure_internal::EvaluateFrames(rig, planned.data(), nullptr, frame_count, kAllGroups, sink);
 
   for (int k = 2; k < M; ++k) {
     PathWalkSwing sw;

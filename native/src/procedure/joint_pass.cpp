@@ -17,10 +17,8 @@ void SetLane(LaneVec* q, int l, const Eigen::Vector3d& v) { q->x[l] = v.x(), q->
 Eigen::Quaterniond GetLane(const LaneQuat& q, int l) { return Eigen::Quaterniond(q.w[l], q.x[l], q.y[l], q.z[l]); }
 Eigen::Vector3d GetLane(const LaneVec& v, int l) { return Eigen::Vector3d(v.x[l], v.y[l], v.z[l]); }
 
-// The block's targets component by component. The arms' per-frame rotations are derived here, with
-// Eigen and the C library's sine, as the per-frame pass did.
+// The block's targets component by component.
 void Transpose(const FrameTargets* const* f, bool trunk, const bool arms[2], BlockTargets* b) {
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Z = Eigen::Vector3d::UnitZ();
   for (int l = 0; l < kPassLanes; ++l) {
     const FrameTargets& t = *f[l];
     SetLane(&b->pelvis, l, t.pelvis);
@@ -36,10 +34,8 @@ void Transpose(const FrameTargets* const* f, bool trunk, const bool arms[2], Blo
       SetLane(&b->foot[s], l, t.foot[s]);
       SetLane(&b->toe[s], l, t.toe[s]);
       if (!arms[s]) continue;
-      SetLane(&b->clavicle[s], l, AxisAngle(-t.clavicle[s], Z));
-      // Shoulder, elbow and wrist flex by the swing plus the joints above them.
-      const double flex[3] = {t.swing[s], t.swing[s] + t.elbow[s], t.swing[s] + t.elbow[s] + t.wrist[s]};
-      for (int a = 0; a < 3; ++a) SetLane(&b->arm_dir[s][a], l, AxisAngle(flex[a], X) * t.abducted_down[s]);
+      SetLane(&b->clavicle[s], l, t.clavicle_rotation[s]);
+      for (int a = 0; a < 3; ++a) SetLane(&b->arm_dir[s][a], l, t.arm_dir[s][a]);
     }
   }
 }
@@ -79,8 +75,8 @@ void AimOpposite(const LaneQuat& base, const LaneVec& from, const LaneVec& to, c
 
 const JointPassKernel& BestJointPassKernel() { return PickKernel(); }
 
-void EvaluateFrames(const WalkRig& rig, const FrameTargets* targets, const int* frames, int count, uint32_t groups,
-                    const PoseSink& out) {
+void EvaluateFrames(const WalkRig& rig, const FrameTargets* const* targets, const int* frames, int count,
+                    uint32_t groups, const PoseSink& out) {
   static_assert(int(kPassTx) == kPoseTx && int(kPassQw) == kPoseQw && int(kPassQz) == kPoseQz &&
                     int(kPassFieldCount) == kPoseFieldCount,
                 "the kernels write the pose job's fields in its order");
@@ -141,7 +137,7 @@ void EvaluateFrames(const WalkRig& rig, const FrameTargets* targets, const int* 
     // A short last block repeats its last frame in the spare lanes, which are computed and not written.
     for (int l = 0; l < kPassLanes; ++l) {
       const int i = first + std::min(l, n - 1);
-      lane_targets[l] = &targets[i];
+      lane_targets[l] = targets[i];
       frame_of_lane[l] = frames ? frames[i] : i;
     }
     Transpose(lane_targets, trunk, arms, &block);

@@ -46,6 +46,10 @@ struct FrameTargets {
   double clavicle[2], swing[2], abduction[2], elbow[2], wrist[2];
   // The hanging arm direction after the abduction, shared by the side's shoulder, elbow and wrist.
   Eigen::Vector3d abducted_down[2];
+  // What the joints take from those: the clavicle's swing in the chest's frame, and the shoulder's,
+  // elbow's and wrist's bone directions in it (abducted_down flexed by the swing and the joints above).
+  Eigen::Quaterniond clavicle_rotation[2];
+  Eigen::Vector3d arm_dir[2][3];
 };
 
 // Lowers `pelvis.z()` smoothly where a planned ankle would be out of reach of its hip. Symmetric in the
@@ -96,7 +100,7 @@ struct PoseSink {
 // One pass over the joints in parent-first order (those rig.visit_joints lists for `groups`) for
 // `count` frames: targets[i] planned for frame frames[i] (i when frames is null). Writes the joints of
 // `groups` of those frames.
-void EvaluateFrames(const WalkRig& rig, const FrameTargets* targets, const int* frames, int count, uint32_t groups,
-                    const PoseSink& out);
+void EvaluateFrames(const WalkRig& rig, const FrameTargets* const* targets, const int* frames, int count,
+                    uint32_t groups, const PoseSink& out);
 
 }  // namespace walktune::procedure_internal

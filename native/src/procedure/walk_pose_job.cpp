@@ -17,19 +17,6 @@ using procedure_internal::AxisAngle;
 using procedure_internal::FrameTargets;
 using procedure_internal::kDeg;
 
-// Channels a frame's plan reads for `groups`: feet and pelvis always (the pelvis height depends on
-// the feet), the trunk for the trunk and the arms (which hang from the chest), the arms for the arms.
-uint32_t PlannedChannels(uint32_t groups) {
-  uint32_t channels = 0;
-  auto add = [&](int first, int last) {
-    for (int c = first; c <= last; ++c) channels |= 1u << c;
-  };
-  add(kChFootProgress, kChPelvisTilt);
-  if (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) add(kChSpinePitch, kChHeadYaw);
-  if (groups & (kGroupLeftArm | kGroupRightArm)) add(kChShoulderSwing, kChWristFlex);
-  return channels;
-}
-
 // Samples `channels` of the frame at cycle time `time`: the left side and the centre at `time`, the
 // right side half a cycle earlier, the centre's mirror half a cycle later.
 void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
@@ -47,18 +34,62 @@ void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, Walk
   }
 }
 
-// Plans one frame from its channel values. Feet and pelvis are always needed (the pelvis height
-// depends on the feet); the trunk and arm targets only when those groups are evaluated.
-void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p, double time, uint32_t groups,
+// Parts of a frame's plan, each computed from its own channels (and the parameters the plan reads
+// directly, which are all keyframe parameters).
+enum PlanPart : uint32_t {
+  kPlanFeet = 1u << 0,
+  kPlanPelvis = 1u << 1,  // Also reads the feet: the pelvis is lowered to keep them in reach.
+  kPlanTrunk = 1u << 2,
+  kPlanLeftArm = 1u << 3,
+  kPlanRightArm = 1u << 4,
+  kPlanAll = (1u << 5) - 1,
+};
+
+uint32_t ChannelRange(int first, int last) {
+  uint32_t channels = 0;
+  for (int c = first; c <= last; ++c) channels |= 1u << c;
+  return channels;
+}
+
+// What a frame's plan needs for `groups`: feet and pelvis always (the pelvis height depends on the
+// feet), the trunk for the trunk and the arms (which hang from the chest), each arm for its own group.
+uint32_t PartsForGroups(uint32_t groups) {
+  uint32_t parts = kPlanFeet | kPlanPelvis;
+  if (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) parts |= kPlanTrunk;
+  if (groups & kGroupLeftArm) parts |= kPlanLeftArm;
+  if (groups & kGroupRightArm) parts |= kPlanRightArm;
+  return parts;
+}
+
+// Parts whose channels are among `channels`.
+uint32_t PartsOfChannels(uint32_t channels) {
+  uint32_t parts = 0;
+  if (channels & ChannelRange(kChFootProgress, kChToePitch)) parts |= kPlanFeet | kPlanPelvis;
+  if (channels & ChannelRange(kChPelvisSurge, kChPelvisTilt)) parts |= kPlanPelvis;
+  if (channels & ChannelRange(kChSpinePitch, kChHeadYaw)) parts |= kPlanTrunk;
+  if (channels & ChannelRange(kChShoulderSwing, kChWristFlex)) parts |= kPlanLeftArm | kPlanRightArm;
+  return parts;
+}
+
+// Channels the parts read.
+uint32_t ChannelsOfParts(uint32_t parts) {
+  uint32_t channels = 0;
+  if (parts & (kPlanFeet | kPlanPelvis)) channels |= ChannelRange(kChFootProgress, kChPelvisTilt);
+  if (parts & kPlanTrunk) channels |= ChannelRange(kChSpinePitch, kChHeadYaw);
+  if (parts & (kPlanLeftArm | kPlanRightArm)) channels |= ChannelRange(kChShoulderSwing, kChWristFlex);
+  return channels;
+}
+
+// Plans the `parts` of one frame from its channel values.
+void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p, double time, uint32_t parts,
                FrameTargets* f) {
-  const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
   const double leg = rig.leg_length_m;
   const double L = p[kStepLength] * leg;
   const double half_width = 0.5 * p[kStepWidth] * leg;
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY();
 
   // Feet: the right side reads the left curves half a cycle later, mirrored in x.
-  for (int s = 0; s < 2; ++s) {
+  for (int s = 0; s < 2 && (parts & kPlanFeet); ++s) {
     const double sigma = s == 0 ? 1.0 : -1.0;
     const double base = s == 0 ? 0.0 : L;
     const double* left = v.side[s];
@@ -82,26 +113,27 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
       const double onset = u * u * (3.0 - 2.0 * u);
       f->ankle[s] += (onset * (1.0 - lift_rel)) * (o - f->foot[s] * o);
     }
-    if (!(groups & (s == 0 ? kGroupLeftArm : kGroupRightArm))) continue;
-    procedure_internal::SetArmTargets(left, s, f);
   }
+  for (int s = 0; s < 2; ++s)
+    if (parts & (s == 0 ? kPlanLeftArm : kPlanRightArm)) procedure_internal::SetArmTargets(v.side[s], s, f);
 
   // Pelvis: steady progression (the lead ahead of the left ankle at left mid-stance) plus the channel
   // offsets.
-  Eigen::Quaterniond yaw_rotation;
-  f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation);
-  Eigen::Vector3d pelvis(-v.centre[kChPelvisSway] * leg,
-                         2.0 * L * time - 0.5 * L + (v.centre[kChPelvisSurge] + p[kPelvisLead]) * leg,
-                         rig.rest_pelvis_height_m + v.centre[kChPelvisHeight] * leg);
-  procedure_internal::LimitPelvisReach(rig, f->pelvis_delta, f->ankle, &pelvis);
-  f->pelvis = pelvis;
-  const Eigen::Vector3d pole = yaw_rotation * Y;  // Knees point where the pelvis faces.
-  f->pole[0] = f->pole[1] = pole;
+  if (parts & kPlanPelvis) {
+    Eigen::Quaterniond yaw_rotation;
+    f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation);
+    Eigen::Vector3d pelvis(-v.centre[kChPelvisSway] * leg,
+                           2.0 * L * time - 0.5 * L + (v.centre[kChPelvisSurge] + p[kPelvisLead]) * leg,
+                           rig.rest_pelvis_height_m + v.centre[kChPelvisHeight] * leg);
+    procedure_internal::LimitPelvisReach(rig, f->pelvis_delta, f->ankle, &pelvis);
+    f->pelvis = pelvis;
+    const Eigen::Vector3d pole = yaw_rotation * Y;  // Knees point where the pelvis faces.
+    f->pole[0] = f->pole[1] = pole;
+  }
 
   // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
   // shared by the neck joints and the head.
-  if (!trunk) return;
-  procedure_internal::SetTrunkTargets(rig, v.centre, f);
+  if (parts & kPlanTrunk) procedure_internal::SetTrunkTargets(rig, v.centre, f);
 }
 
 }  // namespace
@@ -134,7 +166,7 @@ void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f)
 }
 
 void SetArmTargets(const double* left, int s, FrameTargets* f) {
-  const Eigen::Vector3d Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   const double sigma = s == 0 ? 1.0 : -1.0;
   f->clavicle[s] = sigma * left[kChClavicleSwing] * kDeg;
   f->swing[s] = left[kChShoulderSwing] * kDeg;
@@ -142,6 +174,10 @@ void SetArmTargets(const double* left, int s, FrameTargets* f) {
   f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
   f->elbow[s] = left[kChElbowFlex] * kDeg;
   f->wrist[s] = left[kChWristFlex] * kDeg;
+  f->clavicle_rotation[s] = AxisAngle(-f->clavicle[s], Z);
+  // Shoulder, elbow and wrist flex by the swing plus the joints above them.
+  const double flex[3] = {f->swing[s], f->swing[s] + f->elbow[s], f->swing[s] + f->elbow[s] + f->wrist[s]};
+  for (int a = 0; a < 3; ++a) f->arm_dir[s][a] = AxisAngle(flex[a], X) * f->abducted_down[s];
 }
 
 Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation) {
@@ -179,6 +215,10 @@ void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f) {
 
 }  // namespace procedure_internal
 
+bool PlanReadsParam(int index) {
+  return index == kStepLength || index == kStepWidth || index == kStepHeight || index == kPelvisLead;
+}
+
 bool WalkPoseJob::Validate() const {
   if (rig == nullptr || rig->skeleton == nullptr || params == nullptr) return false;
   if (rig->joint_count <= 0 || rig->joint_count > kMaxWalkJoints ||
@@ -203,7 +243,11 @@ bool WalkPoseJob::Run() const {
   ChannelCurves curves;
   curves.Build(params);
   const int count = frames ? frame_count : output_frames;
-  const uint32_t planned = PlannedChannels(groups);
+  // With a target cache, only the parts whose channels move are planned again (all of them when a
+  // keyframe parameter may have moved); without, what the groups need, from freshly sampled channels.
+  const bool cached = channel_cache != nullptr && target_cache != nullptr;
+  const uint32_t parts = cached ? (replan ? kPlanAll : PartsOfChannels(resample_channels)) : PartsForGroups(groups);
+  const uint32_t channels = channel_cache ? resample_channels : ChannelsOfParts(parts);
   procedure_internal::PoseSink sink;
   if (out_translations) {
     sink.t = out_translations;
@@ -216,6 +260,7 @@ bool WalkPoseJob::Run() const {
   // Frames are planned one by one and posed a block at a time.
   constexpr int kBlock = 4 * procedure_internal::kPassLanes;
   FrameTargets targets[kBlock];
+  const FrameTargets* planned[kBlock];
   int block_frames[kBlock];
   WalkChannelSamples local;
   for (int first = 0; first < count; first += kBlock) {
@@ -224,11 +269,13 @@ bool WalkPoseJob::Run() const {
       const int frame = frames ? frames[first + i] : first + i;
       const double time = double(frame) / double(frames_per_cycle);
       WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
-      SampleChannels(curves, time, channel_cache ? resample_channels : planned, samples);
-      PlanFrame(*rig, *samples, params, time, groups, &targets[i]);
+      SampleChannels(curves, time, channels, samples);
+      FrameTargets* f = cached ? target_cache + frame : &targets[i];
+      PlanFrame(*rig, *samples, params, time, parts, f);
+      planned[i] = f;
       block_frames[i] = frame;
     }
-    procedure_internal::EvaluateFrames(*rig, targets, block_frames, n, groups, sink);
+    procedure_internal::EvaluateFrames(*rig, planned, block_frames, n, groups, sink);
   }
   return true;
 }

@@ -44,6 +44,8 @@ class WalkObjective final : public IncrementalObjective {
   // `skeleton` and `roles` are copied. `weights` has one entry per joint (walktune::JointWeights).
   // Throws walktune::Error when the rig cannot be built or sizes disagree.
   WalkObjective(const Skeleton& skeleton, const RoleMap& roles, CycleTarget target, std::vector<double> weights);
+  WalkObjective(const WalkObjective&);
+  ~WalkObjective() override;
 
   int dimension() const override { return kParamCount; }
   const std::vector<double>& lower() const override;
@@ -123,6 +125,7 @@ class WalkObjective final : public IncrementalObjective {
     std::vector<double> frame_sum;     // Per frame, summed over joints in index order.
     AlignedDoubles progression;        // Scratch: the walking frame's progression per frame.
     std::vector<WalkChannelSamples> channels;  // The pose job's channel samples per frame.
+    std::vector<procedure_internal::FrameTargets> targets;  // And its plan of each frame.
   };
   struct FrameRange {
     int first, end;

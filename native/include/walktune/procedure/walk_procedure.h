@@ -23,6 +23,10 @@
 // layout (T-pose, A-pose, bones along Y) get the same world motion.
 namespace walktune {
 
+namespace procedure_internal {
+struct FrameTargets;  // A frame's plan (native/src/procedure/walk_frame.h).
+}
+
 // Precomputed, immutable data the procedure needs about one skeleton (ozz-style runtime data).
 struct WalkRig {
   const Skeleton* skeleton = nullptr;  // Not owned; must outlive the rig.
@@ -118,6 +122,12 @@ struct WalkPoseJob {
   // resamples the channels they enter (Influence().channels) gives the poses of a full run.
   WalkChannelSamples* channel_cache = nullptr;
   uint32_t resample_channels = kAllChannels;
+  // Optional, with channel_cache: each frame's plan (output_frames entries, [frame]), kept the same
+  // way. A run plans again, in the evaluated frames, only the parts of the plan that read the
+  // resampled channels, or every part when `replan` is set, which it must be when a keyframe
+  // parameter PlanReadsParam() names changed and on the run that fills the cache.
+  procedure_internal::FrameTargets* target_cache = nullptr;
+  bool replan = true;
 
   // Validates job parameters (one kind of output buffer, K >= 4, frames within output_frames, params
   // finite and within bounds).
@@ -125,6 +135,11 @@ struct WalkPoseJob {
   // Runs the job; returns false (and does nothing) when Validate() fails.
   bool Run() const;
 };
+
+// Whether a frame's plan reads parameter `index` directly, not only through the channels it enters
+// (the step length, width and height, the pelvis lead): a pose job with a target cache must replan
+// when one of these changed.
+bool PlanReadsParam(int index);
 
 // A whole walk: `cycles` cycles of `frames_per_cycle` frames (cycles * K frames; it loops), as a
 // Motion at `fps`. Throws walktune::Error (naming the parameter) on invalid parameters or counts.
