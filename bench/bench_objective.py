@@ -24,7 +24,8 @@ One clip (default ../shared/mocap/cmu_02_01_walk.bvh), its default gait cycle re
                      channels it enters.
 
 Both numpy values must agree with the C++ value to 1e-6 relative; the script fails otherwise.
-Targets: C++ FK+distance >= 300x the faster numpy; one-parameter re-evaluation <= 0.3x a full one.
+Targets: C++ FK+distance >= 300x the faster numpy; one-parameter re-evaluation <= 0.3x a full one; full
+evaluation <= 30 us and one-parameter re-evaluation <= 6 us.
 """
 
 import os
@@ -164,10 +165,13 @@ def main(argv):
     for name, r, ratio in rows:
         print("%-36s %14.0f %12.2f  %s" % (name, r, 1e6 / r, ratio))
     print()
-    print("C++ FK kernel: %d doubles a register" % objective.fk_width)
+    print("C++ FK kernel: %d doubles a register; pose job's joint pass: %s"
+          % (objective.fk_width, _native.joint_pass_kernel()))
+    met = lambda ok: "met" if ok else "NOT met"  # noqa: E731
     print("targets: C++ FK+distance >= 300x the faster numpy: %s; one-parameter <= 0.3x full: %s"
-          % ("met" if fk_rate / numpy_rate >= 300 else "NOT met",
-             "met" if full_rate / one_rate <= 0.3 else "NOT met"))
+          % (met(fk_rate / numpy_rate >= 300), met(full_rate / one_rate <= 0.3)))
+    print("         full evaluation <= 30 us: %s; one-parameter re-evaluation <= 6 us: %s"
+          % (met(1e6 / full_rate <= 30.0), met(1e6 / one_rate <= 6.0)))
     print("machine load average (1 min): %.1f" % os.getloadavg()[0])
     return 0
 

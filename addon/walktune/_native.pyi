@@ -232,6 +232,8 @@ def check_params(values: Sequence[float]) -> str:
     """'' when the 194 values are finite and within bounds, else what is wrong."""
 def channel_names() -> List[str]:
     """Names of the 21 animated channels."""
+def joint_pass_kernel() -> str:
+    """The pose job's joint-pass kernel on this CPU: 'avx512', 'avx2' or 'sse2' (same results whichever)."""
 def key_names() -> List[str]:
     """Names of the four keys of a cycle, in phase order."""
 def synthesize(clip: Clip, values: Sequence[float], cycles: int, frames_per_cycle: int, fps: float,

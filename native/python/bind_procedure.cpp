@@ -100,6 +100,9 @@ void BindProcedure(py::module_& m) {
     return names;
   }, "Names of the 21 animated channels.");
 
+  m.def("joint_pass_kernel", [] { return std::string(JointPassKernelName()); },
+        "The pose job's joint-pass kernel on this CPU: 'avx512', 'avx2' or 'sse2' (same results whichever).");
+
   m.def("key_names", [] {
     std::vector<std::string> names;
     for (int k = 0; k < kKeyCount; ++k) names.push_back(KeyName(k));

@@ -75,6 +75,16 @@ void AimOpposite(const LaneQuat& base, const LaneVec& from, const LaneVec& to, c
 
 const JointPassKernel& BestJointPassKernel() { return PickKernel(); }
 
+}  // namespace walktune::procedure_internal
+
+namespace walktune {
+
+const char* JointPassKernelName() { return procedure_internal::BestJointPassKernel().name; }
+
+}  // namespace walktune
+
+namespace walktune::procedure_internal {
+
 void EvaluateFrames(const WalkRig& rig, const FrameTargets* const* targets, const int* frames, int count,
                     uint32_t groups, const PoseSink& out) {
   static_assert(int(kPassTx) == kPoseTx && int(kPassQw) == kPoseQw && int(kPassQz) == kPoseQz &&
@@ -128,7 +138,7 @@ void EvaluateFrames(const WalkRig& rig, const FrameTargets* const* targets, cons
   }
   const bool arms[2] = {(groups & kGroupLeftArm) != 0, (groups & kGroupRightArm) != 0};
   const bool trunk = (groups & (kGroupTrunk | kGroupLeftArm | kGroupRightArm)) != 0;
-  const JointPassKernel& kernel = PickKernel();
+  const JointPassKernel& kernel = BestJointPassKernel();
   BlockTargets block;
   for (int first = 0; first < count; first += kPassLanes) {
     const int n = std::min(kPassLanes, count - first);

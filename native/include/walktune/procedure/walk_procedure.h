@@ -94,7 +94,8 @@ constexpr uint32_t kAllChannels = (1u << kChannelCount) - 1;
 // pose rotation's w, x, y, z.
 enum PoseField { kPoseTx, kPoseTy, kPoseTz, kPoseQw, kPoseQx, kPoseQy, kPoseQz, kPoseFieldCount };
 
-// Evaluates local poses for selected frames into caller-owned buffers. Never allocates.
+// Evaluates local poses for selected frames into caller-owned buffers. Allocates only on a thread's
+// first run with a larger rig (the joint pass's per-thread scratch).
 // Joints outside `groups` are left untouched in the output, so a caller can re-evaluate a subset of
 // groups over a subset of frames in place (the annealer's one-parameter moves, see Influence()).
 // Joints the procedure does not drive (fingers, a root above the pelvis, ...) belong to no group; they
@@ -135,6 +136,10 @@ struct WalkPoseJob {
   // Runs the job; returns false (and does nothing) when Validate() fails.
   bool Run() const;
 };
+
+// Name of the joint-pass kernel the pose job runs on this CPU ("avx512", "avx2", "sse2"): the widest
+// built and supported, picked once. The results are the same bits whichever it is.
+const char* JointPassKernelName();
 
 // Whether a frame's plan reads parameter `index` directly, not only through the channels it enters
 // (the step length, width and height, the pelvis lead): a pose job with a target cache must replan
