@@ -18,7 +18,8 @@ is read from their trace (every call is seen). The annealer reports progress onl
 exchange states (every few thousand evaluations), too coarse for a trace, so for it the figure is the
 smallest budget, on a grid of --budget/12 steps, whose whole run (its cooling laid out over that
 budget) ends at or below the peer's f. Then 1 versus 2 threads evaluations per second for the annealer (whose
-result does not depend on the thread count, which is checked).
+result does not depend on the thread count, which is checked), and the wall time of a default tune
+(the CLI's budget on 2 threads).
 
 Peers: scipy.optimize.dual_annealing with no_local_search=True and with the default local search;
 CMA-ES (python3-cmaes, `from cmaes import CMA`) in coordinates normalised to the unit box, sigma 0.2,
@@ -215,6 +216,16 @@ def main(argv):
     same = bool(np.array_equal(best[1], best[2]))
     print("annealer evaluations/s: 1 thread %.0f, 2 threads %.0f (%.2fx); identical results: %s; load %.1f"
           % (rates[1], rates[2], rates[2] / rates[1], same, os.getloadavg()[0]))
+    # What `walktune tune` pays by default: its budget, 2 threads, the fastest of three runs.
+    from walktune.cli.cmd_tune import DEFAULT_BUDGET
+    walls = []
+    for _ in range(3):
+        start = time.perf_counter()
+        _native.anneal(objective, x0, seed=1, threads=2, max_evaluations=DEFAULT_BUDGET)
+        walls.append(time.perf_counter() - start)
+    print("default tune (%d evaluations, 2 threads, %s): %.2f s, fastest of 3 (target <= 0.6 s: %s); load %.1f"
+          % (DEFAULT_BUDGET, os.path.basename(clips[0]), min(walls), "met" if min(walls) <= 0.6 else "NOT met",
+             os.getloadavg()[0]))
     return 0 if same else 1
 
 
