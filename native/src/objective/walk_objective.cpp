@@ -286,23 +286,32 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
   return total;
 }
 
-// Copies the pending frames and joints of `from` into `to`.
+// Copies the pending frames and joints of `from` into `to`. The joints' fields are copied in whole
+// aligned blocks of kFkMaxWidth frames around each range: outside the pending frames both buffers hold
+// the same values (a proposal writes only inside them), so the frames a block adds change nothing, and
+// fixed-size blocks copy without a call per field and range.
 void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
   const Data& d = *data_;
   const size_t S = size_t(d.stride);
+  constexpr size_t kBlock = size_t(objective_internal::kFkMaxWidth);
+  auto copy_blocks = [](const double* src, double* dst, size_t first, size_t end) {
+    for (size_t at = first; at < end; at += kBlock) std::memcpy(dst + at, src + at, kBlock * sizeof(double));
+  };
   for (const FrameRange& r : *pending_ranges_) {
     const size_t n = size_t(r.end - r.first);
+    const size_t first = size_t(r.first) / kBlock * kBlock;
+    const size_t end = (size_t(r.end) + kBlock - 1) / kBlock * kBlock;
     for (int j : *pending_joints_) {
-      for (int f = 0; f < kPoseFieldCount; ++f) {
-        const size_t at = (size_t(j) * kPoseFieldCount + f) * S + r.first;
-        std::memcpy(to->pose.data() + at, from.pose.data() + at, n * sizeof(double));
-      }
+      const double* pose_from = from.pose.data() + size_t(j) * kPoseFieldCount * S;
+      double* pose_to = to->pose.data() + size_t(j) * kPoseFieldCount * S;
+      for (int f = 0; f < kPoseFieldCount; ++f) copy_blocks(pose_from + f * S, pose_to + f * S, first, end);
       // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
       const bool rotation = d.has_children[j] != 0;
+      const double* fk_from = from.fk.data() + size_t(j) * kFkFields * S;
+      double* fk_to = to->fk.data() + size_t(j) * kFkFields * S;
       for (int f = 0; f < kFkFields; ++f) {
         if (!rotation && f >= kQw && f <= kQz) continue;
-        const size_t at = (size_t(j) * kFkFields + f) * S + r.first;
-        std::memcpy(to->fk.data() + at, from.fk.data() + at, n * sizeof(double));
+        copy_blocks(fk_from + f * S, fk_to + f * S, first, end);
       }
     }
     std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n * sizeof(double));
