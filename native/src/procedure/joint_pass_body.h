@@ -56,7 +56,8 @@ inline void Difference(const Vec& a, const Vec& b, Vec* r) {
 }
 
 // world = the rest bone direction (aim_local in the joint's frame) turned onto `to` by the least
-// rotation, times inherit.
+// rotation, times inherit. Products of unit quaternions stay unit to rounding; renormalising every
+// joint would cost a good part of the pass for nothing.
 inline void Aim(const Quat& inherit, const double* aim_local, const Vec& to, Quat* world) {
   Vec from;
   lanes::Rotate(inherit, aim_local, &from);
