@@ -106,7 +106,10 @@ def test_ctrl_c_keeps_the_finished_cycles_and_a_rerun_tunes_the_rest(mocap, tune
         pytest.importorskip("distributed", reason="Dask (python3-distributed) is not installed; "
                                                   "scripts/setup.sh installs it")
     out = tmp_path / "params"
-    budget = "8000"  # Long enough that Ctrl-C comes while cycles are still running.
+    # Long enough (about half a second a cycle) that Ctrl-C comes while cycles are still running, however
+    # late a loaded machine lets this process see the first file: 8000 evaluations were, until the
+    # procedure got faster and six cycles could finish between two looks.
+    budget = "40000"
     proc = subprocess.Popen([sys.executable, "-m", "walktune", "tune", str(mocap), "-o", str(out), "--all-cycles",
                              "--budget", budget, "--threads", "1"] + where,
                             cwd=REPO_ROOT, env=cli_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
