@@ -64,6 +64,17 @@ def cli_env():
     return env
 
 
+def foreground_sigint():
+    """preexec_fn of a CLI child a test interrupts with SIGINT. A runner started in the background
+    inherits SIGINT ignored, and so would the child: Python then installs no KeyboardInterrupt handler
+    and the child never stops. The CLI keeps an inherited SIG_IGN on purpose (a background job is meant
+    to be immune to the terminal's Ctrl-C), so the child gets SIGINT's default disposition, as a shell
+    gives a foreground command."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def run_cli(*args, timeout=120):
     """Runs ``python3 -m walktune ARGS`` (the interpreter running the tests) from the repository root."""
     return subprocess.run([sys.executable, "-m", "walktune", *args], cwd=REPO_ROOT, env=cli_env(),

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from conftest import REPO_ROOT, cli_env, run_cli, shared_clip_path
+from conftest import REPO_ROOT, cli_env, foreground_sigint, run_cli, shared_clip_path
 
 # Few evaluations: these tests check the plumbing and determinism, not the fit quality.
 BUDGET = "1500"
@@ -123,14 +123,10 @@ def test_tune_from_init_starts_where_the_file_is(tmp_path, shared_walk):
 
 def test_ctrl_c_writes_the_best_so_far(tmp_path, shared_walk):
     out = str(tmp_path / "p.json")
-    # A runner started in the background inherits SIGINT ignored, and so would the child: Python then
-    # installs no KeyboardInterrupt handler and the tune never stops. The CLI keeps an inherited
-    # SIG_IGN on purpose (a background job is meant to be immune to the terminal's Ctrl-C), so the
-    # child is given SIGINT's default disposition here, as a shell gives a foreground command.
     proc = subprocess.Popen([sys.executable, "-m", "walktune", "tune", shared_walk, "-o", out, "--budget",
                              "100000000"], cwd=REPO_ROOT, env=cli_env(), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            preexec_fn=foreground_sigint)
     time.sleep(6.0)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)

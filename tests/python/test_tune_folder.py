@@ -14,7 +14,7 @@ import time
 
 import pytest
 
-from conftest import REPO_ROOT, TEST_DATA_DIR, cli_env, run_cli
+from conftest import REPO_ROOT, TEST_DATA_DIR, cli_env, foreground_sigint, run_cli
 
 SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 BUDGET = "800"
@@ -106,14 +106,11 @@ def test_ctrl_c_keeps_the_finished_cycles_and_a_rerun_tunes_the_rest(mocap, tune
         pytest.importorskip("distributed", reason="Dask (python3-distributed) is not installed; "
                                                   "scripts/setup.sh installs it")
     out = tmp_path / "params"
-    # Long enough (about half a second a cycle) that Ctrl-C comes while cycles are still running, however
-    # late a loaded machine lets this process see the first file: 8000 evaluations were, until the
-    # procedure got faster and six cycles could finish between two looks.
-    budget = "40000"
+    budget = "40000"  # About half a second a cycle: Ctrl-C comes while cycles are still running.
     proc = subprocess.Popen([sys.executable, "-m", "walktune", "tune", str(mocap), "-o", str(out), "--all-cycles",
                              "--budget", budget, "--threads", "1"] + where,
                             cwd=REPO_ROOT, env=cli_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            process_group=0)
+                            process_group=0, preexec_fn=foreground_sigint)
     try:
         deadline = time.monotonic() + 120
         while not (out.is_dir() and any(n.endswith(".json") for n in os.listdir(out))):
