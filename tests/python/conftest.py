@@ -75,6 +75,19 @@ def foreground_sigint():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+CMU_LIKE_SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
+
+
+def synth_walks(folder, walks, cycles=4):
+    """A MoCap folder of walks `walktune synth` makes on the CMU-like fixture skeleton: ``walks`` maps
+    a file name to its (step length m, step height m). Returns the folder."""
+    for name, (length, height) in walks.items():
+        r = run_cli("synth", "--skeleton", CMU_LIKE_SKELETON, "--cycles", str(cycles), "--set",
+                    "step_length_m=%g" % length, "--set", "step_height_m=%g" % height, "-o", str(folder / name))
+        assert r.returncode == 0, r.stderr
+    return folder
+
+
 def run_cli(*args, timeout=120):
     """Runs ``python3 -m walktune ARGS`` (the interpreter running the tests) from the repository root."""
     return subprocess.run([sys.executable, "-m", "walktune", *args], cwd=REPO_ROOT, env=cli_env(),

@@ -8,21 +8,15 @@ import sys
 
 import pytest
 
-from conftest import REPO_ROOT, TEST_DATA_DIR, cli_env, run_cli
+from conftest import REPO_ROOT, cli_env, run_cli, synth_walks
 
-SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 WALKS = {"cmu_91_01_walk.bvh": (0.55, 0.08), "cmu_91_02_walk.bvh": (0.70, 0.12), "cmu_92_01_walk.bvh": (0.85, 0.09)}
 BENCH = os.path.join(REPO_ROOT, "bench", "bench_library_loo.py")
 
 
 @pytest.fixture(scope="module")
 def mocap(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("mocap")
-    for name, (length, height) in WALKS.items():
-        r = run_cli("synth", "--skeleton", SKELETON, "--cycles", "4", "--set", "step_length_m=%g" % length,
-                    "--set", "step_height_m=%g" % height, "-o", str(folder / name))
-        assert r.returncode == 0, r.stderr
-    return folder
+    return synth_walks(tmp_path_factory.mktemp("mocap"), WALKS)
 
 
 def _bench(*args):

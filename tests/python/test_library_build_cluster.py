@@ -2,15 +2,13 @@
 per task on a local Dask cluster (synthesised clips on the project's fixture skeleton)."""
 
 import json
-import os
 
 import pytest
 
-from conftest import TEST_DATA_DIR, run_cli
+from conftest import run_cli, synth_walks
 
 pytest.importorskip("distributed", reason="Dask (python3-distributed) is not installed; scripts/setup.sh installs it")
 
-SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 WALKS = [(0.55, 0.08), (0.70, 0.12), (0.85, 0.09)]
 
 
@@ -24,10 +22,7 @@ def _samples(path):
 def test_build_default_on_a_local_cluster_equals_the_serial_build(tmp_path):
     mocap = tmp_path / "mocap"
     mocap.mkdir()
-    for length, height in WALKS:
-        r = run_cli("synth", "--skeleton", SKELETON, "--cycles", "3", "--set", "step_length_m=%g" % length,
-                    "--set", "step_height_m=%g" % height, "-o", str(mocap / ("walk_%g_%g.bvh" % (length, height))))
-        assert r.returncode == 0, r.stderr
+    synth_walks(mocap, {"walk_%g_%g.bvh" % (length, height): (length, height) for length, height in WALKS}, cycles=3)
     common = ["library", "build-default", "--mocap", str(mocap), "--budget", "500", "--max-cycles-per-clip", "2",
               "--max-mpjpe", "0.5", "--neighbour-pass"]
     serial, cluster = tmp_path / "serial.json", tmp_path / "cluster.json"

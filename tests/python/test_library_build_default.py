@@ -5,26 +5,20 @@ without the shared CMU folder; a small budget keeps them to a few seconds.
 """
 
 import json
-import os
 
 import pytest
 
-from conftest import TEST_DATA_DIR, run_cli
+from conftest import run_cli, synth_walks
 
-SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 # (step length m, step height m): three walks whose sites span a triangle.
 WALKS = [(0.55, 0.08), (0.70, 0.12), (0.85, 0.09)]
 
 
 @pytest.fixture(scope="module")
 def mocap(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("mocap")
-    for length, height in WALKS:
-        out = folder / ("synth_%03d_%03d.bvh" % (round(length * 100), round(height * 100)))
-        r = run_cli("synth", "--skeleton", SKELETON, "--cycles", "4", "--set", "step_length_m=%g" % length,
-                    "--set", "step_height_m=%g" % height, "-o", str(out))
-        assert r.returncode == 0, r.stderr
-    return folder
+    names = {"synth_%03d_%03d.bvh" % (round(length * 100), round(height * 100)): (length, height)
+             for length, height in WALKS}
+    return synth_walks(tmp_path_factory.mktemp("mocap"), names)
 
 
 @pytest.fixture(scope="module")

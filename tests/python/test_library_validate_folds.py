@@ -7,13 +7,11 @@ others' sites, so it stays the warm-start reference when another clip is left ou
 """
 
 import json
-import os
 
 import pytest
 
-from conftest import TEST_DATA_DIR, run_cli
+from conftest import run_cli, synth_walks
 
-SKELETON = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 # File name -> (step length m, step height m); the sites span a quadrilateral.
 WALKS = {"cmu_91_01_walk.bvh": (0.55, 0.08), "cmu_91_02_walk.bvh": (0.62, 0.13), "cmu_91_03_walk.bvh": (0.69, 0.105),
          "cmu_92_01_walk.bvh": (0.85, 0.09), "cmu_93_04_walk.bvh": (0.72, 0.11)}
@@ -22,12 +20,7 @@ BUDGET = "300"
 
 @pytest.fixture(scope="module")
 def mocap(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("mocap")
-    for name, (length, height) in WALKS.items():
-        r = run_cli("synth", "--skeleton", SKELETON, "--cycles", "4", "--set", "step_length_m=%g" % length,
-                    "--set", "step_height_m=%g" % height, "-o", str(folder / name))
-        assert r.returncode == 0, r.stderr
-    return folder
+    return synth_walks(tmp_path_factory.mktemp("mocap"), WALKS)
 
 
 @pytest.fixture(scope="module")
