@@ -25,6 +25,8 @@ for); ``scale`` converts lengths of that space to metres (the rig's uniform worl
 the arrays is frame i of the walk clip. bpy-free.
 """
 
+import os
+
 import numpy as np
 
 __all__ = ["WalkCheckError", "measure", "failures", "FEET", "JOINTS", "TOLERANCES"]
@@ -276,4 +278,352 @@ def failures(metrics, tolerances=None):
         out.append("joint %.4f m through the ground (limit %g; %s)"
                    % (metrics["ground_penetration_m"], limits["penetration_m"],
                       where(metrics["penetration_worst"])))
+    return out
+
+
+# --- Smoothness: peak joint accelerations against MoCap at the same speed, velocity jumps ----------
+#
+# Accelerations come from positions, where a 1 mm jitter at 30 fps is already ~2 m/s^2. Walk and
+# MoCap are therefore measured the same way: at the walk's frame rate (a clip's FK positions are
+# resampled by linear interpolation at the walk's frame times), with the second difference taken over
+# two frame intervals, (p[f+2] - 2 p[f] + p[f-2]) / (2 dt)^2, which is the plain second difference of
+# positions smoothed once by [1, 2, 1] / 4. That light filter takes out the capture's frame-to-frame
+# jitter (at 30 fps it halves what passes at 7.5 Hz, the walk's accelerations lie well below) and
+# leaves a step's worth of change; a walk's one-frame kink shows at half its one-frame value, in both.
+
+SMOOTHNESS_ROLES = ("pelvis", "hips", "knees", "ankles", "toes", "shoulders", "elbows", "wrists", "head")
+# The issue's targets: peak acceleration at most 1.5x MoCap's, no velocity jump over 0.5 m/s.
+SMOOTHNESS_LIMITS = {"acceleration_ratio": 1.5, "velocity_jump_mps": 0.5}
+# How many MoCap clips, those nearest the walk's speed, make the reference (their median per role,
+# so one clip with a capture glitch does not set it).
+NEAREST_CLIPS = 5
+_LIMB_ROLE = {"hips": "hip", "knees": "knee", "ankles": "ankle", "toes": "toe", "shoulders": "shoulder",
+              "elbows": "elbow", "wrists": "wrist"}
+
+__all__ += ["SMOOTHNESS_ROLES", "SMOOTHNESS_LIMITS", "NEAREST_CLIPS", "role_joints", "walking_speed",
+            "peak_accelerations", "velocity_jumps", "mocap_reference", "measure_smoothness",
+            "smoothness_failures"]
+
+
+def _joint_index(value, where, joint_count):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise WalkCheckError("%s: expected a joint index, got %r" % (where, value))
+    if not -1 <= value < joint_count:
+        raise WalkCheckError("%s: joint %d is outside the %d joints of the positions" % (where, value, joint_count))
+    return int(value)
+
+
+def role_joints(roles, joint_count):
+    """{role: [(label, joint index)]} for the SMOOTHNESS_ROLES the role map `roles` (a
+    `_native.map_roles` result) has joints for; a role it lacks on both sides is left out."""
+    if not isinstance(roles, dict):
+        raise WalkCheckError("roles: expected the dict _native.map_roles returns, got %s" % type(roles).__name__)
+    out = {}
+    for role in SMOOTHNESS_ROLES:
+        if role in ("pelvis", "head"):
+            if role not in roles:
+                raise WalkCheckError("roles[%r]: missing" % role)
+            joints = [(role, _joint_index(roles[role], "roles[%r]" % role, joint_count))]
+        else:
+            joints = []
+            for side in ("left", "right"):
+                limb = roles.get(side)
+                if not isinstance(limb, dict) or _LIMB_ROLE[role] not in limb:
+                    raise WalkCheckError("roles[%r][%r]: missing" % (side, _LIMB_ROLE[role]))
+                where = "roles[%r][%r]" % (side, _LIMB_ROLE[role])
+                joints.append(("%s %s" % (side, _LIMB_ROLE[role]), _joint_index(limb[_LIMB_ROLE[role]], where,
+                                                                                 joint_count)))
+        joints = [(label, index) for label, index in joints if index >= 0]
+        if joints:
+            out[role] = joints
+    if "pelvis" not in out:
+        raise WalkCheckError("roles['pelvis']: the role map has no pelvis joint")
+    return out
+
+
+def _positions(positions, frame_count=None):
+    try:
+        p = np.asarray(positions, dtype=float)
+    except (TypeError, ValueError):
+        raise WalkCheckError("positions: expected a (frames, joints, 3) array of numbers") from None
+    if p.ndim != 3 or p.shape[2] != 3:
+        raise WalkCheckError("positions: expected shape (frames, joints, 3), got %s" % (p.shape,))
+    if frame_count is not None:
+        if p.shape[0] < frame_count:
+            raise WalkCheckError("positions: %d frames, the walk has %d" % (p.shape[0], frame_count))
+        p = p[:frame_count]
+    if p.shape[0] < 5:
+        raise WalkCheckError("positions: %d frames; at least 5 are needed for an acceleration" % p.shape[0])
+    if not np.all(np.isfinite(p)):
+        raise WalkCheckError("positions: holds NaN or infinite values")
+    return p
+
+
+def _fps(fps):
+    if isinstance(fps, bool) or not isinstance(fps, (int, float, np.floating)) or not np.isfinite(fps) or fps <= 0:
+        raise WalkCheckError("fps: expected a positive frame rate, got %r" % (fps,))
+    return float(fps)
+
+
+def walking_speed(pelvis, fps):
+    """Walking speed (m/s) of a (frames, 3) pelvis track: the median over frames of the horizontal
+    distance it covers in the second centred there. A second spans about a stride, so the sway within
+    a stride averages out, and the median is the pace walked, not lowered by a start, a stop or a hold."""
+    pelvis = np.asarray(pelvis, dtype=float)[:, :2]
+    half = max(1, int(round(0.5 * fps)))
+    if pelvis.shape[0] <= 2 * half:
+        return float(np.linalg.norm(pelvis[-1] - pelvis[0]) * fps / max(1, pelvis.shape[0] - 1))
+    chords = np.linalg.norm(pelvis[2 * half:] - pelvis[:-2 * half], axis=1)
+    return float(np.median(chords) * fps / (2 * half))
+
+
+def peak_accelerations(positions, fps, roles, scale=1.0):
+    """{role: {"value" (m/s^2), "joint", "frame"}}: per role the largest acceleration of its joints over
+    the frames of `positions` (F, J, 3), measured as the section's comment says."""
+    p = _positions(positions) * _scale(scale)
+    fps = _fps(fps)
+    joints = role_joints(roles, p.shape[1])
+    accel = np.linalg.norm(p[4:] - 2.0 * p[2:-2] + p[:-4], axis=2) * (0.5 * fps) ** 2
+    out = {}
+    for role, members in joints.items():
+        block = accel[:, [index for _, index in members]]
+        frame, column = np.unravel_index(int(np.argmax(block)), block.shape)
+        out[role] = {"value": float(block[frame, column]), "joint": members[column][0], "frame": int(frame) + 2}
+    return out
+
+
+def _scale(scale):
+    if isinstance(scale, bool) or not isinstance(scale, (int, float, np.floating)) or not np.isfinite(scale) \
+            or scale <= 0:
+        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    return float(scale)
+
+
+def velocity_jumps(positions, fps):
+    """(F, J) velocity jumps (m/s) at each frame of `positions` (F, J, 3, metres), the walk held still
+    before its first frame and after its last (as a scene shows the rig outside the baked range).
+
+    The change of velocity at frame f is dv = v[f] - v[f-1], v[i] the velocity over the interval from
+    frame i to i+1. Its excess is dv less the acceleration trend there: the cubic through dv at f-3,
+    f-2, f+2 and f+3 (which a kink at f or beside it does not reach) taken at f,
+    0.9 (dv[f-2] + dv[f+2]) - 0.4 (dv[f-3] + dv[f+3]). A kink that falls between two frames splits
+    its change over two of them, so the jump at f is the larger of |excess at f| and |excess at f plus
+    excess at f+1|. An acceleration that changes smoothly gives (close to) 0, whatever its size; a
+    lone kink gives its full size wherever it falls between frames (two kinks within three frames of
+    each other can add up to 1.9 times the larger); a change spread over more frames is an
+    acceleration (peak_accelerations)."""
+    pad = 5
+    p = np.concatenate([np.repeat(positions[:1], pad, axis=0), positions, np.repeat(positions[-1:], pad, axis=0)])
+    v = np.diff(p, axis=0) * fps
+    dv = np.zeros_like(v)
+    dv[1:] = v[1:] - v[:-1]  # dv[P]: the change at padded frame P (frame f is P = f + pad).
+    at = np.arange(positions.shape[0] + 1) + pad
+    trend = 0.9 * (dv[at - 2] + dv[at + 2]) - 0.4 * (dv[at - 3] + dv[at + 3])
+    excess = dv[at] - trend
+    single = np.linalg.norm(excess[:-1], axis=2)
+    pair = np.linalg.norm(excess[:-1] + excess[1:], axis=2)
+    return np.maximum(single, pair)
+
+
+def _landings(result, frame_count):
+    steps = result.get("footsteps")
+    if not isinstance(steps, list) or not steps:
+        raise WalkCheckError("result['footsteps']: missing or empty")
+    frames, segments = [], []
+    for index, step in enumerate(steps):
+        if not isinstance(step, dict):
+            raise WalkCheckError("result['footsteps'][%d]: expected a dict" % index)
+        frame, segment = step.get("contact_frame"), step.get("segment")
+        if isinstance(frame, bool) or not isinstance(frame, (int, np.integer)) or not 0 <= frame < frame_count:
+            raise WalkCheckError("result['footsteps'][%d]['contact_frame']: expected a frame in 0-%d, got %r"
+                                 % (index, frame_count - 1, frame))
+        if isinstance(segment, bool) or not isinstance(segment, (int, np.integer)) or segment < 0:
+            raise WalkCheckError("result['footsteps'][%d]['segment']: expected a segment index, got %r"
+                                 % (index, segment))
+        frames.append(int(frame))
+        segments.append(int(segment))
+    return frames, segments
+
+
+def _jump_windows(result, frame_count):
+    """[(event, segment or None, first frame, last frame)]: the start (up to the second footprint landing
+    after frame 0: the first two steps), each segment boundary (the step before the first footprint of
+    the new segment lands and the step after), the stop (the last two steps and what follows)."""
+    last = frame_count - 1
+    if result is None:
+        return [("start", None, 0, last), ("stop", None, 0, last)]
+    frames, segments = _landings(result, frame_count)
+    landings = sorted({f for f in frames if f > 0})
+    windows = [("start", None, 0, landings[1] if len(landings) > 1 else last)]
+    for k in range(1, len(frames)):
+        if segments[k] != segments[k - 1]:
+            at = frames[k]
+            before = max([f for f in landings if f < at], default=0)
+            after = min([f for f in landings if f > at], default=last)
+            windows.append(("segment %d" % segments[k], segments[k], before, after))
+    windows.append(("stop", None, landings[-3] if len(landings) > 2 else 0, last))
+    return windows
+
+
+def _read_mocap_clip(path, fps):
+    from .native import _native
+
+    name = os.path.basename(path)
+    try:
+        clip = _native.import_clip(_native.read_bvh(path))
+        gait = _native.analyze_gait(clip)
+    except _native.Error as exc:
+        raise WalkCheckError("reference clip %s: %s" % (name, exc)) from None
+    roles = gait["roles"]
+    if not roles["complete"]:
+        raise WalkCheckError("reference clip %s: no role preset maps its joints (missing %s)"
+                             % (name, ", ".join(roles["missing"])))
+    # From the first frame of motion (the cgspeed files begin with a T-pose), at the walk's frame times.
+    positions = clip.model_positions()[gait["first_frame"]:]
+    source = np.arange(positions.shape[0]) / clip.fps
+    times = np.arange(0.0, source[-1] + 1e-9, 1.0 / fps)
+    at = np.minimum(times * clip.fps, positions.shape[0] - 1.0)
+    lower = np.minimum(np.floor(at).astype(int), positions.shape[0] - 2)
+    u = (at - lower)[:, None, None]
+    resampled = positions[lower] * (1.0 - u) + positions[lower + 1] * u
+    if resampled.shape[0] < 5:
+        raise WalkCheckError("reference clip %s: shorter than 5 frames at %g fps" % (name, fps))
+    # Its velocity jumps, for comparison only: away from its ends (a clip starts and stops mid-walk),
+    # with its capture jitter in them (about 0.5 m/s at 30 fps) and every foot's lift-off and landing.
+    jumps = velocity_jumps(resampled, fps)[3:-3]
+    return {"clip": name, "speed_mps": walking_speed(resampled[:, roles["pelvis"]], fps),
+            "frames": int(resampled.shape[0]), "source_fps": float(clip.fps),
+            "peak_acceleration_mps2": {role: peak["value"]
+                                       for role, peak in peak_accelerations(resampled, fps, roles).items()},
+            "velocity_jump_mps": {role: float(jumps[:, [index for _, index in members]].max())
+                                  for role, members in role_joints(roles, resampled.shape[1]).items()}}
+
+
+_reference_cache = {}
+
+
+def mocap_reference(folder, fps):
+    """Per BVH clip in `folder` (sorted by name): its walking speed and peak accelerations per role,
+    measured at `fps` exactly as a walk is (walktune's BVH reader and FK, from the clip's first frame
+    of motion). Cached per folder and frame rate."""
+    fps = _fps(fps)
+    if not isinstance(folder, (str, os.PathLike)) or not os.path.isdir(folder):
+        raise WalkCheckError("reference folder %r: not a folder" % (folder,))
+    paths = sorted(os.path.join(folder, n) for n in os.listdir(folder) if n.lower().endswith(".bvh"))
+    if not paths:
+        raise WalkCheckError("reference folder %s: holds no .bvh clip" % folder)
+    key = (os.path.realpath(folder), fps, tuple((p, os.path.getmtime(p)) for p in paths))
+    if key not in _reference_cache:
+        _reference_cache[key] = [_read_mocap_clip(p, fps) for p in paths]
+    return [dict(entry, peak_acceleration_mps2=dict(entry["peak_acceleration_mps2"]),
+                 velocity_jump_mps=dict(entry["velocity_jump_mps"])) for entry in _reference_cache[key]]
+
+
+def _reference_near(reference, speed, nearest):
+    if not isinstance(reference, (list, tuple)) or not reference:
+        raise WalkCheckError("reference: expected the non-empty list mocap_reference returns")
+    for index, entry in enumerate(reference):
+        if not isinstance(entry, dict):
+            raise WalkCheckError("reference[%d]: expected a dict" % index)
+        value = entry.get("speed_mps")
+        if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value < 0:
+            raise WalkCheckError("reference[%d]['speed_mps']: expected a speed, got %r" % (index, value))
+        peaks = entry.get("peak_acceleration_mps2")
+        if not isinstance(peaks, dict) or not all(isinstance(v, (int, float, np.floating)) and np.isfinite(v)
+                                                  for v in peaks.values()):
+            raise WalkCheckError("reference[%d]['peak_acceleration_mps2']: expected {role: m/s^2}" % index)
+    if isinstance(nearest, bool) or not isinstance(nearest, (int, np.integer)) or nearest < 1:
+        raise WalkCheckError("nearest: expected a positive number of clips, got %r" % (nearest,))
+    chosen = sorted(reference, key=lambda e: (abs(e["speed_mps"] - speed), e.get("clip", "")))[:nearest]
+    def median(key):
+        out = {}
+        for role in SMOOTHNESS_ROLES:
+            values = [e[key][role] for e in chosen if role in (e.get(key) or {})]
+            if values:
+                out[role] = float(np.median(values))
+        return out
+
+    return {"nearest": len(chosen),
+            "clips": [{"clip": e.get("clip"), "speed_mps": float(e["speed_mps"]),
+                       "speed_difference_mps": float(e["speed_mps"] - speed)} for e in chosen],
+            "largest_speed_difference_mps": float(max(abs(e["speed_mps"] - speed) for e in chosen)),
+            "peak_acceleration_mps2": median("peak_acceleration_mps2"),
+            "velocity_jump_mps": median("velocity_jump_mps")}
+
+
+def measure_smoothness(positions, fps, roles, result=None, reference=None, nearest=NEAREST_CLIPS, scale=1.0):
+    """The smoothness figure of a walk from its joint positions.
+
+    positions: (F, J, 3), frame i of the walk clip (armature or world space; `scale` converts to metres);
+        with `result`, F >= result["frame_count"] and only those frames are measured;
+    fps: the walk's frame rate; roles: the skeleton's role map (`_native.map_roles`, RigSkeleton.roles);
+    result: the walk result (its footsteps' contact frames and segments) for the segment boundaries;
+        None measures the start and the stop only;
+    reference: mocap_reference(...) of MoCap clips measured at the same fps, or None for no ratio;
+    nearest: how many reference clips, those nearest the walk's speed, make the reference.
+
+    Returns peak_acceleration_mps2 {role: {value, joint, frame}}, velocity_jumps (per window: event,
+    frames, value, role, joint, frame), largest_velocity_jump, speed_mps, and with a reference: the
+    clips chosen (reference), acceleration_ratio {role: walk / MoCap} and worst_ratio {role, value}.
+    """
+    fps = _fps(fps)
+    frame_count = None
+    if result is not None:
+        if not isinstance(result, dict):
+            raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
+        frame_count = result.get("frame_count")
+        if isinstance(frame_count, bool) or not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
+            raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
+        frame_count = int(frame_count)
+    p = _positions(positions, frame_count) * _scale(scale)
+    joints = role_joints(roles, p.shape[1])
+    peaks = peak_accelerations(p, fps, roles)
+    speed = walking_speed(p[:, joints["pelvis"][0][1]], fps)
+
+    members = [(role, label, index) for role, group in joints.items() for label, index in group]
+    jumps = velocity_jumps(p[:, [index for _, _, index in members]], fps)
+    windows = []
+    for event, segment, first, last in _jump_windows(result, p.shape[0]):
+        block = jumps[first:last + 1]
+        frame, column = np.unravel_index(int(np.argmax(block)), block.shape)
+        per_role = {}
+        for role in joints:
+            columns = [c for c, member in enumerate(members) if member[0] == role]
+            at, k = np.unravel_index(int(np.argmax(block[:, columns])), (block.shape[0], len(columns)))
+            per_role[role] = {"value": float(block[at, columns[k]]), "joint": members[columns[k]][1],
+                              "frame": first + int(at)}
+        windows.append({"event": event, "segment": segment, "frames": [first, last],
+                        "value": float(block[frame, column]), "role": members[column][0],
+                        "joint": members[column][1], "frame": first + int(frame), "per_role": per_role})
+    out = {"fps": fps, "frame_count": int(p.shape[0]), "speed_mps": speed, "peak_acceleration_mps2": peaks,
+           "velocity_jumps": windows, "largest_velocity_jump": max(windows, key=lambda w: w["value"]),
+           "reference": None, "acceleration_ratio": {}, "worst_ratio": None}
+    if reference is not None:
+        near = _reference_near(reference, speed, nearest)
+        ratios = {role: peaks[role]["value"] / near["peak_acceleration_mps2"][role]
+                  for role in peaks if near["peak_acceleration_mps2"].get(role, 0.0) > 0.0}
+        out["reference"] = near
+        out["acceleration_ratio"] = ratios
+        if ratios:
+            worst = max(ratios, key=ratios.get)
+            out["worst_ratio"] = {"role": worst, "value": ratios[worst]}
+    return out
+
+
+def smoothness_failures(metrics, limits=None):
+    """One readable line per smoothness target (SMOOTHNESS_LIMITS) `metrics` (from measure_smoothness)
+    misses; empty when it meets them."""
+    limits = dict(SMOOTHNESS_LIMITS, **(limits or {}))
+    out = []
+    for role, ratio in metrics["acceleration_ratio"].items():
+        if ratio > limits["acceleration_ratio"]:
+            peak = metrics["peak_acceleration_mps2"][role]
+            out.append("%s: peak acceleration %.1f m/s^2 (%s, frame %d) is %.2fx MoCap's %.1f (limit %gx)"
+                       % (role, peak["value"], peak["joint"], peak["frame"], ratio,
+                          metrics["reference"]["peak_acceleration_mps2"][role], limits["acceleration_ratio"]))
+    for window in metrics["velocity_jumps"]:
+        if window["value"] > limits["velocity_jump_mps"]:
+            out.append("%s (frames %d-%d): velocity jump %.2f m/s at frame %d (%s; limit %g)"
+                       % (window["event"], window["frames"][0], window["frames"][1], window["value"],
+                          window["frame"], window["joint"], limits["velocity_jump_mps"]))
     return out
