@@ -2,7 +2,8 @@
 
     blender -b --factory-startup --python-exit-code 1 --python sample_scenes/generate.py -- OUTDIR [NAME ...]
 
-NAME is any of stepping_stones, obstacle, stairs, curved_path (default: all). Every scene holds a
+NAME is any of stepping_stones, obstacle, stairs, curved_path, l_corridor, u_turn, start_stop, terrain
+(default: all). Every scene holds a
 rig called "walker" with a box mannequin skinned to it (so renders show the walk), a path curve called
 "path" starting at the origin with its segments stored on it, the Path Walk panel set to both, the
 geometry the segments describe, a camera and Workbench render settings:
@@ -14,9 +15,19 @@ geometry the segments describe, a camera and Workbench render settings:
 - stairs: a flat run, four treads (one segment each, one step per tread, rise_m per tread) and a
   landing; the generator checks that every planned ankle and toe lands on its own tread;
 - curved_path: a Bezier path turning 90 degrees left, walked by a Rigify human metarig (Rigify ships
-  with Blender), with longer steps after the turn.
+  with Blender), with longer steps after the turn;
+- l_corridor: a 1.2 m wide corridor, walls on both sides, two 3 m legs joined by a 90-degree corner;
+- u_turn: 3 m out, a 180-degree turn in a U 0.6 m wide around a post, 3 m back;
+- start_stop: 4.4 m straight across a room (floor, two walls, furniture off the path): a walk that
+  starts and stops;
+- terrain: a 9 m path over uneven blocks and a short staircase (three steps up, a landing, two steps
+  down) that its one flat segment (rise 0) says nothing about; the floor, blocks and stairs are in the
+  collection "terrain".
 
-The rig of the first three is walktune's import of tests/data/bvh/skeletons/cmu_like.bvh (a made-up
+The stones and the obstacle are placed from the plan and the treads checked against it; the geometry
+of the last four is fixed by the scene, whatever the plan does.
+
+The rig of all but the curved path is walktune's import of tests/data/bvh/skeletons/cmu_like.bvh (a made-up
 subject, not one of the default library's). Footprints come from the walk a bake with the shipped
 default library makes (walktune.path_walk.walk, deterministic), so the geometry matches the bake. The scenes are small and
 deterministic; OUTDIR/scenes.json lists each one (file, rig, path, segments, obstacle boxes).
@@ -42,6 +53,8 @@ COLORS = {
     "ground": (0.42, 0.50, 0.33, 1.0), "bank": (0.55, 0.47, 0.36, 1.0), "water": (0.20, 0.38, 0.62, 1.0),
     "stone": (0.62, 0.62, 0.60, 1.0), "obstacle": (0.70, 0.30, 0.22, 1.0), "stair": (0.72, 0.70, 0.66, 1.0),
     "walkway": (0.66, 0.58, 0.46, 1.0), "body": (0.90, 0.82, 0.70, 1.0),
+    "wall": (0.80, 0.78, 0.74, 1.0), "furniture": (0.48, 0.36, 0.28, 1.0), "block": (0.58, 0.56, 0.50, 1.0),
+    "post": (0.75, 0.45, 0.15, 1.0),
 }
 
 
@@ -335,7 +348,112 @@ def curved_path():
     return rig, path, {"obstacles": []}
 
 
-SCENES = {"stepping_stones": stepping_stones, "obstacle": obstacle, "stairs": stairs, "curved_path": curved_path}
+def _boxes(*specs):
+    """Boxes from (name, lo, hi, material); returns their manifest entries (world metres)."""
+    out = []
+    for name, lo, hi, material in specs:
+        box(name, lo, hi, material)
+        out.append({"name": name, "min": list(lo), "max": list(hi)})
+    return out
+
+
+def _collect(name, entries):
+    """Moves the objects of `entries` out of the scene's own collection into a new child collection NAME."""
+    collection = bpy.data.collections.new(name)
+    scene = bpy.context.scene
+    scene.collection.children.link(collection)
+    for entry in entries:
+        obj = bpy.data.objects[entry["name"]]
+        scene.collection.objects.unlink(obj)
+        collection.objects.link(obj)
+    return collection
+
+
+# The four scenes below have geometry fixed by the scene, not placed from the plan: they show what
+# the walk does with a corner, a U-turn, a start and a stop, and ground the segments are not told about.
+
+CORRIDOR_HALF_WIDTH, CORRIDOR_LEG, WALL_HEIGHT, WALL = 0.6, 3.0, 0.9, 0.1
+
+
+def l_corridor():
+    """A 1.2 m wide corridor with a 90-degree corner to the left between two 3 m legs."""
+    leg, w, h, t = CORRIDOR_LEG, CORRIDOR_HALF_WIDTH, WALL_HEIGHT, WALL
+    segments = [{"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.12, "rise_m": 0.0}]
+    rig, path = _setup("bvh", [(0, 0, 0), (0, leg, 0), (-leg, leg, 0)], segments)
+    planned_footsteps(rig, path)
+    box("floor", (-leg - 1.0, -1.0, -0.2), (1.0, leg + 1.0, 0.0), "ground")
+    walls = _boxes(("wall_outer_1", (w, -0.8, 0.0), (w + t, leg + w + t, h), "wall"),
+                   ("wall_outer_2", (-leg - 0.3, leg + w, 0.0), (w, leg + w + t, h), "wall"),
+                   ("wall_inner_1", (-w - t, -0.8, 0.0), (-w, leg - w, h), "wall"),
+                   ("wall_inner_2", (-leg - 0.3, leg - w - t, 0.0), (-w, leg - w, h), "wall"))
+    return rig, path, {"obstacles": [], "walls": walls}
+
+
+def u_turn():
+    """Out 3 m, a 180-degree turn to the left in a U 0.6 m wide (centre line to centre line) around a
+    post, and 3 m back."""
+    leg, radius = 3.0, 0.3
+    turn = [(-radius + radius * math.cos(a), leg + radius * math.sin(a), 0.0)
+            for a in np.linspace(0.0, math.pi, 9)]
+    points = [(0, 0, 0)] + turn + [(-2 * radius, 0, 0)]
+    segments = [{"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.11, "rise_m": 0.0}]
+    rig, path = _setup("bvh", points, segments)
+    planned_footsteps(rig, path)
+    _ground(-1.2, leg + 1.5, half_width=1.8, name="floor")
+    post = (-radius, leg)
+    cylinder("post", post, 0.05, 0.0, 1.0, "post")
+    keep_out = [{"name": "post", "min": [post[0] - 0.05, post[1] - 0.05, 0.0], "max": [post[0] + 0.05, post[1] + 0.05, 1.0]}]
+    return rig, path, {"obstacles": [], "keep_out": keep_out}
+
+
+def start_stop():
+    """Across a room from standing to standing: 4.4 m straight, furniture on both sides off the path."""
+    length = 4.4
+    segments = [{"start_m": 0.0, "step_length_m": 0.62, "step_height_m": 0.11, "rise_m": 0.0}]
+    rig, path = _setup("bvh", [(0, 0, 0), (0, length, 0)], segments)
+    planned_footsteps(rig, path)
+    _ground(-1.5, 5.6, half_width=3.0, name="floor")
+    room = _boxes(("wall_back", (-3.0, 5.6, 0.0), (3.0, 5.7, 1.2), "wall"),
+                  ("wall_left", (-3.1, -1.5, 0.0), (-3.0, 5.7, 1.2), "wall"),
+                  ("table", (0.9, 1.5, 0.0), (2.1, 2.3, 0.75), "furniture"),
+                  ("chair", (1.0, 2.6, 0.0), (1.45, 3.05, 0.45), "furniture"),
+                  ("sofa", (-2.6, 0.4, 0.0), (-1.7, 2.6, 0.45), "furniture"),
+                  ("cabinet", (-2.9, 3.6, 0.0), (-2.4, 5.4, 1.0), "furniture"))
+    return rig, path, {"obstacles": [], "furniture": room}
+
+
+TERRAIN_COLLECTION = "terrain"
+
+
+def terrain():
+    """A flat 9 m path over uneven blocks and a short staircase up to a landing and down again; the
+    one segment says nothing about them (rise 0). Every ground object is in the collection "terrain"."""
+    length = 9.0
+    segments = [{"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.12, "rise_m": 0.0}]
+    rig, path = _setup("bvh", [(0, 0, 0), (0, length, 0)], segments)
+    planned_footsteps(rig, path)
+    box("floor", (-1.5, -1.5, -0.2), (1.5, length + 1.5, 0.0), "ground")
+    ground = [{"name": "floor", "min": [-1.5, -1.5, -0.2], "max": [1.5, length + 1.5, 0.0]}]
+    ground += _boxes(("block_1", (-0.5, 1.4, 0.0), (0.4, 2.0, 0.04), "block"),
+                     ("block_2", (-0.3, 2.0, 0.0), (0.6, 2.5, 0.08), "block"),
+                     ("block_3", (-0.6, 2.5, 0.0), (0.2, 3.3, 0.03), "block"),
+                     ("block_4", (-0.4, 3.3, 0.0), (0.5, 3.8, 0.06), "block"))
+    tread, rise = 0.32, 0.12
+    y, heights = 5.2, [rise, 2 * rise, 3 * rise]
+    for k, height in enumerate(heights):
+        ground += _boxes(("stair_up_%d" % (k + 1), (-0.6, y, 0.0), (0.6, y + tread, height), "stair"))
+        y += tread
+    ground += _boxes(("landing", (-0.6, y, 0.0), (0.6, y + 1.0, 3 * rise), "stair"))
+    y += 1.0
+    for k, height in enumerate(reversed(heights[:-1])):
+        ground += _boxes(("stair_down_%d" % (k + 1), (-0.6, y, 0.0), (0.6, y + tread, height), "stair"))
+        y += tread
+    _collect(TERRAIN_COLLECTION, ground)
+    return rig, path, {"obstacles": [], "terrain_collection": TERRAIN_COLLECTION, "terrain": ground}
+
+
+SCENES = {"stepping_stones": stepping_stones, "obstacle": obstacle, "stairs": stairs, "curved_path": curved_path,
+          "l_corridor": l_corridor, "u_turn": u_turn, "start_stop": start_stop, "terrain": terrain}
 
 # Camera position and look-at point per scene (world metres).
 CAMERAS = {
@@ -343,6 +461,10 @@ CAMERAS = {
     "obstacle": ((4.8, 1.6, 1.7), (0.0, 3.0, 0.35)),
     "stairs": ((4.8, 0.8, 2.4), (0.0, 2.8, 0.7)),
     "curved_path": ((2.4, 5.6, 4.6), (-1.2, 1.9, 0.2)),
+    "l_corridor": ((3.2, -2.2, 5.2), (-1.0, 2.2, 0.0)),
+    "u_turn": ((3.0, -0.8, 3.6), (-0.3, 2.0, 0.2)),
+    "start_stop": ((4.6, -1.8, 3.4), (0.0, 2.2, 0.4)),
+    "terrain": ((5.0, 1.0, 2.8), (0.0, 4.8, 0.3)),
 }
 
 

@@ -21,7 +21,7 @@ from walktune import walk_checks
 from walktune.blender import rig_skeleton, walk_props
 
 GENERATE = os.path.join(support.REPO_ROOT, "sample_scenes", "generate.py")
-SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path")
+SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path", "l_corridor", "u_turn", "start_stop", "terrain")
 FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
 # A CMU subject whose walks are not in the default library (its provenance lists subjects 2, 5, 7, 8, 143).
 OTHER_SUBJECT_CLIP = "cmu_03_01_walk_uneven_terrain.bvh"
@@ -80,6 +80,12 @@ def _default_library_subjects():
 def measure_baked(blend, rig_name="walker", path_name="path"):
     """walk_checks metrics of the baked rig in `blend`, from its evaluated bone heads, with the walk
     result the bake stored on the path; also the result, the world tracks and the bake record."""
+    return measure_baked_smoothness(blend, rig_name, path_name)[:4]
+
+
+def measure_baked_smoothness(blend, rig_name="walker", path_name="path"):
+    """measure_baked's four and the smoothness figure (walk_checks.measure_smoothness) of the same
+    evaluated bone heads, every joint of the walk skeleton, in world metres."""
     bpy.ops.wm.open_mainfile(filepath=str(blend))
     rig, path = bpy.data.objects[rig_name], bpy.data.objects[path_name]
     result = walk_props.stored_plan(path)
@@ -91,7 +97,9 @@ def measure_baked(blend, rig_name="walker", path_name="path"):
              for foot, side in (("L", "left"), ("R", "right")) for joint in walk_checks.JOINTS}
     keys = sorted(names)
     frames = [bake["frame_start"] + f for f in range(result["frame_count"])]
-    world = support.world_heads([rig], frames, [names[k] for k in keys])[rig.name]
+    # Every joint of the walk skeleton, the feet first: the smoothness figure measures them all.
+    bones = [names[k] for k in keys] + skeleton.bone_names
+    world = support.world_heads([rig], frames, bones)[rig.name]
     inverse = np.array(rig.matrix_world.inverted())
     local = world @ inverse[:3, :3].T + inverse[:3, 3]
     joints, world_joints = {"L": {}, "R": {}}, {"L": {}, "R": {}}
@@ -99,7 +107,69 @@ def measure_baked(blend, rig_name="walker", path_name="path"):
         joints[foot][joint] = local[:, column]
         world_joints[foot][joint] = world[:, column]
     metrics = walk_checks.measure(joints, result, scale=bake["scale"])
-    return metrics, result, world_joints, bake
+    render = bpy.context.scene.render
+    smoothness = walk_checks.measure_smoothness(world[:, len(keys):], render.fps / render.fps_base,
+                                                skeleton.roles, result, reference=_mocap_reference())
+    return metrics, result, world_joints, bake, smoothness
+
+
+_reference = {}
+
+
+def _mocap_reference():
+    """walk_checks.mocap_reference of ../shared/mocap/ at the scenes' 30 fps, or None without it (the
+    smoothness figure is then printed without its MoCap ratio)."""
+    if "value" not in _reference:
+        folder = support.SHARED_MOCAP_DIR
+        _reference["value"] = walk_checks.mocap_reference(folder, 30.0) if os.path.isdir(folder) else None
+    return _reference["value"]
+
+
+def _smoothness_summary(name, smoothness):
+    jump = smoothness["largest_velocity_jump"]
+    windows = "; ".join("%s %.2f (%s, frame %d; pelvis %.2f)" % (
+        w["event"], w["value"], w["joint"], w["frame"], w["per_role"]["pelvis"]["value"])
+        for w in smoothness["velocity_jumps"])
+    line = "%s smoothness: %.2f m/s; largest velocity jump %.2f m/s (%s, %s, frame %d); jumps %s" % (
+        name, smoothness["speed_mps"], jump["value"], jump["joint"], jump["event"], jump["frame"], windows)
+    near = smoothness["reference"]
+    if near is None:
+        return line + "; no MoCap ratio: ../shared/mocap/ is absent"
+    ratios = " ".join("%s %.2f" % (role, ratio) for role, ratio in smoothness["acceleration_ratio"].items())
+    worst = smoothness["worst_ratio"]
+    failing = walk_checks.smoothness_failures(smoothness)
+    return line + "; peak acceleration / MoCap (%d clips %.2f-%.2f m/s, at most %.2f m/s off): %s; worst %s %.2f%s" % (
+        near["nearest"], min(c["speed_mps"] for c in near["clips"]), max(c["speed_mps"] for c in near["clips"]),
+        near["largest_speed_difference_mps"], ratios, worst["role"], worst["value"],
+        "" if not failing else "; misses the targets (%s): %d" % (
+            ", ".join("%s %g" % kv for kv in walk_checks.SMOOTHNESS_LIMITS.items()), len(failing)))
+
+
+def _assert_smoothness_consistent(name, smoothness, result, bake):
+    # What holds of the figure whatever the walk: it reads the whole walk, one window per segment
+    # boundary of the stored plan plus the start and the stop, the largest jump is the largest
+    # window's, each ratio is the peak over the reference's median, and the pace it compares at is
+    # one the planned steps walk (within 5%).
+    print(_smoothness_summary(name, smoothness))
+    assert smoothness["frame_count"] == result["frame_count"]
+    boundaries = sorted({s["segment"] for k, s in enumerate(result["footsteps"])
+                         if k and s["segment"] != result["footsteps"][k - 1]["segment"]})
+    events = [w["event"] for w in smoothness["velocity_jumps"]]
+    assert events == ["start"] + ["segment %d" % b for b in boundaries] + ["stop"], events
+    for window in smoothness["velocity_jumps"]:
+        assert np.isfinite(window["value"]) and window["value"] >= 0.0, window
+        assert window["value"] == max(v["value"] for v in window["per_role"].values()), window
+        assert window["frames"][0] <= window["frame"] <= window["frames"][1], window
+    assert smoothness["largest_velocity_jump"]["value"] == max(w["value"] for w in smoothness["velocity_jumps"])
+    paces = [s["step_length_m"] / s["seconds"] * bake["scale"] for s in result["steps"] if s["seconds"] > 0]
+    assert 0.95 * min(paces) <= smoothness["speed_mps"] <= 1.05 * max(paces), (smoothness["speed_mps"], paces)
+    near = smoothness["reference"]
+    if near is not None:
+        assert near["nearest"] == walk_checks.NEAREST_CLIPS
+        for role, ratio in smoothness["acceleration_ratio"].items():
+            peak = smoothness["peak_acceleration_mps2"][role]["value"]
+            assert ratio == pytest.approx(peak / near["peak_acceleration_mps2"][role]), role
+        assert smoothness["worst_ratio"]["value"] == max(smoothness["acceleration_ratio"].values())
 
 
 def _summary(name, metrics):
@@ -141,8 +211,9 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     entry = manifest[name]
     baked = tmp_path / (name + "_baked.blend")
     _bake(folder / entry["blend"], entry["rig"], entry["path"], baked)
-    metrics, result, joints, bake = measure_baked(baked, entry["rig"], entry["path"])
+    metrics, result, joints, bake, smoothness = measure_baked_smoothness(baked, entry["rig"], entry["path"])
     _assert_accepted(name, metrics, result)
+    _assert_smoothness_consistent(name, smoothness, result, bake)
     _assert_over_obstacles(entry["obstacles"], joints, metrics)
     # Each swing is held to at least its own segment's step height (the larger one where it crosses
     # into a segment that asks for more).
@@ -175,8 +246,9 @@ def test_a_fixture_subject_the_library_never_saw_walks_the_stones(scenes, tmp_pa
     blend = _with_rig(scenes, tmp_path, os.path.join(FIXTURES, fixture), stem)
     baked = tmp_path / ("stones_%s_baked.blend" % stem)
     _bake(blend, stem, "path", baked)
-    metrics, result, _, _ = measure_baked(baked, stem, "path")
+    metrics, result, _, bake, smoothness = measure_baked_smoothness(baked, stem, "path")
     _assert_accepted("stepping_stones on %s" % fixture, metrics, result)
+    _assert_smoothness_consistent("stepping_stones on %s" % fixture, smoothness, result, bake)
 
 
 def test_a_cmu_subject_outside_the_library_walks_the_stones(scenes, tmp_path):
@@ -186,5 +258,6 @@ def test_a_cmu_subject_outside_the_library_walks_the_stones(scenes, tmp_path):
     blend = _with_rig(scenes, tmp_path, clip, "cmu_03")
     baked = tmp_path / "stones_cmu_03_baked.blend"
     _bake(blend, "cmu_03", "path", baked)
-    metrics, result, _, _ = measure_baked(baked, "cmu_03", "path")
+    metrics, result, _, bake, smoothness = measure_baked_smoothness(baked, "cmu_03", "path")
     _assert_accepted("stepping_stones on %s" % OTHER_SUBJECT_CLIP, metrics, result)
+    _assert_smoothness_consistent("stepping_stones on %s" % OTHER_SUBJECT_CLIP, smoothness, result, bake)
