@@ -261,3 +261,36 @@ def test_a_cmu_subject_outside_the_library_walks_the_stones(scenes, tmp_path):
     metrics, result, _, bake, smoothness = measure_baked_smoothness(baked, "cmu_03", "path")
     _assert_accepted("stepping_stones on %s" % OTHER_SUBJECT_CLIP, metrics, result)
     _assert_smoothness_consistent("stepping_stones on %s" % OTHER_SUBJECT_CLIP, smoothness, result, bake)
+
+
+# The scenes walked by walktune's BVH import, walked by Rigify rigs instead: the human metarig and a
+# rig Rigify generated from it (walked on its ORG- bones, keyed on its controls). Their footprints
+# are their own, so the obstacle and the stones placed for the walker's are not checked against them.
+BVH_SCENES = tuple(name for name in SCENES if name != "curved_path")
+RIGIFY_KINDS = ("rigify_metarig", "rigify_generated")
+
+
+@pytest.mark.parametrize("kind", RIGIFY_KINDS)
+@pytest.mark.parametrize("name", BVH_SCENES)
+def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name, kind, tmp_path):
+    import rigify_fixture
+
+    folder, manifest = scenes
+    if kind == "rigify_generated":
+        rigify_fixture.generated_rig(tmp_path.parent)  # Generating resets the file: before opening the scene.
+    bpy.ops.wm.open_mainfile(filepath=str(folder / manifest[name]["blend"]))
+    if kind == "rigify_metarig":
+        bpy.ops.preferences.addon_enable(module="rigify")
+        bpy.ops.object.armature_human_metarig_add()
+        rig = bpy.context.active_object
+    else:
+        rig, _metarig = rigify_fixture.generated_rig(tmp_path.parent)
+    rig_name = rig.name
+    blend = tmp_path / ("%s_%s.blend" % (name, kind))
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
+    baked = tmp_path / ("%s_%s_baked.blend" % (name, kind))
+    _bake(blend, rig_name, manifest[name]["path"], baked)
+    metrics, result, _, bake, smoothness = measure_baked_smoothness(baked, rig_name, manifest[name]["path"])
+    label = "%s on the %s" % (name, kind.replace("_", " "))
+    _assert_accepted(label, metrics, result)
+    _assert_smoothness_consistent(label, smoothness, result, bake)
