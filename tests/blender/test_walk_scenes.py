@@ -172,6 +172,12 @@ def _assert_smoothness_consistent(name, smoothness, result, bake):
         assert smoothness["worst_ratio"]["value"] == max(smoothness["acceleration_ratio"].values())
 
 
+def _fixed_geometry(entry):
+    """The boxes of a scene whose geometry is fixed by the scene, walls and furniture: no foot goes
+    into them, whatever rig walks."""
+    return entry.get("walls", []) + entry.get("furniture", [])
+
+
 def _summary(name, metrics):
     heights = metrics["planted_heights_m"]
     return ("%s: %d frames, %d swings: planted %.3f mm, slide %.3f mm, clearance shortfall %.3f mm "
@@ -190,10 +196,11 @@ def _assert_accepted(name, metrics, result):
     assert problems == [], "%s:\n  %s" % (name, "\n  ".join(problems))
 
 
-def _assert_over_obstacles(obstacles, joints, metrics):
-    # The obstacle is not in the path's ground; a joint over its top must stay its planted height above
-    # it. Boxes and `joints` are in world space.
-    for box in obstacles:
+def _depths_into(boxes, joints, metrics):
+    """[(box name, foot, joint, depth m)]: how far below each box's top the sole under a foot joint
+    goes while over the box, where it does. Boxes and `joints` are in world space."""
+    out = []
+    for box in boxes:
         lo, hi = np.array(box["min"]), np.array(box["max"])
         for foot in joints:
             for joint, track in joints[foot].items():
@@ -201,8 +208,27 @@ def _assert_over_obstacles(obstacles, joints, metrics):
                 if not over.any():
                     continue
                 sole = track[over, 2] - metrics["planted_heights_m"][foot][joint]
-                assert sole.min() >= hi[2] - walk_checks.TOLERANCES["penetration_m"], (
-                    "%s %s goes %.3f m into %s" % (foot, joint, hi[2] - sole.min(), box["name"]))
+                out.append((box["name"], foot, joint, float(hi[2] - sole.min())))
+    return out
+
+
+def _assert_over_obstacles(obstacles, joints, metrics):
+    # The obstacle is not in the path's ground; a joint over its top must stay its planted height above
+    # it.
+    for box, foot, joint, depth in _depths_into(obstacles, joints, metrics):
+        assert depth <= walk_checks.TOLERANCES["penetration_m"], "%s %s goes %.3f m into %s" % (
+            foot, joint, depth, box)
+
+
+def _print_keep_out(name, entry, joints, metrics):
+    # The U-turn's post: today's planner turns in one or two steps and can swing a foot through it,
+    # so this is printed, not asserted.
+    if not entry.get("keep_out"):
+        return
+    into = [(box, foot, joint, depth) for box, foot, joint, depth in _depths_into(entry["keep_out"], joints, metrics)
+            if depth > walk_checks.TOLERANCES["penetration_m"]]
+    print("%s keep-out: %s" % (name, "; ".join("%s %s %.3f m into %s" % (foot, joint, depth, box)
+                                               for box, foot, joint, depth in into) or "no foot goes in"))
 
 
 @pytest.mark.parametrize("name", SCENES)
@@ -214,7 +240,8 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     metrics, result, joints, bake, smoothness = measure_baked_smoothness(baked, entry["rig"], entry["path"])
     _assert_accepted(name, metrics, result)
     _assert_smoothness_consistent(name, smoothness, result, bake)
-    _assert_over_obstacles(entry["obstacles"], joints, metrics)
+    _assert_over_obstacles(entry["obstacles"] + _fixed_geometry(entry), joints, metrics)
+    _print_keep_out(name, entry, joints, metrics)
     # Each swing is held to at least its own segment's step height (the larger one where it crosses
     # into a segment that asks for more).
     heights = {s["index"]: s["step_height_m"] for s in result["segments"]}
@@ -290,7 +317,9 @@ def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name,
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     baked = tmp_path / ("%s_%s_baked.blend" % (name, kind))
     _bake(blend, rig_name, manifest[name]["path"], baked)
-    metrics, result, _, bake, smoothness = measure_baked_smoothness(baked, rig_name, manifest[name]["path"])
+    metrics, result, joints, bake, smoothness = measure_baked_smoothness(baked, rig_name, manifest[name]["path"])
     label = "%s on the %s" % (name, kind.replace("_", " "))
     _assert_accepted(label, metrics, result)
     _assert_smoothness_consistent(label, smoothness, result, bake)
+    _assert_over_obstacles(_fixed_geometry(manifest[name]), joints, metrics)
+    _print_keep_out(label, manifest[name], joints, metrics)
