@@ -400,9 +400,10 @@ def u_turn():
     rig, path = _setup("bvh", points, segments)
     planned_footsteps(rig, path)
     _ground(-1.2, leg + 1.5, half_width=1.8, name="floor")
-    post = (-radius, leg)
-    cylinder("post", post, 0.05, 0.0, 1.0, "post")
-    keep_out = [{"name": "post", "min": [post[0] - 0.05, post[1] - 0.05, 0.0], "max": [post[0] + 0.05, post[1] + 0.05, 1.0]}]
+    post, post_radius = (-radius, leg), 0.05
+    cylinder("post", post, post_radius, 0.0, 1.0, "post")
+    keep_out = [{"name": "post", "min": [post[0] - post_radius, post[1] - post_radius, 0.0],
+                 "max": [post[0] + post_radius, post[1] + post_radius, 1.0]}]
     return rig, path, {"obstacles": [], "keep_out": keep_out}
 
 

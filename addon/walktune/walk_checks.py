@@ -445,13 +445,15 @@ def _landings(result, frame_count):
     return frames, segments
 
 
-def _jump_windows(result, frame_count):
+def _jump_windows(result, frame_count, fps):
     """[(event, segment or None, first frame, last frame)]: the start (up to the second footprint landing
     after frame 0: the first two steps), each segment boundary (the step before the first footprint of
-    the new segment lands and the step after), the stop (the last two steps and what follows)."""
+    the new segment lands and the step after), the stop (the last two steps and what follows).
+    Without a walk result: the first and the last second."""
     last = frame_count - 1
     if result is None:
-        return [("start", None, 0, last), ("stop", None, 0, last)]
+        second = int(round(fps))
+        return [("start", None, 0, min(last, second)), ("stop", None, max(0, last - second), last)]
     frames, segments = _landings(result, frame_count)
     landings = sorted({f for f in frames if f > 0})
     windows = [("start", None, 0, landings[1] if len(landings) > 1 else last)]
@@ -558,7 +560,7 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
         with `result`, F >= result["frame_count"] and only those frames are measured;
     fps: the walk's frame rate; roles: the skeleton's role map (`_native.map_roles`, RigSkeleton.roles);
     result: the walk result (its footsteps' contact frames and segments) for the segment boundaries;
-        None measures the start and the stop only;
+        None measures the start and the stop only, as the first and the last second;
     reference: mocap_reference(...) of MoCap clips measured at the same fps, or None for no ratio;
     nearest: how many reference clips, those nearest the walk's speed, make the reference.
 
@@ -583,7 +585,7 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
     members = [(role, label, index) for role, group in joints.items() for label, index in group]
     jumps = velocity_jumps(p[:, [index for _, _, index in members]], fps)
     windows = []
-    for event, segment, first, last in _jump_windows(result, p.shape[0]):
+    for event, segment, first, last in _jump_windows(result, p.shape[0], fps):
         block = jumps[first:last + 1]
         frame, column = np.unravel_index(int(np.argmax(block)), block.shape)
         per_role = {}

@@ -149,6 +149,14 @@ def test_the_ratio_is_against_the_median_of_the_clips_nearest_in_speed():
     assert smoothness_failures(metrics, {"acceleration_ratio": 3.5, "velocity_jump_mps": 18.5}) == []
 
 
+def test_without_a_walk_result_the_start_and_stop_are_the_first_and_last_second():
+    metrics = measure_smoothness(gliding(100, speed=0.8), FPS, ROLES)
+    start, stop = metrics["velocity_jumps"]
+    assert (start["event"], start["frames"], stop["event"], stop["frames"]) == ("start", [0, 30], "stop", [69, 99])
+    assert start["value"] == pytest.approx(0.8) and stop["value"] == pytest.approx(0.8)
+    assert metrics["reference"] is None and metrics["acceleration_ratio"] == {} and metrics["worst_ratio"] is None
+
+
 def test_roles_a_rig_lacks_are_left_out():
     roles = dict(ROLES, head=-1, left=dict(ROLES["left"], wrist=-1), right=dict(ROLES["right"], wrist=-1))
     peaks = walk_checks.peak_accelerations(gliding(20), FPS, roles)
@@ -163,7 +171,8 @@ def test_roles_a_rig_lacks_are_left_out():
     (lambda p, r: measure_smoothness(p, FPS, dict(ROLES, pelvis=99)), r"roles\['pelvis'\]: joint 99 is outside"),
     (lambda p, r: measure_smoothness(p, FPS, dict(ROLES, left={})), r"roles\['left'\]\['hip'\]: missing"),
     (lambda p, r: measure_smoothness(p, FPS, dict(ROLES, pelvis=-1)), r"roles\['pelvis'\]: the role map has no"),
-    (lambda p, r: measure_smoothness(p, FPS, ROLES, dict(r, frame_count=500)), r"positions: 60 frames, the walk has 500"),
+    (lambda p, r: measure_smoothness(p, FPS, ROLES, dict(r, frame_count=500)),
+     r"positions: 60 frames, the walk has 500"),
     (lambda p, r: measure_smoothness(p, FPS, ROLES, dict(r, footsteps=[{"contact_frame": 70, "segment": 0}])),
      r"result\['footsteps'\]\[0\]\['contact_frame'\]: expected a frame in 0-59"),
     (lambda p, r: measure_smoothness(p, FPS, ROLES, dict(r, footsteps=[{"contact_frame": 3, "segment": "x"}])),
