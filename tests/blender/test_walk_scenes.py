@@ -1,12 +1,19 @@
 """Acceptance of the walk along a path (issue 7) on the sample scenes, baked headless.
 
-sample_scenes/generate.py writes the four scenes; each is baked by the batch command (its own Blender
+sample_scenes/generate.py writes the eight scenes; each is baked by the batch command (its own Blender
 process, as a pipeline would), and the baked rig's EVALUATED bone heads are read back here, frame by
 frame, through the rig's matrix_world. walktune.walk_checks measures them against the footprints the
 bake stored on the path: every planted ankle and toe within 1 cm of its footprint, stance slide at most
 5 mm, every swing clearing its segment's step height to within 1 cm, no ankle or toe more than 1 cm
 through the ground or a stair. The same on armatures of subjects the default library was not tuned on:
-the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent).
+the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent);
+and on a Rigify metarig and a Rigify-generated rig in every scene walktune's BVH import walks. No foot
+goes into the corridor's walls or the room's furniture.
+
+Each walk's smoothness figure (walk_checks.measure_smoothness: peak joint accelerations against the
+CMU walks in ../shared/mocap/ nearest its speed, velocity jumps at segment boundaries, start and stop)
+is printed (-s); only its own consistency is asserted, since today's walks miss its targets (see
+docs/walk.md). Without ../shared/mocap/ it is printed without the MoCap ratio.
 """
 
 import json
