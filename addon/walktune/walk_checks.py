@@ -491,7 +491,8 @@ def _read_mocap_clip(path, fps):
     if resampled.shape[0] < 5:
         raise WalkCheckError("reference clip %s: shorter than 5 frames at %g fps" % (name, fps))
     # Its velocity jumps, for comparison only: away from its ends (a clip starts and stops mid-walk),
-    # with its capture jitter in them (about 0.5 m/s at 30 fps) and every foot's lift-off and landing.
+    # with its heel strikes and capture jitter in them (0.4-1 m/s at the pelvis of the CMU walks at
+    # 30 fps) and every foot's lift-off and landing.
     jumps = velocity_jumps(resampled, fps)[3:-3]
     return {"clip": name, "speed_mps": walking_speed(resampled[:, roles["pelvis"]], fps),
             "frames": int(resampled.shape[0]), "source_fps": float(clip.fps),
