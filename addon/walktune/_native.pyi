@@ -397,12 +397,15 @@ class GaitLibraryIndex:
 
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,
                    library: Optional[GaitLibraryIndex] = None, clamp: bool = False, preset: str = "auto",
-                   source: str = "path") -> Dict[str, Any]:
-    """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m."""
+                   source: str = "path", start: str = "standing", end: str = "standing") -> Dict[str, Any]:
+    """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m; start and
+    end are "standing" or "mid-stride"."""
 def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Optional[GaitLibraryIndex] = None,
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
-              source: str = "path") -> Dict[str, Any]:
-    """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ..."""
+              source: str = "path", start: str = "standing", end: str = "standing", hold_start: int = 0,
+              hold_end: int = 0) -> Dict[str, Any]:
+    """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ...; hold_start and
+    hold_end frames of the standing pose before and after the walk."""
 
 
 # --- Blender pose-bone bases ----------------------------------------------------------------------

@@ -277,3 +277,122 @@ def failures(metrics, tolerances=None):
                    % (metrics["ground_penetration_m"], limits["penetration_m"],
                       where(metrics["penetration_worst"])))
     return out
+
+
+# --- Start and stop -------------------------------------------------------------------------------
+#
+# A walk that starts from standing and stops standing (walktune.path_walk.walk(start="standing",
+# end="standing"), the default) is measured on its first and last frames:
+# - planted: each ankle's distance to its footprint (lifted by its planted height); the first frame
+#   stands on footprints 0 and 1, the last on the last two;
+# - side by side: the two footprints' arc positions along the path differ by at most ``arc_gap_m`` and
+#   their headings by at most ``heading_gap_deg`` (neither foot ahead of the other, both facing the
+#   same way);
+# - pelvis over the feet: the pelvis joint's horizontal distance to the midpoint of the two footprints;
+# - at rest: every joint's speed between the first two (last two) frames.
+
+__all__ += ["END_TOLERANCES", "measure_ends", "end_failures"]
+
+END_TOLERANCES = {"planted_m": 0.01, "arc_gap_m": 0.03, "heading_gap_deg": 5.0, "pelvis_offset_m": 0.03,
+                  "joint_speed_m_s": 0.05}
+
+
+def _end_footprint(result, index, where):
+    steps = result.get("footsteps")
+    try:
+        step = steps[index]
+        position = _point(step["position"], "%s['position']" % where)
+        foot = step["foot"]
+        arc, heading = float(step["arc_m"]), float(step["heading_rad"])
+    except (TypeError, KeyError, IndexError, ValueError) as exc:
+        raise WalkCheckError("%s: expected a footstep with foot, position, arc_m and heading_rad (%s)"
+                             % (where, exc)) from None
+    if foot not in FEET:
+        raise WalkCheckError("%s['foot']: expected 'L' or 'R', got %r" % (where, foot))
+    return {"foot": foot, "position": position, "arc_m": arc, "heading_rad": heading}
+
+
+def measure_ends(positions, result, pelvis, ankles, planted_heights=None, scale=1.0):
+    """First- and last-frame metrics (metres, m/s, degrees) of the walk `result` on the joint positions.
+
+    positions: (F, J, 3), every joint of the rig on every walk frame (F >= 2, frame i = walk frame i).
+    pelvis: index of the pelvis joint in J; ankles: {"L": index, "R": index} of the ankle joints.
+    planted_heights: the ankles' planted height, a number, [L, R] or {"L", "R"} in the result's space, or
+        None for the result's ankle_height_m.
+    Returns {"start": {...}, "end": {...}}, each with frame, footsteps, planted_m, arc_gap_m,
+    heading_gap_deg, pelvis_offset_m, joint_speed_m_s and the joint of that speed.
+    """
+    if not isinstance(result, dict):
+        raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
+    p = np.asarray(positions, dtype=float)
+    if p.ndim != 3 or p.shape[2] != 3 or p.shape[0] < 2:
+        raise WalkCheckError("positions: expected shape (frames >= 2, joints, 3), got %s" % (p.shape,))
+    if not np.isfinite(p).all():
+        raise WalkCheckError("positions: every coordinate must be finite")
+    frames, joint_count = p.shape[0], p.shape[1]
+    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
+        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    fps = result.get("fps")
+    if not (isinstance(fps, (int, float)) and np.isfinite(fps) and fps > 0):
+        raise WalkCheckError("result['fps']: expected a positive number, got %r" % (fps,))
+    frame_count = result.get("frame_count")
+    if not isinstance(frame_count, (int, np.integer)) or not 2 <= frame_count <= frames:
+        raise WalkCheckError("result['frame_count']: expected an integer in [2, %d] (the frames of positions), "
+                             "got %r" % (frames, frame_count))
+
+    def joint(value, where):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value < joint_count:
+            raise WalkCheckError("%s: expected a joint index in [0, %d), got %r" % (where, joint_count, value))
+        return int(value)
+
+    pelvis = joint(pelvis, "pelvis")
+    if not isinstance(ankles, dict):
+        raise WalkCheckError("ankles: expected {'L': index, 'R': index}, got %s" % type(ankles).__name__)
+    ankle = {foot: joint(ankles.get(foot), "ankles[%r]" % foot) for foot in FEET}
+    heights = _per_side(planted_heights if planted_heights is not None else result.get("ankle_height_m"),
+                        "planted_heights" if planted_heights is not None else "result['ankle_height_m']")
+    steps = result.get("footsteps")
+    if not isinstance(steps, list) or len(steps) < 2:
+        raise WalkCheckError("result['footsteps']: expected a list of at least two footsteps")
+
+    out = {}
+    last = int(frame_count) - 1
+    ends = (("start", 0, 1, (0, 1)), ("end", last, last - 1, (len(steps) - 2, len(steps) - 1)))
+    for name, frame, neighbour, pair in ends:
+        a, b = (_end_footprint(result, k, "result['footsteps'][%d]" % k) for k in pair)
+        if a["foot"] == b["foot"]:
+            raise WalkCheckError("result['footsteps'][%d] and [%d]: both are %s feet" % (pair[0], pair[1], a["foot"]))
+        planted = 0.0
+        for f in (a, b):
+            target = f["position"] + (0.0, 0.0, heights[f["foot"]])
+            planted = max(planted, float(np.linalg.norm(p[frame, ankle[f["foot"]]] - target)) * scale)
+        middle = 0.5 * (a["position"] + b["position"])
+        heading_gap = np.degrees(abs(np.arctan2(np.sin(a["heading_rad"] - b["heading_rad"]),
+                                                np.cos(a["heading_rad"] - b["heading_rad"]))))
+        speeds = np.linalg.norm(p[frame] - p[neighbour], axis=1) * scale * fps
+        fastest = int(np.argmax(speeds))
+        out[name] = {
+            "frame": frame, "footsteps": list(pair), "planted_m": planted,
+            "arc_gap_m": abs(a["arc_m"] - b["arc_m"]) * scale, "heading_gap_deg": float(heading_gap),
+            "pelvis_offset_m": float(np.linalg.norm(p[frame, pelvis, :2] - middle[:2])) * scale,
+            "joint_speed_m_s": float(speeds[fastest]), "fastest_joint": fastest,
+        }
+    return out
+
+
+def end_failures(metrics, tolerances=None):
+    """One readable line per limit of END_TOLERANCES that measure_ends' `metrics` exceed; empty when both
+    ends stand at rest."""
+    limits = dict(END_TOLERANCES, **(tolerances or {}))
+    text = {"planted_m": "an ankle %.4f m from its footprint", "arc_gap_m": "the feet %.4f m apart along the path",
+            "heading_gap_deg": "the feet %.2f degrees apart in heading",
+            "pelvis_offset_m": "the pelvis %.4f m from over the feet's midpoint",
+            "joint_speed_m_s": "a joint moving at %.4f m/s"}
+    out = []
+    for name in ("start", "end"):
+        m = metrics[name]
+        for key, phrase in text.items():
+            if m[key] > limits[key]:
+                extra = " (joint %d)" % m["fastest_joint"] if key == "joint_speed_m_s" else ""
+                out.append("%s (frame %d): %s%s (limit %g)" % (name, m["frame"], phrase % m[key], extra, limits[key]))
+    return out

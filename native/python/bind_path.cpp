@@ -85,8 +85,19 @@ py::dict FootprintDict(const Footprint& f) {
   return d;
 }
 
+// "standing" / "mid-stride", the names walktune.path_walk and the CLI use.
+WalkEnd WalkEndOf(const std::string& name, const std::string& source, const char* field) {
+  if (name == "standing") return WalkEnd::kStanding;
+  if (name == "mid-stride") return WalkEnd::kMidStride;
+  throw Error(source + ": " + field + " must be \"standing\" or \"mid-stride\" (got \"" + name + "\")");
+}
+
+const char* WalkEndName(WalkEnd end) { return end == WalkEnd::kStanding ? "standing" : "mid-stride"; }
+
 py::dict PlanDict(const FootstepPlan& plan) {
   py::dict d;
+  d["start"] = WalkEndName(plan.start);
+  d["end"] = WalkEndName(plan.end);
   py::list footsteps, segments, ground;
   for (const Footprint& f : plan.footprints) footsteps.append(FootprintDict(f));
   for (const SegmentPlan& s : plan.segments) {
@@ -127,10 +138,13 @@ struct Prepared {
 };
 
 Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const DoubleArray& segments,
-                 const std::string& preset, bool clamp, const std::string& source) {
+                 const std::string& preset, bool clamp, const std::string& source, const std::string& start,
+                 const std::string& end) {
   Prepared p;
   p.options.source = source;
   p.options.clamp = clamp;
+  p.options.start = WalkEndOf(start, source, "start");
+  p.options.end = WalkEndOf(end, source, "end");
   p.path = PathPolyline::Build(Points(points, source), source);
   p.segments = Segments(segments, source);
   const RoleMap roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
@@ -146,7 +160,8 @@ void BindPath(py::module_& m) {
   m.def(
       "plan_footsteps",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         bool clamp, const std::string& preset, const std::string& source) {
+         bool clamp, const std::string& preset, const std::string& source, const std::string& start,
+         const std::string& end) {
         const ImportedClip& c = ClipOf(clip, "plan_footsteps");
         const GaitLibraryIndex* lib = LibraryOf(library);
         FootstepPlan plan;
@@ -154,7 +169,7 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          Prepared p = Prepare(c, points, segments, preset, clamp, source, start, end);
           plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
           toes = PlannedToePositions(*p.rig, plan);
           leg = p.rig->leg_length_m;
@@ -167,15 +182,17 @@ void BindPath(py::module_& m) {
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
       py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
+      py::arg("start") = "standing", py::arg("end") = "standing",
       "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
-      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps (with toe_position), segments, "
-      "ground, warnings, "
+      "start_m, step_length_m, step_height_m, rise_m; start, end: \"standing\" (feet side by side) or "
+      "\"mid-stride\". Returns a dict: start, end, footsteps (with toe_position), segments, ground, warnings, "
       "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
 
   m.def(
       "walk_path",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source) {
+         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source,
+         const std::string& start, const std::string& end, int hold_start, int hold_end) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
         auto out = std::make_shared<ImportedClip>();
@@ -187,9 +204,11 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          Prepared p = Prepare(c, points, segments, preset, clamp, source, start, end);
           p.options.fps = fps;
           p.options.step_seconds = step_seconds;
+          p.options.hold_start_frames = hold_start;
+          p.options.hold_end_frames = hold_end;
           walk = SynthesizePathWalk(*p.rig, p.path, p.segments, lib, p.options);
           leg = p.rig->leg_length_m;
           out->skeleton = c.skeleton;
@@ -258,8 +277,10 @@ void BindPath(py::module_& m) {
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(), py::arg("fps") = 30.0,
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
-      py::arg("source") = "path",
-      "The walk along a path on the clip's skeleton (see plan_footsteps for points and segments). Returns the "
+      py::arg("source") = "path", py::arg("start") = "standing", py::arg("end") = "standing",
+      py::arg("hold_start") = 0, py::arg("hold_end") = 0,
+      "The walk along a path on the clip's skeleton (see plan_footsteps for points, segments, start and end; "
+      "hold_start, hold_end: frames of the standing pose before and after). Returns the "
       "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
       "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "
       "frame ranges, swings, steps, frame_count, fps, ankle_height_m and toe_height_m per side (L, R).");

@@ -68,7 +68,10 @@ def test_walk_with_the_default_library(native, clip):
     assert feet[:3] == ["R", "L", "R"] and all(a != b for a, b in zip(feet, feet[1:]))
     contacts = [f["contact_frame"] for f in result["footsteps"][1:]]
     assert contacts == sorted(contacts) and contacts[0] == 0 and contacts[-1] == result["frame_count"] - 1
-    assert [s["step_count"] for s in result["segments"]] == [4, 6]
+    # Standing ends (the default): 2.5 m = 0.5 + 0.75 + 2 full steps + half a step to the boundary -> 3.75
+    # steps of 0.667 m (the standing footprint counts); 2.5 m = half a step + 4 full + 0.75 + 0.5 -> 5.75
+    # of 0.435 m. Mid-stride they were 4 and 6 (tests/python/test_walk_ends.py).
+    assert [s["step_count"] for s in result["segments"]] == [5, 7]
     # Planted joints are where the footprints say, measured through the clip's own FK.
     positions = walk.model_positions()
     roles = native.map_roles(walk.joint_names, walk.parents)

@@ -96,6 +96,7 @@ class WalkInputs:
         self.library, self.library_label = _library(context, settings, library_file)
         self.skeleton = rig_skeleton.rig_clip(self.rig)
         self.clamp = settings.clamp
+        self.start, self.end, self.hold_start, self.hold_end = walk_props.walk_ends(settings)
         render = context.scene.render
         self.fps = render.fps / render.fps_base
 
@@ -188,7 +189,8 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
 
         inputs = WalkInputs(context, self.rig, self.path)
         result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
-                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
+                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset,
+                                start=inputs.start, end=inputs.end)
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
@@ -232,7 +234,8 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             progress.update(0.05, "synthesising the walk (%s)" % inputs.library_label)
             result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
                                     library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
-                                    preset=inputs.skeleton.preset)
+                                    preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
+                                    hold_start=inputs.hold_start, hold_end=inputs.hold_end)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
             report = walk_bake.bake_walk(

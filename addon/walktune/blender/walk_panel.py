@@ -236,6 +236,17 @@ def draw_path_walk(layout, context):
     col.prop(settings, "frame_start")
     col.prop(settings, "push_to_nla")
     col.prop(settings, "clamp", text="Clamp Overlong Steps")
+    col = layout.column(align=True)
+    row = col.row(align=True)
+    row.prop(settings, "start_mode")
+    row.prop(settings, "end_mode")
+    row = col.row(align=True)
+    sub = row.row(align=True)
+    sub.enabled = settings.start_mode == 'STANDING'
+    sub.prop(settings, "hold_start")
+    sub = row.row(align=True)
+    sub.enabled = settings.end_mode == 'STANDING'
+    sub.prop(settings, "hold_end")
 
     # The buttons stay in place when something is missing; the hint beside that field says what.
     ready = settings.rig is not None and path is not None and len(path.walktune_segments) > 0

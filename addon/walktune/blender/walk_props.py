@@ -85,6 +85,22 @@ LIBRARY_ITEMS = (
 )
 
 
+# Enum identifiers of the walk's ends and the names walktune.path_walk takes.
+WALK_END_ITEMS = (
+    ('STANDING', "Standing", "Both feet side by side, every joint at rest; shorter steps into and out of the gait"),
+    ('MID_STRIDE', "Mid-Stride", "Cut out of a steady gait (for loops and cuts)"),
+)
+WALK_END_NAMES = {'STANDING': "standing", 'MID_STRIDE': "mid-stride"}
+
+
+def walk_ends(settings):
+    """start, end, hold_start, hold_end of the panel's settings as walktune.path_walk takes them; the
+    holds count only at a standing end."""
+    start, end = WALK_END_NAMES[settings.start_mode], WALK_END_NAMES[settings.end_mode]
+    return (start, end, settings.hold_start if start == "standing" else 0,
+            settings.hold_end if end == "standing" else 0)
+
+
 class WalktunePathWalkSettings(bpy.types.PropertyGroup):
     """What the Path Walk panel plans and bakes: which rig walks which path, and how it is baked."""
 
@@ -118,6 +134,22 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
     show_footprints: BoolProperty(
         name="Show Footprints", default=True, update=redraw_viewports,
         description="Draw the planned footprints of the path in the viewport",
+    )
+    start_mode: EnumProperty(
+        name="Start", items=WALK_END_ITEMS, default='STANDING',
+        description="How the walk begins: from standing, feet side by side, or already mid-stride",
+    )
+    end_mode: EnumProperty(
+        name="End", items=WALK_END_ITEMS, default='STANDING',
+        description="How the walk ends: stopping to stand, feet side by side, or still mid-stride",
+    )
+    hold_start: IntProperty(
+        name="Hold Start", default=0, min=0, max=100000,
+        description="Frames of the standing pose before the walk (with a standing start)",
+    )
+    hold_end: IntProperty(
+        name="Hold End", default=0, min=0, max=100000,
+        description="Frames of the standing pose after the walk (with a standing end)",
     )
 
 

@@ -2,12 +2,14 @@
 
     walktune walk [--library LIB.json] --path PATH.json --skeleton CLIP.bvh -o OUT.bvh
                   [--footsteps-json F.json] [--fps F] [--clamp]
+                  [--start standing|mid-stride] [--end standing|mid-stride] [--hold-start N] [--hold-end N]
 
 PATH.json is ``{"points": [[x, y, z], ...], "segments": [{"start_m", "step_length_m", "step_height_m",
 "rise_m"}, ...]}`` in metres, Z up. The walk is generated on the skeleton of CLIP.bvh, with parameters
 per step interpolated from the gait library (default: the shipped one), and written in that file's
 units, axes and channel layout. F.json lists the footprints (the ground point under the ankle during
-each stance) with the frame of each contact.
+each stance) with the frame of each contact. By default the walk starts from standing and stops
+standing (feet side by side, every joint at rest); ``mid-stride`` cuts it out of a steady gait instead.
 """
 
 import math
@@ -36,6 +38,14 @@ def register(subparsers):
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible segments (too long a step, too high a rise) with a warning "
                              "instead of failing")
+    parser.add_argument("--start", choices=("standing", "mid-stride"), default="standing",
+                        help="standing: start with both feet side by side (default); mid-stride: already walking")
+    parser.add_argument("--end", choices=("standing", "mid-stride"), default="standing",
+                        help="standing: stop with both feet side by side (default); mid-stride: still walking")
+    parser.add_argument("--hold-start", type=int, default=0, metavar="N",
+                        help="frames of the standing pose before the walk (needs --start standing)")
+    parser.add_argument("--hold-end", type=int, default=0, metavar="N",
+                        help="frames of the standing pose after the walk (needs --end standing)")
     parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default: auto)")
     add_clip_options(parser)
     parser.set_defaults(func=run)
@@ -59,6 +69,8 @@ def footsteps_document(result):
         "frame_count": result["frame_count"],
         "ankle_height_m": list(result["ankle_height_m"]),
         "toe_height_m": list(result["toe_height_m"]),
+        "start": result["start"],
+        "end": result["end"],
         "footsteps": [{k: f[k] for k in keys} for f in result["footsteps"]],
         "segments": result["segments"],
         "warnings": result["warnings"],
@@ -75,6 +87,13 @@ def run(args):
         raise CliError("--fps: must be a number in (0, 1000] (got %r)" % args.fps)
     if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
         raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
+    for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
+        if not 0 <= value <= path_walk.MAX_HOLD_FRAMES:
+            raise CliError("%s: must be a whole number of frames in [0, %d] (got %d)"
+                           % (option, path_walk.MAX_HOLD_FRAMES, value))
+        if value > 0 and end != "standing":
+            raise CliError("%s: holds the standing pose; it needs %s standing (got %s)"
+                           % (option, option.replace("hold-", ""), end))
     _check_output("-o", args.output)
     if args.footsteps_json:
         _check_output("--footsteps-json", args.footsteps_json)
@@ -86,7 +105,9 @@ def run(args):
             raise CliError("%s: the skeleton's joints do not map to every role the walk needs (preset %s); "
                            "missing: %s" % (args.skeleton, roles["preset"], ", ".join(roles["missing"])))
         result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
-                                preset=args.preset, step_seconds=args.step_seconds, source=args.path)
+                                preset=args.preset, step_seconds=args.step_seconds, source=args.path,
+                                start=args.start, end=args.end, hold_start=args.hold_start,
+                                hold_end=args.hold_end)
     except path_walk.PathWalkError as exc:
         raise CliError(str(exc)) from None
     walk = result["clip"]

@@ -59,23 +59,51 @@ def _run(call, source):
         raise PathWalkError(str(exc)) from None
 
 
-def plan(clip, points, segments, library=None, clamp=False, preset="auto", source="path"):
-    """Footprints for the clip's skeleton along the path (cheap: for drawing before a bake)."""
+WALK_ENDS = ("standing", "mid-stride")
+MAX_HOLD_FRAMES = 100000
+
+
+def _walk_end(value, field, source):
+    if value not in WALK_ENDS:
+        raise PathWalkError("%s: %s must be one of %s, found %r" % (source, field, ", ".join(WALK_ENDS), value))
+    return value
+
+
+def _hold(value, field, end, source):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= MAX_HOLD_FRAMES:
+        raise PathWalkError("%s: %s must be a whole number of frames in [0, %d], found %r"
+                            % (source, field, MAX_HOLD_FRAMES, value))
+    if value > 0 and end != "standing":
+        raise PathWalkError("%s: %s holds the standing pose; it needs %s=\"standing\" (found %r)"
+                            % (source, field, "start" if field == "hold_start" else "end", end))
+    return int(value)
+
+
+def plan(clip, points, segments, library=None, clamp=False, preset="auto", source="path", start="standing",
+         end="standing"):
+    """Footprints for the clip's skeleton along the path (cheap: for drawing before a bake). start, end:
+    "standing" (both feet side by side at that end of the path) or "mid-stride" (cut out of a steady gait)."""
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
-    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, source), source)
+    start, end = _walk_end(start, "start", source), _walk_end(end, "end", source)
+    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, source, start, end),
+               source)
     out["points"] = p.tolist()
     return out
 
 
 def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="auto", step_seconds=0.0,
-         source="path"):
+         source="path", start="standing", end="standing", hold_start=0, hold_end=0):
     """The walk along the path on the clip's skeleton: a dict with clip (the walk), footsteps, swings,
     steps, segments, ground, warnings, frame_count, fps, leg_length_m, ankle_height_m and toe_height_m
-    (planted joint heights above the ground, per side L, R) and points (the path)."""
+    (planted joint heights above the ground, per side L, R) and points (the path). start, end as for
+    plan(); hold_start, hold_end: frames of the standing pose before and after the walk."""
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and 0 < fps <= 1000):
         raise PathWalkError("%s: fps must be a number in (0, 1000], found %r" % (source, fps))
+    start, end = _walk_end(start, "start", source), _walk_end(end, "end", source)
+    hold_start = _hold(hold_start, "hold_start", start, source)
+    hold_end = _hold(hold_end, "hold_end", end, source)
     out = _run(lambda: _native().walk_path(clip, p, s, index, float(fps), float(step_seconds), bool(clamp),
-                                          preset, source), source)
+                                          preset, source, start, end, hold_start, hold_end), source)
     out["points"] = p.tolist()
     return out

@@ -38,6 +38,29 @@ double Limit(const FootstepRequest& r, size_t k, const char* field, double value
   return limit;
 }
 
+// Step length next to a standing end, as a fraction of the segment's step: the first step from
+// standing (or the last before the feet close) is half a step, the next three quarters, then full
+// steps; so the swings grow 0.5, 1.25, 1.75, 2 steps (and shrink back the same way).
+double RampFactor(int steps_from_end) { return steps_from_end == 1 ? 0.5 : steps_from_end == 2 ? 0.75 : 1.0; }
+
+// Footprints of a segment next to a standing end: p_0 at the start (ramp_in) or half a step in, then
+// `inner` steps, the last footprint at the end (ramp_out) or half a step before it.
+struct RampLayout {
+  bool ramp_in = false, ramp_out = false;
+  double Factor(int k, int inner) const {
+    double f = 1.0;
+    if (ramp_in) f = std::min(f, RampFactor(k));
+    if (ramp_out) f = std::min(f, RampFactor(inner + 1 - k));
+    return f;
+  }
+  // Length of the segment in full steps.
+  double Units(int inner) const {
+    double u = (ramp_in ? 0.0 : 0.5) + (ramp_out ? 0.0 : 0.5);
+    for (int k = 1; k <= inner; ++k) u += Factor(k, inner);
+    return u;
+  }
+};
+
 }  // namespace
 
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
@@ -75,6 +98,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
       throw Error(Where(r, k, "start_m") + " = " + Metres(in.start_m) + " is not before the end of the path (" +
                   Metres(total) + " long)");
   }
+  plan.start = r.start;
+  plan.end = r.end;
   for (size_t k = 0; k < r.segments.size(); ++k) {
     const StepSegment& in = r.segments[k];
     CheckFinite(r, k, "step_length_m", in.step_length_m);
@@ -104,11 +129,32 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
 
     // A whole number of steps: the nearest count, then fewer or more if that leaves the limits.
     const double len = seg.end_m - seg.start_m;
-    int n = std::max(1, int(std::lround(len / wanted)));
-    if (len / n > hi) n = int(std::ceil(len / hi - 1e-9));
-    if (len / n < lo && n > 1) n = std::max(1, int(std::floor(len / lo + 1e-9)));
+    RampLayout ramp;
+    ramp.ramp_in = k == 0 && r.start == WalkEnd::kStanding;
+    ramp.ramp_out = k + 1 == r.segments.size() && r.end == WalkEnd::kStanding;
+    int n = 0;
+    if (!ramp.ramp_in && !ramp.ramp_out) {
+      n = std::max(1, int(std::lround(len / wanted)));
+      if (len / n > hi) n = int(std::ceil(len / hi - 1e-9));
+      if (len / n < lo && n > 1) n = std::max(1, int(std::floor(len / lo + 1e-9)));
+      seg.step_length_m = len / n;
+    } else {
+      // The shorter steps next to a standing end make the count a search: the step count whose full
+      // step is nearest the wanted one within the limits, else the one nearest the limits.
+      const int least = ramp.ramp_in && ramp.ramp_out ? 1 : 0;
+      const int most = least + int(std::ceil(len / lo)) + 4;
+      double best_cost = 1e300;
+      int best = least;
+      for (int inner = least; inner <= most; ++inner) {
+        const double step = len / ramp.Units(inner);
+        const double outside = std::max({0.0, lo - step, step - hi});
+        const double cost = outside > 0.0 ? 1e6 + outside : std::abs(step - wanted);
+        if (cost < best_cost) best_cost = cost, best = inner;
+      }
+      n = best + 1;
+      seg.step_length_m = len / ramp.Units(best);
+    }
     seg.step_count = n;
-    seg.step_length_m = len / n;
     seg.stretch = seg.step_length_m / in.step_length_m;
     if (seg.step_length_m < lo - 1e-9) {
       const std::string msg = Where(r, k, "") + " is " + Metres(len) + " long, shorter than the shortest step (" +
@@ -138,15 +184,34 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
     plan.footprints.push_back(f);
   };
-  // The trailing foot stands one step behind the first footprint, on the path's extension.
+  // Mid-stride, the trailing foot stands one step behind the first footprint, on the path's extension;
+  // standing, it stands beside it.
   const SegmentPlan& first = plan.segments.front();
-  add(first.start_m + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
+  if (r.start == WalkEnd::kStanding)
+    add(first.start_m, 1, 0);
+  else
+    add(first.start_m + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
   int foot = 0;
   for (const SegmentPlan& seg : plan.segments) {
-    for (int j = 0; j < seg.step_count; ++j) {
-      add(seg.start_m + seg.step_length_m * (j + 0.5), foot, seg.index);
+    RampLayout ramp;
+    ramp.ramp_in = seg.index == 0 && r.start == WalkEnd::kStanding;
+    ramp.ramp_out = seg.index + 1 == int(plan.segments.size()) && r.end == WalkEnd::kStanding;
+    if (!ramp.ramp_in && !ramp.ramp_out) {
+      for (int j = 0; j < seg.step_count; ++j) {
+        add(seg.start_m + seg.step_length_m * (j + 0.5), foot, seg.index);
+        foot = 1 - foot;
+      }
+      continue;
+    }
+    const int inner = seg.step_count - 1;
+    double centre = seg.start_m + (ramp.ramp_in ? 0.0 : 0.5 * seg.step_length_m);
+    for (int j = 0; j <= inner; ++j) {
+      if (j > 0) centre += ramp.Factor(j, inner) * seg.step_length_m;
+      if (j == inner && ramp.ramp_out) centre = seg.end_m;  // Rounding must not move the stop off the end.
+      add(centre, foot, seg.index);
       foot = 1 - foot;
     }
+    if (ramp.ramp_out) add(centre, foot, seg.index);  // The trailing foot closes beside the leading one.
   }
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);
   for (size_t k = 0; k < plan.footprints.size(); ++k) {

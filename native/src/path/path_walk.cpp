@@ -35,6 +35,86 @@ double Smoothstep(double u) {
   return u * u * (3.0 - 2.0 * u);
 }
 
+// Time warp of a step next to a standing end (u in [0, 1]): the gait's phase starts (or stops) with
+// zero speed and zero acceleration, so every joint is at rest on the walk's first (last) frame, and
+// joins the neighbouring step at its ordinary rate. Starting: g(u) = 3u^3 - 2u^4 (g'(1) = 1);
+// stopping: 1 - g(1 - u); both: the quintic smoothstep.
+double EaseStep(double u, bool from_rest, bool to_rest) {
+  if (from_rest && to_rest) return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+  if (from_rest) return u * u * u * (3.0 - 2.0 * u);
+  if (to_rest) {
+    const double v = 1.0 - u;
+    return 1.0 - v * v * v * (3.0 - 2.0 * v);
+  }
+  return u;
+}
+
+// Channels the gait weight eases towards the standing pose. Horizontal pelvis offsets go to zero (the
+// pelvis over the feet's midpoint); the others to their mean over a cycle, the gait's own posture (a
+// slight lean, bent elbows) without its oscillation.
+constexpr int kStandingCentre[] = {kChPelvisSurge, kChPelvisHeight, kChPelvisSway,  kChPelvisYaw,
+                                   kChPelvisRoll,  kChPelvisTilt,   kChSpinePitch,  kChSpineTwist,
+                                   kChSpineSideBend, kChHeadPitch,  kChHeadYaw};
+constexpr int kStandingArm[] = {kChClavicleSwing, kChShoulderSwing, kChShoulderAbduction, kChElbowFlex,
+                                kChWristFlex};
+constexpr int kMeanSamples = 32;
+
+// Mean of a channel over one cycle: the centre value (both halves) or the left curve (sided).
+double CycleMean(const ChannelCurves& c, int channel) {
+  double sum = 0.0;
+  for (int i = 0; i < kMeanSamples; ++i) {
+    const double p = (i + 0.5) / kMeanSamples;
+    sum += ChannelIsSided(channel) ? c.Left(channel, p) : c.Value(channel, p);
+  }
+  return sum / kMeanSamples;
+}
+
+// Body progress along the path, as arc length over time: through the midpoint of the two footprints
+// of each contact at its time. Mid-stride walks keep the straight lines between contacts (so a cut
+// walk stays what it was); a walk with a standing end gets a monotone cubic (Fritsch-Carlson) with
+// zero speed at that end, so the body accelerates from rest and comes to rest without a speed jump
+// at the start or stop steps.
+struct BodyProgress {
+  std::vector<double> t, arc, slope;  // Per contact 1 .. M - 1.
+  bool cubic = false;
+
+  double At(double time, int step, double u) const {
+    const size_t a = size_t(step - 1), b = size_t(step);
+    if (!cubic) return arc[a] + (arc[b] - arc[a]) * u;
+    const double h = t[b] - t[a];
+    const double s = std::clamp((time - t[a]) / h, 0.0, 1.0);
+    return procedure_internal::Hermite(arc[a], arc[b], slope[a] * h, slope[b] * h, s);
+  }
+};
+
+BodyProgress BuildBodyProgress(const std::vector<Footprint>& F, const std::vector<double>& contact_time, bool rest_start,
+                               bool rest_end) {
+  BodyProgress p;
+  const int M = int(F.size());
+  p.cubic = rest_start || rest_end;
+  for (int j = 1; j < M; ++j) {
+    p.t.push_back(contact_time[size_t(j)]);
+    p.arc.push_back(0.5 * (F[size_t(j - 1)].arc_m + F[size_t(j)].arc_m));
+  }
+  const size_t n = p.t.size();
+  std::vector<double> d(n > 1 ? n - 1 : 0);
+  for (size_t k = 0; k + 1 < n; ++k) d[k] = (p.arc[k + 1] - p.arc[k]) / (p.t[k + 1] - p.t[k]);
+  p.slope.assign(n, 0.0);
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || k + 1 == n) {
+      p.slope[k] = d.empty() ? 0.0 : d[k == 0 ? 0 : n - 2];
+    } else if (d[k - 1] * d[k] > 0.0) {
+      // Mean of the neighbouring slopes, kept within three times the smaller: monotone, no overshoot.
+      const double mean = 0.5 * (d[k - 1] + d[k]);
+      const double limit = 3.0 * std::min(std::abs(d[k - 1]), std::abs(d[k]));
+      p.slope[k] = std::copysign(std::min(std::abs(mean), limit), mean);
+    }
+  }
+  if (rest_start) p.slope.front() = 0.0;
+  if (rest_end) p.slope.back() = 0.0;
+  return p;
+}
+
 // Where a rig's foot touches the ground: the planted ankle and toe (ball) heights and the toe's offset
 // from the ankle in the walking frame (the rig faced along +Y).
 struct FootGeometry {
@@ -192,6 +272,8 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   request.limits = options.limits;
   request.clamp = options.clamp;
   request.source = options.source;
+  request.start = options.start;
+  request.end = options.end;
   const FootGeometry left = FootOf(rig, 0), right = FootOf(rig, 1);
   request.sole_center_offset_m =
       0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
@@ -220,6 +302,18 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     throw Error(options.source + ": fps must be in (0, 1000] (got " + std::to_string(options.fps) + ")");
   if (!(options.step_seconds >= 0.0) || !std::isfinite(options.step_seconds))
     throw Error(options.source + ": step_seconds must be 0 (cadence model) or positive");
+  constexpr int kMaxHold = 100000;
+  if (options.hold_start_frames < 0 || options.hold_start_frames > kMaxHold)
+    throw Error(options.source + ": hold_start_frames must be in [0, " + std::to_string(kMaxHold) + "] (got " +
+                std::to_string(options.hold_start_frames) + ")");
+  if (options.hold_end_frames < 0 || options.hold_end_frames > kMaxHold)
+    throw Error(options.source + ": hold_end_frames must be in [0, " + std::to_string(kMaxHold) + "] (got " +
+                std::to_string(options.hold_end_frames) + ")");
+  const bool rest_start = options.start == WalkEnd::kStanding, rest_end = options.end == WalkEnd::kStanding;
+  if (options.hold_start_frames > 0 && !rest_start)
+    throw Error(options.source + ": hold_start_frames holds the standing pose; it needs a standing start");
+  if (options.hold_end_frames > 0 && !rest_end)
+    throw Error(options.source + ": hold_end_frames holds the standing pose; it needs a standing end");
   PathWalk walk;
   walk.plan = PlanPathFootsteps(rig, path, segments, library, options);
   walk.warnings = walk.plan.warnings;
@@ -242,6 +336,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     PathWalkStep st;
     st.from_footprint = i;
     st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i)].arc_m);
+    // The closing step of a standing end lands beside the other foot: its length is the swing's.
+    if (rest_end && i == step_count) st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i - 1)].arc_m);
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
@@ -257,7 +353,12 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
                             " steps are longer or higher than the gait library's walks; they use its closest walk");
 
   const double total = contact_time[size_t(M - 1)];
-  const int frame_count = int(std::floor(total * options.fps + 1e-9)) + 1;
+  // A standing end gets a frame at the last contact itself (the time is held there), so the walk ends
+  // in the standing pose.
+  const int walk_frames = rest_end ? int(std::ceil(total * options.fps - 1e-9)) + 1
+                                   : int(std::floor(total * options.fps + 1e-9)) + 1;
+  const int hold_start = options.hold_start_frames;
+  const int frame_count = hold_start + walk_frames + options.hold_end_frames;
   if (double(frame_count) * rig.joint_count > 2e8) throw Error(options.source + ": the walk is too long to hold");
 
   // Parameters at each contact: the mean of the two steps it joins; they blend smoothly across a step.
@@ -288,7 +389,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     out.toe_position = toe_positions[size_t(j)];
     planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, g.toe_height);
     out.contact_seconds = contact_time[size_t(j)];
-    out.contact_frame = std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, frame_count - 1);
+    out.contact_frame =
+        hold_start + std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, walk_frames - 1);
   }
   std::vector<char> ankle_closed(static_cast<size_t>(M), 0), toe_closed(static_cast<size_t>(M), 0);
 
@@ -304,13 +406,26 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   FrameTargets f;
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   std::vector<std::array<int, 2>> swing_frames(size_t(M), {frame_count, -1});
+  const BodyProgress body = BuildBodyProgress(F, contact_time, rest_start, rest_end);
+  // The gait weight: 0 in the standing pose, 1 in the full gait; it eases in over the first two steps
+  // of a standing start and out over the last two of a standing end.
+  const double ease_in_until = contact_time[size_t(std::min(3, M - 1))];
+  const double ease_out_from = contact_time[size_t(std::max(1, M - 3))];
+  double left[2][kChannelCount], centre[kChannelCount];
 
   int step = 1;
   for (int frame = 0; frame < frame_count; ++frame) {
-    const double t = double(frame) / options.fps;
+    // Holds repeat the first (last) walk frame; a standing end is clamped to the last contact.
+    const bool holding = frame < hold_start || frame >= hold_start + walk_frames;
+    double t = double(frame - hold_start) / options.fps;
+    if (rest_start || rest_end) t = std::clamp(t, 0.0, total);
     while (step < step_count && t >= contact_time[size_t(step + 1)]) ++step;
     const double T = contact_time[size_t(step + 1)] - contact_time[size_t(step)];
-    const double u = std::clamp((t - contact_time[size_t(step)]) / T, 0.0, 1.0);
+    const double u = EaseStep(std::clamp((t - contact_time[size_t(step)]) / T, 0.0, 1.0), rest_start && step == 1,
+                              rest_end && step == step_count);
+    double weight = 1.0;
+    if (rest_start) weight *= Smoothstep(t / ease_in_until);
+    if (rest_end) weight *= Smoothstep((total - t) / (total - ease_out_from));
     const double phase = 0.5 * (step - 1) + 0.5 * u;
     const double blend = Smoothstep(u);
     const std::vector<double>& qa = contact_params[size_t(step)];
@@ -328,7 +443,14 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       const double progress = swinging ? std::clamp(curves.Left(kChFootProgress, own) - cycle, 0.0, 1.0) : 0.0;
       const double lift_rel = curves.Left(kChFootLift, own);
       const double lift = swinging ? std::clamp(lift_rel / params[kStepHeight], 0.0, 1.0) : 0.0;
-      const double pitch = curves.Left(kChFootPitch, own) * kDeg;
+      // The standing pose has both feet flat. The foot standing at a standing start does not strike
+      // with its heel (it is already flat); a foot in its last stance before a standing end does not
+      // roll onto its toes (it will not push off again).
+      const bool first_stance = rest_start && !swinging && from == 1;
+      const bool last_stance = rest_end && !swinging && from + 2 >= M;
+      double pitch = curves.Left(kChFootPitch, own) * kDeg * (weight < 1.0 ? weight : 1.0);
+      if (first_stance) pitch = std::min(pitch, 0.0);
+      if (last_stance) pitch = std::max(pitch, 0.0);
       const Footprint& base = F[size_t(from)];
       Eigen::Vector3d ankle;
       double heading = base.heading_rad;
@@ -343,12 +465,15 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
         heading = e.ha + progress * e.dh;
         std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
-        sf[0] = std::min(sf[0], frame);
-        sf[1] = std::max(sf[1], frame);
+        if (!holding) {
+          sf[0] = std::min(sf[0], frame);
+          sf[1] = std::max(sf[1], frame);
+        }
       }
       const Eigen::Quaterniond turn = AxisAngle(heading, Z);
       f.foot[s] = turn * AxisAngle(pitch, X);
-      f.toe[s] = f.foot[s] * AxisAngle(curves.Left(kChToePitch, own) * kDeg, X);
+      const double toe = last_stance ? 0.0 : curves.Left(kChToePitch, own) * kDeg * (weight < 1.0 ? weight : 1.0);
+      f.toe[s] = f.foot[s] * AxisAngle(toe, X);
       if (g.has_toe) {
         // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
         // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor.
@@ -362,7 +487,15 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         if (ball.z() < floor) ankle.z() += floor - ball.z();
       }
       f.ankle[s] = ankle;
-      procedure_internal::SetArmTargets(curves, s, own, &f);
+      if (weight < 1.0) {
+        for (int ch : kStandingArm) {
+          const double mean = CycleMean(curves, ch);
+          left[s][ch] = mean + weight * (curves.Left(ch, own) - mean);
+        }
+        procedure_internal::SetArmTargets(left[s], s, &f);
+      } else {
+        procedure_internal::SetArmTargets(curves, s, own, &f);
+      }
 
       // Which joints sit exactly where this footprint planted them.
       const Eigen::Vector3d planted_ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
@@ -385,21 +518,35 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     const double mid_b = 0.5 * (F[size_t(step)].arc_m + F[size_t(step + 1)].arc_m);
     const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
     const double ground_b = 0.5 * (F[size_t(step)].ground_z + F[size_t(step + 1)].ground_z);
-    const double arc = mid_a + (mid_b - mid_a) * u;
+    const double arc = body.cubic ? body.At(t, step, u) : mid_a + (mid_b - mid_a) * u;
     const double heading = path.SmoothHeading(arc, 0.3 * leg);
     const Eigen::Quaterniond turn = AxisAngle(heading, Z);
     Eigen::Quaterniond yaw_rotation;
-    f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
-    const Eigen::Vector2d centre = path.At(arc).position.head<2>() +
-                                   LeftOf(heading) * (curves.Value(kChPelvisSway, phase) * leg) +
-                                   DirectionOf(heading) * ((curves.Value(kChPelvisSurge, phase) + params[kPelvisLead]) * leg);
-    Eigen::Vector3d pelvis(centre.x(), centre.y(),
+    double lead = params[kPelvisLead];
+    if (weight < 1.0) {
+      for (int ch : kStandingCentre) {
+        const bool horizontal = ch == kChPelvisSurge || ch == kChPelvisSway;
+        const double rest = horizontal ? 0.0 : CycleMean(curves, ch);
+        centre[ch] = rest + weight * (curves.Value(ch, phase) - rest);
+      }
+      lead *= weight;
+      f.pelvis_delta = turn * procedure_internal::PelvisRotation(centre, &yaw_rotation);
+    } else {
+      for (int ch : kStandingCentre) centre[ch] = curves.Value(ch, phase);
+      f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
+    }
+    const Eigen::Vector2d middle = path.At(arc).position.head<2>() + LeftOf(heading) * (centre[kChPelvisSway] * leg) +
+                                   DirectionOf(heading) * ((centre[kChPelvisSurge] + lead) * leg);
+    Eigen::Vector3d pelvis(middle.x(), middle.y(),
                            ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +
-                               curves.Value(kChPelvisHeight, phase) * leg);
+                               centre[kChPelvisHeight] * leg);
     procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis);
     f.pelvis = pelvis;
     f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
-    procedure_internal::SetTrunkTargets(rig, curves, phase, &f);
+    if (weight < 1.0)
+      procedure_internal::SetTrunkTargets(rig, centre, &f);
+    else
+      procedure_internal::SetTrunkTargets(rig, curves, phase, &f);
     frame_targets[size_t(frame)] = f;
   }
   procedure_internal::PoseSink sink;

@@ -14,9 +14,12 @@ constexpr double kLeg = 0.9;
 
 PathPolyline Straight(double length) { return PathPolyline::Build({{0, 0, 0}, {0, length, 0}}); }
 
-FootstepRequest Request(std::vector<StepSegment> segments, bool clamp = false) {
+// The layout tests below describe mid-stride ends (footprints half a step in from every segment end);
+// standing ends have their own test.
+FootstepRequest Request(std::vector<StepSegment> segments, bool clamp = false, WalkEnd ends = WalkEnd::kMidStride) {
   FootstepRequest r;
   r.segments = std::move(segments);
+  r.start = r.end = ends;
   r.leg_length_m = kLeg;
   r.step_width_m = 0.14;
   r.clamp = clamp;
@@ -142,6 +145,62 @@ TEST(FootstepPlanner, ClampingWarnsAndStaysWithinTheLimits) {
   EXPECT_TRUE(plan.segments[1].clamped);
   ASSERT_GE(plan.warnings.size(), 2u);
   EXPECT_NE(plan.warnings[0].find("clamped"), std::string::npos);
+}
+
+TEST(FootstepPlanner, StandingEndsPutTheFeetSideBySideWithShorterStepsNextToThem) {
+  const PathPolyline path = Straight(4.7625);
+  const FootstepPlan plan =
+      PlanFootsteps(path, Request({{0.0, 0.7, 0.1, 0.0}, {2.625, 0.45, 0.25, 0.0}}, false, WalkEnd::kStanding));
+  ASSERT_EQ(plan.segments.size(), 2u);
+  EXPECT_EQ(plan.start, WalkEnd::kStanding);
+  // 2.625 m = the standing footprint, steps of 0.5, 0.75, 1, 1 steps, then half a step to the boundary:
+  // 3.75 steps of exactly the asked-for 0.7 m.
+  EXPECT_EQ(plan.segments[0].step_count, 5);
+  EXPECT_NEAR(plan.segments[0].step_length_m, 0.7, 1e-12);
+  // 2.1375 m = half a step in, 1, 1, 1, 0.75 and 0.5 steps into the stop: 4.75 steps of 0.45 m.
+  EXPECT_EQ(plan.segments[1].step_count, 6);
+  EXPECT_NEAR(plan.segments[1].step_length_m, 0.45, 1e-12);
+  const std::vector<Footprint>& F = plan.footprints;
+  ASSERT_EQ(F.size(), 1u + 5u + 6u + 1u);  // The standing pair and the closing foot count once.
+  // Side by side at the start and at the end: same arc and heading, one step width apart.
+  for (size_t a : {size_t(0), F.size() - 2}) {
+    EXPECT_NEAR(F[a].arc_m, F[a + 1].arc_m, 1e-12) << a;
+    EXPECT_NEAR(F[a].heading_rad, F[a + 1].heading_rad, 1e-12) << a;
+    EXPECT_NEAR((F[a].position - F[a + 1].position).norm(), 0.14, 1e-12) << a;
+  }
+  EXPECT_NEAR(F[0].arc_m, 0.0, 1e-12);
+  EXPECT_EQ(F[0].foot, 1);
+  EXPECT_NEAR(F.back().arc_m, 4.7625, 1e-12);
+  // Steps grow 0.5, 0.75, 1 steps from the start and shrink 0.75, 0.5 into the stop.
+  EXPECT_NEAR(F[2].arc_m - F[1].arc_m, 0.35, 1e-12);
+  EXPECT_NEAR(F[3].arc_m - F[2].arc_m, 0.525, 1e-12);
+  EXPECT_NEAR(F[4].arc_m - F[3].arc_m, 0.7, 1e-12);
+  EXPECT_NEAR(F[5].arc_m, 2.625 - 0.35, 1e-12);  // Half a step before the segment boundary, as mid-stride.
+  EXPECT_NEAR(F[6].arc_m, 2.625 + 0.225, 1e-12);
+  EXPECT_NEAR(F[F.size() - 4].arc_m - F[F.size() - 5].arc_m, 0.45, 1e-12);
+  EXPECT_NEAR(F[F.size() - 3].arc_m - F[F.size() - 4].arc_m, 0.3375, 1e-12);
+  EXPECT_NEAR(F[F.size() - 2].arc_m - F[F.size() - 3].arc_m, 0.225, 1e-12);
+  for (size_t k = 1; k < F.size(); ++k) EXPECT_NE(F[k].foot, F[k - 1].foot) << k;
+
+  // The inner segments are laid out as mid-stride.
+  const FootstepPlan mid = PlanFootsteps(
+      path, Request({{0.0, 0.7, 0.1, 0.0}, {2.0, 0.6, 0.1, 0.0}, {3.5, 0.45, 0.25, 0.0}}, false, WalkEnd::kMidStride));
+  const FootstepPlan standing = PlanFootsteps(
+      path, Request({{0.0, 0.7, 0.1, 0.0}, {2.0, 0.6, 0.1, 0.0}, {3.5, 0.45, 0.25, 0.0}}, false, WalkEnd::kStanding));
+  std::vector<double> mid_arcs, standing_arcs;
+  for (const Footprint& f : mid.footprints)
+    if (f.segment == 1) mid_arcs.push_back(f.arc_m);
+  for (const Footprint& f : standing.footprints)
+    if (f.segment == 1) standing_arcs.push_back(f.arc_m);
+  EXPECT_EQ(mid_arcs, standing_arcs);
+
+  // A path too short for the ramps still starts and stops standing.
+  const FootstepPlan one = PlanFootsteps(Straight(0.6), Request({{0.0, 0.7, 0.1, 0.0}}, false, WalkEnd::kStanding));
+  // One step of 1.2 m would be beyond the limits; two, half a step each: 0.3 m, then 0.3 m to the end.
+  ASSERT_EQ(one.footprints.size(), 5u);
+  EXPECT_NEAR(one.footprints[2].arc_m, 0.3, 1e-12);
+  EXPECT_NEAR(one.footprints[3].arc_m, 0.6, 1e-12);
+  EXPECT_NEAR(one.footprints[4].arc_m, 0.6, 1e-12);
 }
 
 }  // namespace

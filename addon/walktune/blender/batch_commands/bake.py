@@ -1,5 +1,6 @@
-"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json]``: walks the rig along the
-path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
+"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--start/--end
+standing|mid-stride] [--hold-start N] [--hold-end N]``: walks the rig along the path curve with
+walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
 
 Without --segments the segments stored on the curve are used; with it, the file's segments replace
 the curve's, so the saved scene shows (and re-bakes) what was baked. Without --library the shipped
@@ -26,6 +27,14 @@ def add_arguments(parser):
     parser.add_argument("--push-to-nla", action="store_true", help="put the baked Action on an NLA track")
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible steps (with a warning) instead of failing on them")
+    parser.add_argument("--start", choices=("standing", "mid-stride"), default="standing",
+                        help="standing: start with both feet side by side (default); mid-stride: already walking")
+    parser.add_argument("--end", choices=("standing", "mid-stride"), default="standing",
+                        help="standing: stop with both feet side by side (default); mid-stride: still walking")
+    parser.add_argument("--hold-start", type=int, default=0, metavar="N",
+                        help="frames of the standing pose before the walk (needs --start standing)")
+    parser.add_argument("--hold-end", type=int, default=0, metavar="N",
+                        help="frames of the standing pose after the walk (needs --end standing)")
     parser.add_argument("--save", metavar="OUT.blend", help="save the scene to this .blend file afterwards")
 
 
@@ -44,6 +53,15 @@ def check_arguments(args):
             load_library(args.library)
         except (FormatError, OSError) as exc:
             raise ArgumentError("walktune batch bake: --library: %s" % exc) from None
+    from ...path_walk import MAX_HOLD_FRAMES
+
+    for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
+        if not 0 <= value <= MAX_HOLD_FRAMES:
+            raise ArgumentError("walktune batch bake: %s must be a whole number of frames in [0, %d] (got %d)"
+                                % (option, MAX_HOLD_FRAMES, value))
+        if value > 0 and end != "standing":
+            raise ArgumentError("walktune batch bake: %s holds the standing pose; it needs %s standing (got %s)"
+                                % (option, option.replace("hold-", ""), end))
     check_save("bake", args.save)
 
 
@@ -94,6 +112,9 @@ def run(args):
     settings.frame_start = args.frame_start
     settings.push_to_nla = args.push_to_nla
     settings.clamp = args.clamp
+    settings.start_mode = args.start.upper().replace("-", "_")
+    settings.end_mode = args.end.upper().replace("-", "_")
+    settings.hold_start, settings.hold_end = args.hold_start, args.hold_end
     library = os.path.abspath(args.library) if args.library else ""
     if not library:
         settings.library = 'DEFAULT'

@@ -28,8 +28,14 @@ struct StepLimits {
   double max_rise_per_step = 0.3;  // Ground height change between successive footprints.
 };
 
+// How a walk begins or ends. kStanding: both feet side by side on the path's end, reached through
+// shorter steps (half, then three quarters of the segment's step). kMidStride: the walk is cut out of a
+// steady gait (one foot in late stance), for loops and cuts.
+enum class WalkEnd { kStanding, kMidStride };
+
 struct FootstepRequest {
   std::vector<StepSegment> segments;
+  WalkEnd start = WalkEnd::kStanding, end = WalkEnd::kStanding;
   double leg_length_m = 0.0;
   // Lateral distance between the left and right footprints, per segment (empty: one value for all,
   // step_width_m).
@@ -58,8 +64,8 @@ struct SegmentPlan {
   int index = 0;
   double start_m = 0.0, end_m = 0.0;
   double requested_step_length_m = 0.0;
-  double step_length_m = 0.0;  // What fits a whole number of steps.
-  int step_count = 0;
+  double step_length_m = 0.0;  // What fits a whole number of steps (the full ones, next to a standing end).
+  int step_count = 0;          // Footprints laid in the segment (a standing pair counts once).
   double stretch = 1.0;        // step_length_m / requested_step_length_m.
   double step_height_m = 0.0;
   double rise_m = 0.0;
@@ -70,8 +76,11 @@ struct SegmentPlan {
 struct FootstepPlan {
   // Footprint 0 is the trailing (right) foot before the path's start; footprint 1 (left) is the first
   // one on the path; they alternate from there. The walk runs from the contact of footprint 1 to the
-  // contact of the last one.
+  // contact of the last one. A standing start puts footprints 0 and 1 side by side at the path's start;
+  // a standing end puts the last two side by side at its end (the trailing foot closes beside the
+  // leading one).
   std::vector<Footprint> footprints;
+  WalkEnd start = WalkEnd::kMidStride, end = WalkEnd::kMidStride;
   std::vector<SegmentPlan> segments;
   std::vector<std::string> warnings;
   // Requested swing clearance of the swing that lands on footprint k (k >= 2): the larger step height

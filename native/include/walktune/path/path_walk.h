@@ -23,6 +23,11 @@ struct PathWalkOptions {
   double step_seconds = 0.0;
   bool clamp = false;  // Clamp infeasible segments with a warning instead of failing.
   StepLimits limits;
+  // Standing ends start from (and stop in) the gait's standing pose: both feet side by side, the
+  // pelvis over their midpoint, every joint at rest. Mid-stride ends cut the walk out of a steady gait.
+  WalkEnd start = WalkEnd::kStanding, end = WalkEnd::kStanding;
+  // Frames of the standing pose before the walk's first frame and after its last (standing ends only).
+  int hold_start_frames = 0, hold_end_frames = 0;
   std::string source = "path walk";
 };
 
