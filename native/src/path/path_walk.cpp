@@ -73,16 +73,27 @@ double CycleMean(const ChannelCurves& c, int channel) {
 // of each contact at its time. Mid-stride walks keep the straight lines between contacts (so a cut
 // walk stays what it was); a walk with a standing end gets a monotone cubic (Fritsch-Carlson) with
 // zero speed at that end, so the body accelerates from rest and comes to rest without a speed jump
-// at the start or stop steps.
+// at the start or stop steps. Its first (last) step is a quartic instead, with zero acceleration at
+// the rest end too (the far end keeps the cubic's position and speed).
 struct BodyProgress {
   std::vector<double> t, arc, slope;  // Per contact 1 .. M - 1.
-  bool cubic = false;
+  bool cubic = false, rest_start = false, rest_end = false;
 
   double At(double time, int step, double u) const {
     const size_t a = size_t(step - 1), b = size_t(step);
     if (!cubic) return arc[a] + (arc[b] - arc[a]) * u;
     const double h = t[b] - t[a];
     const double s = std::clamp((time - t[a]) / h, 0.0, 1.0);
+    const bool from_rest = rest_start && a == 0, to_rest = rest_end && b + 1 == t.size();
+    const double span = arc[b] - arc[a];
+    if (from_rest && to_rest) return arc[a] + span * s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+    // p(v) = c3 v^3 + c4 v^4 from the rest end: p(1) = span, p'(1) = the far end's speed.
+    auto from_end = [&](double v, double far_speed) {
+      const double c4 = far_speed - 3.0 * span, c3 = 4.0 * span - far_speed;
+      return v * v * v * (c3 + c4 * v);
+    };
+    if (from_rest) return arc[a] + from_end(s, slope[b] * h);
+    if (to_rest) return arc[b] - from_end(1.0 - s, slope[a] * h);
     return procedure_internal::Hermite(arc[a], arc[b], slope[a] * h, slope[b] * h, s);
   }
 };
@@ -92,6 +103,8 @@ BodyProgress BuildBodyProgress(const std::vector<Footprint>& F, const std::vecto
   BodyProgress p;
   const int M = int(F.size());
   p.cubic = rest_start || rest_end;
+  p.rest_start = rest_start;
+  p.rest_end = rest_end;
   for (int j = 1; j < M; ++j) {
     p.t.push_back(contact_time[size_t(j)]);
     p.arc.push_back(0.5 * (F[size_t(j - 1)].arc_m + F[size_t(j)].arc_m));
