@@ -29,10 +29,27 @@ constexpr double kEnvelopeEndBlend = 0.08;
 // Clearance kept between the swing foot's sole and the ground it passes over, metres.
 constexpr double kGroundMargin = 0.01;
 constexpr double kExact = 1e-7;  // "Exactly on the footprint", metres (rounding only).
+// Half-width of the smooth floor that keeps a lifting toe above the ground, in leg lengths (about 2 cm):
+// where the swing foot's own lift takes over from the floor the ankle's vertical speed changes over
+// this much height instead of in one frame.
+constexpr double kToeFloorSoftness = 0.025;
+// Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
+// lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
+constexpr double kToeFloorSoftLift = 0.1;
 
 double Smoothstep(double u) {
   u = std::clamp(u, 0.0, 1.0);
   return u * u * (3.0 - 2.0 * u);
+}
+
+// Smooth maximum of a height and a floor: the floor itself while it binds by more than `width`, the
+// height once it is more than `width` above, and a parabola between (never below either; C1). A
+// zero width is the hard maximum.
+double SoftFloor(double height, double floor, double width) {
+  const double x = height - floor;
+  if (x <= -width) return floor;
+  if (x >= width) return height;
+  return floor + (x + width) * (x + width) / (4.0 * width);
 }
 
 // Time warp of a step next to a standing end (u in [0, 1]): the gait's phase starts (or stops) with
@@ -464,6 +481,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       double pitch = curves.Left(kChFootPitch, own) * kDeg * (weight < 1.0 ? weight : 1.0);
       if (first_stance) pitch = std::min(pitch, 0.0);
       if (last_stance) pitch = std::max(pitch, 0.0);
+      // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
+      // onset, kRollOnsetRad): the heel starts to rise with zero speed instead of at the full roll
+      // rate. Applied to the pitch itself, so the rolling foot stays rigid and its toe exact.
+      if (foot[s].has_toe && pitch < 0.0) pitch *= Smoothstep(-pitch / procedure_internal::kRollOnsetRad);
       const Footprint& base = F[size_t(from)];
       Eigen::Vector3d ankle;
       double heading = base.heading_rad;
@@ -489,7 +510,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       f.toe[s] = f.foot[s] * AxisAngle(toe, X);
       if (g.has_toe) {
         // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
-        // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor.
+        // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor, exact
+        // in stance and softened once the foot has lifted (SoftFloor).
         if (pitch < 0.0) {
           Eigen::Vector3d shift = turn * (g.toe_offset - AxisAngle(pitch, X) * g.toe_offset);
           shift.z() = 0.0;
@@ -497,7 +519,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         }
         const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
         const double floor = GroundHeight(path, walk.plan.segments, path.Project(ball.head<2>())) + g.toe_height;
-        if (ball.z() < floor) ankle.z() += floor - ball.z();
+        const double width = kToeFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
+        ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
       }
       f.ankle[s] = ankle;
       if (weight < 1.0) {
