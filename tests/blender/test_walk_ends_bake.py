@@ -1,0 +1,109 @@
+"""A walk that starts from standing and stops standing, baked through the Path Walk panel's settings
+(start_mode, end_mode, hold_start, hold_end) onto a BVH-imported armature and the Rigify metarig:
+walktune.walk_checks.measure_ends on the EVALUATED bone heads of the first and last frames (feet planted
+side by side on their footprints, pelvis over their midpoint, every bone at rest), the holds standing
+still, and mid-stride ends left as they were."""
+
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+import support
+from walktune import walk_checks
+from walktune.blender import rig_skeleton, walk_props
+
+CMU_LIKE = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
+
+
+def _path(rig, length_legs=5.0):
+    """A straight Poly curve on the ground under the rig's rest feet, with two segments."""
+    skeleton = rig_skeleton.rig_clip(rig)
+    rest = skeleton.clip.model_positions()[0]
+    matrix = np.array(rig.matrix_world)
+    world = rest @ matrix[:3, :3].T + matrix[:3, 3]
+    pelvis, ground = world[skeleton.roles["pelvis"]], float(world[:, 2].min())
+    from walktune.native import _native
+
+    leg = float(_native.leg_length(skeleton.clip)) * float(np.linalg.norm(matrix[:3, 0]))
+    curve = bpy.data.curves.new("path", 'CURVE')
+    curve.dimensions = '3D'
+    spline = curve.splines.new('POLY')
+    spline.points.add(1)
+    spline.points[0].co = (pelvis[0], pelvis[1], ground, 1.0)
+    spline.points[1].co = (pelvis[0], pelvis[1] + length_legs * leg, ground, 1.0)
+    path = bpy.data.objects.new("path", curve)
+    bpy.context.scene.collection.objects.link(path)
+    walk_props.set_segments(path, [
+        {"start_m": 0.0, "step_length_m": 0.8 * leg, "step_height_m": 0.12 * leg, "rise_m": 0.0},
+        {"start_m": 2.5 * leg, "step_length_m": 0.6 * leg, "step_height_m": 0.2 * leg, "rise_m": 0.0}])
+    return path
+
+
+def _metarig():
+    bpy.ops.preferences.addon_enable(module="rigify")
+    bpy.ops.object.armature_human_metarig_add()
+    return bpy.context.active_object
+
+
+def _bvh_rig():
+    return support.walktune_import(CMU_LIKE)
+
+
+def _bake(rig, start="STANDING", end="STANDING", hold_start=0, hold_end=0):
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = 30, 1.0
+    path = _path(rig)
+    settings = scene.walktune_path_walk
+    settings.rig, settings.path = rig, path
+    settings.start_mode, settings.end_mode = start, end
+    settings.hold_start, settings.hold_end = hold_start, hold_end
+    assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
+    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
+    assert result["frame_count"] == bake["frame_count"]
+    skeleton = rig_skeleton.rig_clip(rig)
+    frames = [bake["frame_start"] + f for f in range(bake["frame_count"])]
+    world = support.world_heads([rig], frames, skeleton.bone_names)[rig.name]
+    inverse = np.array(rig.matrix_world.inverted())
+    local = world @ inverse[:3, :3].T + inverse[:3, 3]
+    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
+    metrics = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
+    return metrics, result, world
+
+
+@pytest.mark.parametrize("make_rig", [_bvh_rig, _metarig], ids=["bvh_armature", "rigify_metarig"])
+def test_a_baked_walk_starts_and_stops_standing(make_rig):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rig = make_rig()
+    metrics, result, _ = _bake(rig)
+    for name in ("start", "end"):
+        m = metrics[name]
+        print("%s %s: planted %.2f mm, arc gap %.2f mm, pelvis offset %.2f mm, fastest bone %.4f m/s"
+              % (rig.name, name, 1000 * m["planted_m"], 1000 * m["arc_gap_m"], 1000 * m["pelvis_offset_m"],
+                 m["joint_speed_m_s"]))
+    assert walk_checks.end_failures(metrics) == []
+    assert result["start"] == result["end"] == "standing"
+
+
+def test_holds_stand_still_before_and_after_the_walk():
+    bpy.ops.wm.read_homefile(use_empty=True)
+    _, plain, plain_world = _bake(_bvh_rig())
+    bpy.ops.wm.read_homefile(use_empty=True)
+    metrics, result, world = _bake(_bvh_rig(), hold_start=6, hold_end=4)
+    assert walk_checks.end_failures(metrics) == []
+    assert result["frame_count"] == plain["frame_count"] + 10
+    assert result["footsteps"][1]["contact_frame"] == 6
+    # Every bone where it is on the walk's first (last) frame, and the walk itself unchanged.
+    assert np.abs(world[:7] - world[6]).max() < 1e-5
+    assert np.abs(world[-5:] - world[-5]).max() < 1e-5
+    assert np.abs(world[6:-4] - plain_world).max() < 1e-5
+
+
+def test_a_mid_stride_bake_is_cut_out_of_the_gait():
+    bpy.ops.wm.read_homefile(use_empty=True)
+    metrics, result, _ = _bake(_bvh_rig(), start="MID_STRIDE", end="MID_STRIDE")
+    assert result["start"] == result["end"] == "mid-stride"
+    failing = walk_checks.end_failures(metrics)
+    assert any(line.startswith("start") for line in failing) and any(line.startswith("end") for line in failing)
+    assert result["footsteps"][0]["arc_m"] < result["footsteps"][1]["arc_m"]
