@@ -107,3 +107,26 @@ def test_a_mid_stride_bake_is_cut_out_of_the_gait():
     failing = walk_checks.end_failures(metrics)
     assert any(line.startswith("start") for line in failing) and any(line.startswith("end") for line in failing)
     assert result["footsteps"][0]["arc_m"] < result["footsteps"][1]["arc_m"]
+
+
+def test_batch_bake_start_stop_options(tmp_path, capsys):
+    from walktune.blender import batch_commands
+
+    for argv, message in ((["--start", "run"], "argument --start: invalid choice: 'run'"),
+                          (["--hold-start", "-1"], "--hold-start must be a whole number of frames"),
+                          (["--hold-end", "2", "--end", "mid-stride"], "--hold-end holds the standing pose")):
+        status = batch_commands.run(["bake", "--rig", "r", "--path", "p", *argv])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert status == 2 and err and message in err[-1] and err[-1].startswith("walktune batch"), (argv, err)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rig = _bvh_rig()
+    _path(rig)
+    out = tmp_path / "baked.blend"
+    status = batch_commands.run(["bake", "--rig", rig.name, "--path", "path", "--end", "mid-stride",
+                                 "--hold-start", "3", "--save", str(out)])
+    assert status == 0, capsys.readouterr().err
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    settings = bpy.context.scene.walktune_path_walk
+    assert (settings.start_mode, settings.end_mode, settings.hold_start) == ('STANDING', 'MID_STRIDE', 3)
+    result = walk_props.stored_plan(bpy.data.objects["path"])
+    assert result["end"] == "mid-stride" and result["footsteps"][1]["contact_frame"] == 3

@@ -5,7 +5,8 @@ process, as a pipeline would), and the baked rig's EVALUATED bone heads are read
 frame, through the rig's matrix_world. walktune.walk_checks measures them against the footprints the
 bake stored on the path: every planted ankle and toe within 1 cm of its footprint, stance slide at most
 5 mm, every swing clearing its segment's step height to within 1 cm, no ankle or toe more than 1 cm
-through the ground or a stair. The same on armatures of subjects the default library was not tuned on:
+through the ground or a stair; each walk starts and stops standing (walk_checks.measure_ends on every
+bone). The same on armatures of subjects the default library was not tuned on:
 the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent).
 """
 
@@ -135,6 +136,21 @@ def _assert_over_obstacles(obstacles, joints, metrics):
                     "%s %s goes %.3f m into %s" % (foot, joint, hi[2] - sole.min(), box["name"]))
 
 
+def _assert_standing_ends(rig_name, path_name):
+    # The open baked scene starts and stops standing: measure_ends on every evaluated bone head.
+    rig, path = bpy.data.objects[rig_name], bpy.data.objects[path_name]
+    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
+    skeleton = rig_skeleton.rig_clip(rig)
+    frames = [bake["frame_start"] + f for f in range(result["frame_count"])]
+    world = support.world_heads([rig], frames, skeleton.bone_names)[rig.name]
+    inverse = np.array(rig.matrix_world.inverted())
+    local = world @ inverse[:3, :3].T + inverse[:3, 3]
+    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
+    ends = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
+    problems = walk_checks.end_failures(ends)
+    assert problems == [], "%s:\n  %s" % (path_name, "\n  ".join(problems))
+
+
 @pytest.mark.parametrize("name", SCENES)
 def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, tmp_path):
     folder, manifest = scenes
@@ -144,6 +160,7 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     metrics, result, joints, bake = measure_baked(baked, entry["rig"], entry["path"])
     _assert_accepted(name, metrics, result)
     _assert_over_obstacles(entry["obstacles"], joints, metrics)
+    _assert_standing_ends(entry["rig"], entry["path"])
     # Each swing is held to at least its own segment's step height (the larger one where it crosses
     # into a segment that asks for more).
     heights = {s["index"]: s["step_height_m"] for s in result["segments"]}

@@ -334,7 +334,9 @@ else:
         assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
         plan = walk_props.stored_plan(path)
         assert plan["rig"] == rig.name and walk_props.plan_is_current(path, plan)
-        assert [s["step_count"] for s in plan["segments"]] == [3, 2]
+        # Standing ends (the default): 2.04 m = 0.5 + 0.75 + 1 steps + half a step -> 2.75 of 0.742 m (4
+        # footprints with the standing one); 1.6 m = half a step + 0.75 + 0.5 -> 1.75 of 0.914 m.
+        assert [s["step_count"] for s in plan["segments"]] == [4, 3]
         lines = footprint_draw._lines_for(bpy.context.scene)
         assert set(lines) == {footprint_draw._COLORS["L"], footprint_draw._COLORS["R"]}
         assert sum(len(v) for v in lines.values()) == 8 * len(plan["footsteps"])
@@ -587,7 +589,7 @@ else:
         at = items.index(("prop", "show_footprints"))
         assert items.index(("operator", "walktune.walk_bake")) < at
         assert items[at - 1][0] == "label" and items[at - 1][1].endswith(" footprints")
-        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps, 0.680 m")
+        assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 4 steps, 0.742 m")
 
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)

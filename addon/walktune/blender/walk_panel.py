@@ -236,17 +236,13 @@ def draw_path_walk(layout, context):
     col.prop(settings, "frame_start")
     col.prop(settings, "push_to_nla")
     col.prop(settings, "clamp", text="Clamp Overlong Steps")
-    col = layout.column(align=True)
-    row = col.row(align=True)
-    row.prop(settings, "start_mode")
-    row.prop(settings, "end_mode")
-    row = col.row(align=True)
-    sub = row.row(align=True)
-    sub.enabled = settings.start_mode == 'STANDING'
-    sub.prop(settings, "hold_start")
-    sub = row.row(align=True)
-    sub.enabled = settings.end_mode == 'STANDING'
-    sub.prop(settings, "hold_end")
+    # Each end with its hold, which only a standing end has.
+    for mode, hold in (("start_mode", "hold_start"), ("end_mode", "hold_end")):
+        col = layout.column(align=True)
+        col.prop(settings, mode)
+        row = col.row(align=True)
+        row.enabled = getattr(settings, mode) == 'STANDING'
+        row.prop(settings, hold)
 
     # The buttons stay in place when something is missing; the hint beside that field says what.
     ready = settings.rig is not None and path is not None and len(path.walktune_segments) > 0
