@@ -438,7 +438,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   std::vector<std::array<int, 2>> swing_frames(size_t(M), {frame_count, -1});
   const BodyProgress body = BuildBodyProgress(F, contact_time, rest_start, rest_end);
   // The gait weight: 0 in the standing pose, 1 in the full gait; it eases in over the first two steps
-  // of a standing start and out over the last two of a standing end.
+  // of a standing start and out over the last two of a standing end (the quintic smoothstep: no speed
+  // and no acceleration at rest).
   const double ease_in_until = contact_time[size_t(std::min(3, M - 1))];
   const double ease_out_from = contact_time[size_t(std::max(1, M - 3))];
   double left[2][kChannelCount], centre[kChannelCount];
@@ -454,8 +455,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     const double u = EaseStep(std::clamp((t - contact_time[size_t(step)]) / T, 0.0, 1.0), rest_start && step == 1,
                               rest_end && step == step_count);
     double weight = 1.0;
-    if (rest_start) weight *= Smoothstep(t / ease_in_until);
-    if (rest_end) weight *= Smoothstep((total - t) / (total - ease_out_from));
+    if (rest_start) weight *= EaseStep(std::clamp(t / ease_in_until, 0.0, 1.0), true, true);
+    if (rest_end) weight *= EaseStep(std::clamp((total - t) / (total - ease_out_from), 0.0, 1.0), true, true);
     const double phase = 0.5 * (step - 1) + 0.5 * u;
     const double blend = Smoothstep(u);
     const std::vector<double>& qa = contact_params[size_t(step)];
