@@ -1,5 +1,6 @@
 """A walk that starts from standing and stops standing, baked through the Path Walk panel's settings
-(start_mode, end_mode, hold_start, hold_end) onto a BVH-imported armature and the Rigify metarig:
+(start_mode, end_mode, hold_start, hold_end) onto a BVH-imported armature, the Rigify metarig and a
+Rigify-generated rig:
 walktune.walk_checks.measure_ends on the EVALUATED bone heads of the first and last frames (feet planted
 side by side on their footprints, pelvis over their midpoint, every bone at rest), the holds standing
 still, and mid-stride ends left as they were."""
@@ -10,6 +11,7 @@ import bpy
 import numpy as np
 import pytest
 
+import rigify_fixture
 import support
 from walktune import walk_checks
 from walktune.blender import rig_skeleton, walk_props
@@ -51,6 +53,10 @@ def _bvh_rig():
     return support.walktune_import(CMU_LIKE)
 
 
+def _rigify_generated(tmp_path_factory):
+    return rigify_fixture.generated_rig(tmp_path_factory.getbasetemp())[0]
+
+
 def _bake(rig, start="STANDING", end="STANDING", hold_start=0, hold_end=0):
     scene = bpy.context.scene
     scene.render.fps, scene.render.fps_base = 30, 1.0
@@ -72,10 +78,11 @@ def _bake(rig, start="STANDING", end="STANDING", hold_start=0, hold_end=0):
     return metrics, result, world
 
 
-@pytest.mark.parametrize("make_rig", [_bvh_rig, _metarig], ids=["bvh_armature", "rigify_metarig"])
-def test_a_baked_walk_starts_and_stops_standing(make_rig):
+@pytest.mark.parametrize("make_rig", [lambda _: _bvh_rig(), lambda _: _metarig(), _rigify_generated],
+                         ids=["bvh_armature", "rigify_metarig", "rigify_generated"])
+def test_a_baked_walk_starts_and_stops_standing(make_rig, tmp_path_factory):
     bpy.ops.wm.read_homefile(use_empty=True)
-    rig = make_rig()
+    rig = make_rig(tmp_path_factory)
     metrics, result, _ = _bake(rig)
     for name in ("start", "end"):
         m = metrics[name]
