@@ -479,7 +479,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // roll onto its toes (it will not push off again).
       const bool first_stance = rest_start && !swinging && from == 1;
       const bool last_stance = rest_end && !swinging && from + 2 >= M;
-      double pitch = curves.Left(kChFootPitch, own) * kDeg * (weight < 1.0 ? weight : 1.0);
+      double pitch = curves.Left(kChFootPitch, own) * kDeg * weight;
       if (first_stance) pitch = std::min(pitch, 0.0);
       if (last_stance) pitch = std::max(pitch, 0.0);
       // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
@@ -507,7 +507,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       }
       const Eigen::Quaterniond turn = AxisAngle(heading, Z);
       f.foot[s] = turn * AxisAngle(pitch, X);
-      const double toe = last_stance ? 0.0 : curves.Left(kChToePitch, own) * kDeg * (weight < 1.0 ? weight : 1.0);
+      const double toe = last_stance ? 0.0 : curves.Left(kChToePitch, own) * kDeg * weight;
       f.toe[s] = f.foot[s] * AxisAngle(toe, X);
       if (g.has_toe) {
         // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
