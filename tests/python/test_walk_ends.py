@@ -167,7 +167,7 @@ def test_holds_add_standing_frames(clip):
     ({"hold_start": -1}, "path: hold_start must be a whole number of frames in [0, 100000], found -1"),
     ({"hold_end": 2.5}, "path: hold_end must be a whole number of frames"),
     ({"hold_end": True}, "path: hold_end must be a whole number of frames"),
-    ({"hold_start": 3, "start": "mid-stride"}, "path: hold_start holds the standing pose; it needs start="),
+    ({"hold_start": 3, "start": "mid-stride"}, "path: hold_start holds the standing pose; start must be standing, not 'mid-stride'"),
 ])
 def test_bad_start_and_stop_options_name_the_field(clip, kwargs, message):
     from walktune import path_walk

@@ -88,12 +88,9 @@ def run(args):
     if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
         raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
     for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
-        if not 0 <= value <= path_walk.MAX_HOLD_FRAMES:
-            raise CliError("%s: must be a whole number of frames in [0, %d] (got %d)"
-                           % (option, path_walk.MAX_HOLD_FRAMES, value))
-        if value > 0 and end != "standing":
-            raise CliError("%s: holds the standing pose; it needs %s standing (got %s)"
-                           % (option, option.replace("hold-", ""), end))
+        problem = path_walk.hold_problem(value, end, option.replace("hold-", ""))
+        if problem:
+            raise CliError("%s: %s" % (option, problem))
     _check_output("-o", args.output)
     if args.footsteps_json:
         _check_output("--footsteps-json", args.footsteps_json)

@@ -13,12 +13,13 @@ space). The path's own height is the ground; a segment's ``rise_m`` raises the g
 from .errors import PathWalkError
 from .ground import ground_height
 from .segments import path_from_json, segments_from_json, segments_to_json
-from .synthesis import MAX_HOLD_FRAMES, WALK_ENDS, plan, resolve_library, walk
+from .synthesis import MAX_HOLD_FRAMES, WALK_ENDS, hold_problem, plan, resolve_library, walk
 
 __all__ = [
     "MAX_HOLD_FRAMES",
     "PathWalkError",
     "ground_height",
+    "hold_problem",
     "path_from_json",
     "plan",
     "resolve_library",

@@ -69,13 +69,21 @@ def _walk_end(value, field, source):
     return value
 
 
-def _hold(value, field, end, source):
+def hold_problem(value, end, end_name):
+    """What is wrong with `value` as the hold at a walk's end whose mode is `end` ("standing" /
+    "mid-stride") and is called `end_name` where it was given, as a phrase to follow the hold's field or
+    option name; None when it is a valid hold."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= MAX_HOLD_FRAMES:
-        raise PathWalkError("%s: %s must be a whole number of frames in [0, %d], found %r"
-                            % (source, field, MAX_HOLD_FRAMES, value))
+        return "must be a whole number of frames in [0, %d], found %r" % (MAX_HOLD_FRAMES, value)
     if value > 0 and end != "standing":
-        raise PathWalkError("%s: %s holds the standing pose; it needs %s=\"standing\" (found %r)"
-                            % (source, field, "start" if field == "hold_start" else "end", end))
+        return "holds the standing pose; %s must be standing, not %r" % (end_name, end)
+    return None
+
+
+def _hold(value, field, end, source):
+    problem = hold_problem(value, end, field.replace("hold_", ""))
+    if problem:
+        raise PathWalkError("%s: %s %s" % (source, field, problem))
     return int(value)
 
 

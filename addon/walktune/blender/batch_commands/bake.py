@@ -53,15 +53,12 @@ def check_arguments(args):
             load_library(args.library)
         except (FormatError, OSError) as exc:
             raise ArgumentError("walktune batch bake: --library: %s" % exc) from None
-    from ...path_walk import MAX_HOLD_FRAMES
+    from ...path_walk import hold_problem
 
     for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
-        if not 0 <= value <= MAX_HOLD_FRAMES:
-            raise ArgumentError("walktune batch bake: %s must be a whole number of frames in [0, %d] (got %d)"
-                                % (option, MAX_HOLD_FRAMES, value))
-        if value > 0 and end != "standing":
-            raise ArgumentError("walktune batch bake: %s holds the standing pose; it needs %s standing (got %s)"
-                                % (option, option.replace("hold-", ""), end))
+        problem = hold_problem(value, end, option.replace("hold-", ""))
+        if problem:
+            raise ArgumentError("walktune batch bake: %s %s" % (option, problem))
     check_save("bake", args.save)
 
 
