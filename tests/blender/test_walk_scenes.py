@@ -5,10 +5,11 @@ process, as a pipeline would), and the baked rig's EVALUATED bone heads are read
 frame, through the rig's matrix_world. walktune.walk_checks measures them against the footprints the
 bake stored on the path: every planted ankle and toe within 1 cm of its footprint, stance slide at most
 5 mm, every swing clearing its segment's step height to within 1 cm, no ankle or toe more than 1 cm
-through the ground or a stair. The same on armatures of subjects the default library was not tuned on:
-the fixture skeletons, and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent);
-and on a Rigify metarig and a Rigify-generated rig in every scene walktune's BVH import walks. No foot
-goes into the corridor's walls or the room's furniture.
+through the ground or a stair; each walk starts and stops standing (walk_checks.measure_ends on every
+bone). The same on armatures of subjects the default library was not tuned on: the fixture skeletons,
+and a shared CMU clip of subject 03 (skipped when ../shared/mocap is absent); and on a Rigify metarig
+and a Rigify-generated rig in every scene walktune's BVH import walks. No foot goes into the corridor's
+walls or the room's furniture.
 
 Each walk's smoothness figure (walk_checks.measure_smoothness: peak joint accelerations against the
 CMU walks in ../shared/mocap/ nearest its speed, velocity jumps at segment boundaries, start and stop)
@@ -238,6 +239,21 @@ def _print_keep_out(name, entry, joints, metrics):
                                                for box, foot, joint, depth in into) or "no foot goes in"))
 
 
+def _assert_standing_ends(rig_name, path_name):
+    # The open baked scene starts and stops standing: measure_ends on every evaluated bone head.
+    rig, path = bpy.data.objects[rig_name], bpy.data.objects[path_name]
+    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
+    skeleton = rig_skeleton.rig_clip(rig)
+    frames = [bake["frame_start"] + f for f in range(result["frame_count"])]
+    world = support.world_heads([rig], frames, skeleton.bone_names)[rig.name]
+    inverse = np.array(rig.matrix_world.inverted())
+    local = world @ inverse[:3, :3].T + inverse[:3, 3]
+    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
+    ends = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
+    problems = walk_checks.end_failures(ends)
+    assert problems == [], "%s:\n  %s" % (path_name, "\n  ".join(problems))
+
+
 @pytest.mark.parametrize("name", SCENES)
 def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, tmp_path):
     folder, manifest = scenes
@@ -249,6 +265,7 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     _assert_smoothness_consistent(name, smoothness, result, bake)
     _assert_over_obstacles(entry["obstacles"] + _fixed_geometry(entry), joints, metrics)
     _print_keep_out(name, entry, joints, metrics)
+    _assert_standing_ends(entry["rig"], entry["path"])
     # Each swing is held to at least its own segment's step height (the larger one where it crosses
     # into a segment that asks for more).
     heights = {s["index"]: s["step_height_m"] for s in result["segments"]}

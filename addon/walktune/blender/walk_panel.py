@@ -236,6 +236,13 @@ def draw_path_walk(layout, context):
     col.prop(settings, "frame_start")
     col.prop(settings, "push_to_nla")
     col.prop(settings, "clamp", text="Clamp Overlong Steps")
+    # Each end with its hold, which only a standing end has.
+    for mode, hold in (("start_mode", "hold_start"), ("end_mode", "hold_end")):
+        col = layout.column(align=True)
+        col.prop(settings, mode)
+        row = col.row(align=True)
+        row.enabled = getattr(settings, mode) == 'STANDING'
+        row.prop(settings, hold)
 
     # The buttons stay in place when something is missing; the hint beside that field says what.
     ready = settings.rig is not None and path is not None and len(path.walktune_segments) > 0
