@@ -28,6 +28,7 @@ the arrays is frame i of the walk clip. bpy-free.
 import numpy as np
 
 __all__ = ["WalkCheckError", "measure", "failures", "FEET", "JOINTS", "TOLERANCES"]
+__all__ += ["measure_footprints", "footprint_failures"]
 
 FEET = ("L", "R")
 JOINTS = ("ankle", "toe")
@@ -276,4 +277,157 @@ def failures(metrics, tolerances=None):
         out.append("joint %.4f m through the ground (limit %g; %s)"
                    % (metrics["ground_penetration_m"], limits["penetration_m"],
                       where(metrics["penetration_worst"])))
+    return out
+
+
+# --- Footprints of a turning walk: heading change per step, soles apart -----------------------------
+#
+# measure_footprints(result) reads only the plan (a plan() or walk() result, or the plan a bake
+# stored): each footprint's position (the ground point under the ankle) and heading, and the sole
+# rectangles of result["sole_m"] (per foot: heel_m behind the ankle, front_m ahead of it, beyond the
+# toes, half_width_m to each side). The turn limit (result["max_turn_deg"]) applies to successive
+# footprints, left to right; the same foot's change from one of its footprints to its next is
+# reported too (up to twice the limit).
+
+
+def _heading_rad(step, index):
+    value = step.get("heading_rad")
+    if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value):
+        raise WalkCheckError("result['footsteps'][%d]['heading_rad']: expected a number, got %r" % (index, value))
+    return float(value)
+
+
+def _wrapped(angle):
+    """angle wrapped into (-pi, pi]."""
+    return float(-((-angle + np.pi) % (2.0 * np.pi) - np.pi))
+
+
+def _soles(result, sole):
+    source = sole if sole is not None else result.get("sole_m")
+    where = "sole" if sole is not None else "result['sole_m']"
+    if not isinstance(source, dict):
+        raise WalkCheckError("%s: expected {'L': {'heel_m', 'front_m', 'half_width_m'}, 'R': {...}}, got %r"
+                             % (where, source))
+    out = {}
+    for foot in FEET:
+        per_foot = source.get(foot)
+        if not isinstance(per_foot, dict):
+            raise WalkCheckError("%s[%r]: missing or not a dict" % (where, foot))
+        values = []
+        for key in ("heel_m", "front_m", "half_width_m"):
+            value = per_foot.get(key)
+            if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value < 0:
+                raise WalkCheckError("%s[%r][%r]: expected a length >= 0 in metres, got %r"
+                                     % (where, foot, key, value))
+            values.append(float(value))
+        out[foot] = values
+    return out
+
+
+def _sole_corners(position, heading, sole):
+    heel, front, half = sole
+    forward = np.array([-np.sin(heading), np.cos(heading)])
+    left = np.array([-np.cos(heading), -np.sin(heading)])
+    p = np.asarray(position[:2], dtype=float)
+    return np.array([p - heel * forward + half * left, p + front * forward + half * left,
+                     p + front * forward - half * left, p - heel * forward - half * left])
+
+
+def _overlap_depth(a, b):
+    """How far two convex polygons overlap: the smallest overlap of their projections on the edge
+    normals of either (0 when an axis separates them)."""
+    depth = np.inf
+    for poly in (a, b):
+        for i in range(len(poly)):
+            edge = poly[(i + 1) % len(poly)] - poly[i]
+            axis = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+            pa, pb = a @ axis, b @ axis
+            depth = min(depth, min(pa.max(), pb.max()) - max(pa.min(), pb.min()))
+            if depth <= 0:
+                return 0.0
+    return float(depth)
+
+
+def measure_footprints(result, sole=None):
+    """Heading changes and sole clearances of the footprints of `result` (metres, degrees).
+
+    sole: {"L": {"heel_m", "front_m", "half_width_m"}, "R": ...} (default: result["sole_m"]).
+    Returns the largest heading change between successive footprints (``max_turn_deg``, with the
+    footprint it lands on, against ``limit_deg`` = result["max_turn_deg"] when given) and between
+    successive footprints of the same foot (``max_turn_same_foot_deg``); ``sole_overlap_m``, the
+    deepest overlap of two successive footprints' sole rectangles; ``crossing_m``, how far the inner
+    foot of a turn (the left one turning left; both walking straight) reaches past the line of the
+    other footprint (through its ankle along its heading); ``turning_steps`` as the plan gives it.
+    """
+    if not isinstance(result, dict):
+        raise WalkCheckError("result: expected the dict walktune.path_walk.plan or walk returns")
+    steps = result.get("footsteps")
+    if not isinstance(steps, list) or len(steps) < 2:
+        raise WalkCheckError("result['footsteps']: expected a list of at least two footprints")
+    soles = _soles(result, sole)
+    prints = []
+    for index, step in enumerate(steps):
+        if not isinstance(step, dict) or step.get("foot") not in FEET:
+            raise WalkCheckError("result['footsteps'][%d]['foot']: expected 'L' or 'R'" % index)
+        position = _point(step.get("position"), "result['footsteps'][%d]['position']" % index)
+        heading = _heading_rad(step, index)
+        prints.append((step["foot"], position, heading, _sole_corners(position, heading, soles[step["foot"]])))
+
+    turn = {"value": 0.0, "footstep": 1}
+    same = {"value": 0.0, "footstep": 2}
+    overlap = {"value": 0.0, "footstep": 1}
+    crossing = {"value": 0.0, "footstep": 1}
+    for k in range(1, len(prints)):
+        (foot_a, pos_a, head_a, sole_a), (foot_b, pos_b, head_b, sole_b) = prints[k - 1], prints[k]
+        change = _wrapped(head_b - head_a)
+        if abs(change) > turn["value"]:
+            turn = {"value": abs(change), "footstep": k}
+        if k >= 2 and abs(_wrapped(head_b - prints[k - 2][2])) > same["value"]:
+            same = {"value": abs(_wrapped(head_b - prints[k - 2][2])), "footstep": k}
+        depth = _overlap_depth(sole_a, sole_b)
+        if depth > overlap["value"]:
+            overlap = {"value": depth, "footstep": k}
+        if foot_a == foot_b:
+            continue
+        left, right = ((pos_a, head_a, sole_a), (pos_b, head_b, sole_b)) if foot_a == "L" else \
+            ((pos_b, head_b, sole_b), (pos_a, head_a, sole_a))
+        pairs = []
+        if change >= 0:  # Turning left: the left foot is the inner one.
+            pairs.append((left[2], right, 1.0))
+        if change <= 0:
+            pairs.append((right[2], left, -1.0))
+        for corners, (outer_pos, outer_head, _), side in pairs:
+            outer_left = np.array([-np.cos(outer_head), -np.sin(outer_head)])
+            beyond = float(np.max(-side * ((corners - outer_pos[:2]) @ outer_left)))
+            if beyond > crossing["value"]:
+                crossing = {"value": beyond, "footstep": k}
+    limit = result.get("max_turn_deg")
+    return {
+        "footprints": len(prints),
+        "max_turn_deg": float(np.degrees(turn["value"])), "turn_worst": {"footstep": turn["footstep"]},
+        "max_turn_same_foot_deg": float(np.degrees(same["value"])), "same_foot_worst": {"footstep": same["footstep"]},
+        "limit_deg": float(limit) if isinstance(limit, (int, float)) else None,
+        "sole_overlap_m": overlap["value"], "overlap_worst": {"footstep": overlap["footstep"]},
+        "crossing_m": crossing["value"], "crossing_worst": {"footstep": crossing["footstep"]},
+        "turning_steps": result.get("turning_steps"),
+    }
+
+
+def footprint_failures(metrics, limit_deg=None):
+    """One line per footprint check `metrics` (from measure_footprints) fails: a heading change above
+    the limit (limit_deg, default the plan's), overlapping soles, an inner foot past the outer's line."""
+    limit = limit_deg if limit_deg is not None else metrics.get("limit_deg")
+    out = []
+    if limit is not None and metrics["max_turn_deg"] > limit + 1e-6:
+        out.append("heading changes by %.2f degrees from footprint %d to %d (limit %g)"
+                   % (metrics["max_turn_deg"], metrics["turn_worst"]["footstep"] - 1,
+                      metrics["turn_worst"]["footstep"], limit))
+    if metrics["sole_overlap_m"] > 0.0:
+        out.append("soles of footprints %d and %d overlap by %.4f m"
+                   % (metrics["overlap_worst"]["footstep"] - 1, metrics["overlap_worst"]["footstep"],
+                      metrics["sole_overlap_m"]))
+    if metrics["crossing_m"] > 0.0:
+        out.append("the inner sole reaches %.4f m past the other foot's line (footprints %d and %d)"
+                   % (metrics["crossing_m"], metrics["crossing_worst"]["footstep"] - 1,
+                      metrics["crossing_worst"]["footstep"]))
     return out

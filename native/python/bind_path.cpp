@@ -82,6 +82,9 @@ py::dict FootprintDict(const Footprint& f) {
   d["segment"] = f.segment;
   d["arc_m"] = f.arc_m;
   d["ground_z"] = f.ground_z;
+  d["trajectory_m"] = f.trajectory_m;
+  d["turning"] = f.turning;
+  d["widened_m"] = f.widened_m;
   return d;
 }
 
@@ -101,6 +104,7 @@ py::dict PlanDict(const FootstepPlan& plan) {
     e["step_height_m"] = s.step_height_m;
     e["rise_m"] = s.rise_m;
     e["step_width_m"] = s.step_width_m;
+    e["turning_steps"] = s.turning_steps;
     e["clamped"] = s.clamped;
     segments.append(e);
     py::dict g;
@@ -113,6 +117,18 @@ py::dict PlanDict(const FootstepPlan& plan) {
   d["segments"] = segments;
   d["ground"] = ground;
   d["warnings"] = plan.warnings;
+  d["max_turn_deg"] = plan.max_turn_per_step_deg;
+  d["turning_steps"] = plan.turning_steps;
+  d["widened_steps"] = plan.widened_steps;
+  py::dict sole;
+  for (int s = 0; s < 2; ++s) {
+    py::dict e;
+    e["heel_m"] = plan.sole[s].heel_m;
+    e["front_m"] = plan.sole[s].front_m;
+    e["half_width_m"] = plan.sole[s].half_width_m;
+    sole[s == 0 ? "L" : "R"] = e;
+  }
+  d["sole_m"] = sole;
   return d;
 }
 
@@ -127,10 +143,11 @@ struct Prepared {
 };
 
 Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const DoubleArray& segments,
-                 const std::string& preset, bool clamp, const std::string& source) {
+                 const std::string& preset, bool clamp, double max_turn_deg, const std::string& source) {
   Prepared p;
   p.options.source = source;
   p.options.clamp = clamp;
+  p.options.limits.max_turn_per_step_deg = max_turn_deg;
   p.path = PathPolyline::Build(Points(points, source), source);
   p.segments = Segments(segments, source);
   const RoleMap roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
@@ -146,7 +163,7 @@ void BindPath(py::module_& m) {
   m.def(
       "plan_footsteps",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         bool clamp, const std::string& preset, const std::string& source) {
+         bool clamp, const std::string& preset, double max_turn_deg, const std::string& source) {
         const ImportedClip& c = ClipOf(clip, "plan_footsteps");
         const GaitLibraryIndex* lib = LibraryOf(library);
         FootstepPlan plan;
@@ -154,7 +171,7 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          Prepared p = Prepare(c, points, segments, preset, clamp, max_turn_deg, source);
           plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
           toes = PlannedToePositions(*p.rig, plan);
           leg = p.rig->leg_length_m;
@@ -166,16 +183,19 @@ void BindPath(py::module_& m) {
         return d;
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
-      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
+      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("max_turn_deg") = 40.0,
+      py::arg("source") = "path",
       "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
-      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps (with toe_position), segments, "
-      "ground, warnings, "
-      "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
+      "start_m, step_length_m, step_height_m, rise_m; max_turn_deg: largest heading change from one footprint "
+      "to the next (10-90). Returns a dict: footsteps (with toe_position, turning, widened_m), segments, "
+      "ground, warnings, max_turn_deg, turning_steps, widened_steps, sole_m (per foot L/R: heel_m, front_m, "
+      "half_width_m), leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
 
   m.def(
       "walk_path",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source) {
+         double fps, double step_seconds, bool clamp, const std::string& preset, double max_turn_deg,
+         const std::string& source) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
         auto out = std::make_shared<ImportedClip>();
@@ -187,7 +207,7 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          Prepared p = Prepare(c, points, segments, preset, clamp, max_turn_deg, source);
           p.options.fps = fps;
           p.options.step_seconds = step_seconds;
           walk = SynthesizePathWalk(*p.rig, p.path, p.segments, lib, p.options);
@@ -258,7 +278,7 @@ void BindPath(py::module_& m) {
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(), py::arg("fps") = 30.0,
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
-      py::arg("source") = "path",
+      py::arg("max_turn_deg") = 40.0, py::arg("source") = "path",
       "The walk along a path on the clip's skeleton (see plan_footsteps for points and segments). Returns the "
       "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
       "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "

@@ -96,6 +96,7 @@ class WalkInputs:
         self.library, self.library_label = _library(context, settings, library_file)
         self.skeleton = rig_skeleton.rig_clip(self.rig)
         self.clamp = settings.clamp
+        self.max_turn_deg = settings.max_turn_deg
         render = context.scene.render
         self.fps = render.fps / render.fps_base
 
@@ -161,7 +162,9 @@ def _run(operator, context, operation, work):
 
 
 def _segment_lines(result):
-    return ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
+    from ..cli.cmd_walk import turning_line
+
+    return [turning_line(result).strip()] + ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
             % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
                s["step_height_m"], s["rise_m"]) for s in result.get("segments") or []]
 
@@ -188,7 +191,8 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
 
         inputs = WalkInputs(context, self.rig, self.path)
         result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
-                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
+                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset,
+                                max_turn_deg=inputs.max_turn_deg)
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
@@ -232,7 +236,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             progress.update(0.05, "synthesising the walk (%s)" % inputs.library_label)
             result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
                                     library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
-                                    preset=inputs.skeleton.preset)
+                                    preset=inputs.skeleton.preset, max_turn_deg=inputs.max_turn_deg)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
             report = walk_bake.bake_walk(
@@ -248,6 +252,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             "frame_start": report.frame_start, "frame_count": frames, "fps": inputs.fps,
             "footsteps": len(result["footsteps"]), "segments": result["segments"], "warnings": warnings,
             "scale": inputs.scale, "nla_track": report.nla_track,
+            "max_turn_deg": result["max_turn_deg"], "turning_steps": result["turning_steps"],
         })
         scene_range.cover(context.scene, report.frame_start, report.frame_end)
         if self.print_progress or bpy.app.background:

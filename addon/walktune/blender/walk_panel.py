@@ -68,6 +68,8 @@ def _draw_plan(layout, context, settings, path, plan):
         # The stretch only where there is one; its own line, so the lines fit the default width.
         if percent:
             col.label(text="stretched %+d%%" % percent, icon='BLANK1')
+    if plan.get("turning_steps"):
+        col.label(text="%d turning steps" % plan["turning_steps"], icon='BLANK1')
     _draw_warnings(col, plan.get("warnings") or [], context)
 
 
@@ -236,6 +238,7 @@ def draw_path_walk(layout, context):
     col.prop(settings, "frame_start")
     col.prop(settings, "push_to_nla")
     col.prop(settings, "clamp", text="Clamp Overlong Steps")
+    col.prop(settings, "max_turn_deg", text="Max Turn/Step")
 
     # The buttons stay in place when something is missing; the hint beside that field says what.
     ready = settings.rig is not None and path is not None and len(path.walktune_segments) > 0

@@ -115,6 +115,11 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         name="Clamp Infeasible Steps", default=False,
         description="Clamp steps longer or higher than the legs allow (with a warning) instead of refusing them",
     )
+    max_turn_deg: FloatProperty(
+        name="Max Turn per Step", default=40.0, min=10.0, max=90.0, precision=1, update=redraw_viewports,
+        description="Largest change of foot heading from one footprint to the next, degrees: corners are "
+                    "rounded for it, and sharper ones get short turning steps (or a turn on the spot)",
+    )
     show_footprints: BoolProperty(
         name="Show Footprints", default=True, update=redraw_viewports,
         description="Draw the planned footprints of the path in the viewport",

@@ -1,13 +1,15 @@
 """``walktune walk``: a walk along a path with per-segment step constraints, written as BVH.
 
     walktune walk [--library LIB.json] --path PATH.json --skeleton CLIP.bvh -o OUT.bvh
-                  [--footsteps-json F.json] [--fps F] [--clamp]
+                  [--footsteps-json F.json] [--fps F] [--clamp] [--max-turn-deg D]
 
 PATH.json is ``{"points": [[x, y, z], ...], "segments": [{"start_m", "step_length_m", "step_height_m",
 "rise_m"}, ...]}`` in metres, Z up. The walk is generated on the skeleton of CLIP.bvh, with parameters
 per step interpolated from the gait library (default: the shipped one), and written in that file's
 units, axes and channel layout. F.json lists the footprints (the ground point under the ankle during
-each stance) with the frame of each contact.
+each stance) with the frame of each contact. --max-turn-deg limits the change of foot heading from
+one footprint to the next (default 40): corners are rounded for it, and where the path leaves no room
+(a narrow U-turn, a path that doubles back) the walk takes turning steps, counted in the summary.
 """
 
 import math
@@ -36,6 +38,9 @@ def register(subparsers):
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible segments (too long a step, too high a rise) with a warning "
                              "instead of failing")
+    parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
+                        help="largest change of foot heading from one footprint to the next, degrees "
+                             "(10-90, default 40)")
     parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default: auto)")
     add_clip_options(parser)
     parser.set_defaults(func=run)
@@ -51,7 +56,7 @@ def _check_output(option, path):
 def footsteps_document(result):
     """The F.json document of a walk() result."""
     keys = ("foot", "position", "toe_position", "heading_rad", "segment", "contact_frame", "ankle_planted",
-            "toe_planted", "ground_z")
+            "toe_planted", "ground_z", "turning")
     return {
         "format": "walktune.footsteps",
         "version": 1,
@@ -62,7 +67,16 @@ def footsteps_document(result):
         "footsteps": [{k: f[k] for k in keys} for f in result["footsteps"]],
         "segments": result["segments"],
         "warnings": result["warnings"],
+        "max_turn_deg": result["max_turn_deg"],
+        "turning_steps": result["turning_steps"],
+        "sole_m": result["sole_m"],
     }
+
+
+def turning_line(result):
+    """The summary's line on turning: the limit and the turning steps the planner inserted."""
+    return ("  turning: at most %g degrees a step, %d turning steps at sharp corners"
+            % (result["max_turn_deg"], result["turning_steps"]))
 
 
 def run(args):
@@ -73,6 +87,9 @@ def run(args):
 
     if not (math.isfinite(args.fps) and 0 < args.fps <= 1000):
         raise CliError("--fps: must be a number in (0, 1000] (got %r)" % args.fps)
+    lo, hi = path_walk.MAX_TURN_RANGE_DEG
+    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
+        raise CliError("--max-turn-deg: must be a number of degrees in [%g, %g] (got %r)" % (lo, hi, args.max_turn_deg))
     if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
         raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
     _check_output("-o", args.output)
@@ -86,7 +103,8 @@ def run(args):
             raise CliError("%s: the skeleton's joints do not map to every role the walk needs (preset %s); "
                            "missing: %s" % (args.skeleton, roles["preset"], ", ".join(roles["missing"])))
         result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
-                                preset=args.preset, step_seconds=args.step_seconds, source=args.path)
+                                preset=args.preset, step_seconds=args.step_seconds, source=args.path,
+                                max_turn_deg=args.max_turn_deg)
     except path_walk.PathWalkError as exc:
         raise CliError(str(exc)) from None
     walk = result["clip"]
@@ -105,6 +123,7 @@ def run(args):
         print("  segment %d: %.2f-%.2f m, %d steps of %.3f m (asked %.3f m, stretch %.3f), height %.3f m, rise %.3f m"
               % (s["index"], s["start_m"], s["end_m"], s["step_count"], s["step_length_m"],
                  s["requested_step_length_m"], s["stretch"], s["step_height_m"], s["rise_m"]))
+    print(turning_line(result))
     if args.footsteps_json:
         print("wrote %s: %d footprints" % (args.footsteps_json, len(result["footsteps"])))
     return 0

@@ -13,9 +13,10 @@ space). The path's own height is the ground; a segment's ``rise_m`` raises the g
 from .errors import PathWalkError
 from .ground import ground_height
 from .segments import path_from_json, segments_from_json, segments_to_json
-from .synthesis import plan, resolve_library, walk
+from .synthesis import MAX_TURN_RANGE_DEG, plan, resolve_library, walk
 
 __all__ = [
+    "MAX_TURN_RANGE_DEG",
     "PathWalkError",
     "ground_height",
     "path_from_json",

@@ -52,6 +52,20 @@ def _segments(segments, source):
     return np.array([[s[f] for f in FIELDS] for s in segments], dtype=float)
 
 
+# Range of max_turn_deg (the native planner's kMinTurnPerStepDeg..kMaxTurnPerStepDeg): below it a corner
+# takes a crowd of steps, above it the feet of a turning step cross.
+MAX_TURN_RANGE_DEG = (10.0, 90.0)
+
+
+def _max_turn(value, source):
+    lo, hi = MAX_TURN_RANGE_DEG
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value)
+            and lo <= value <= hi):
+        raise PathWalkError("%s: max_turn_deg must be a number of degrees in [%g, %g], found %r"
+                            % (source, lo, hi, value))
+    return float(value)
+
+
 def _run(call, source):
     try:
         return call()
@@ -59,23 +73,29 @@ def _run(call, source):
         raise PathWalkError(str(exc)) from None
 
 
-def plan(clip, points, segments, library=None, clamp=False, preset="auto", source="path"):
-    """Footprints for the clip's skeleton along the path (cheap: for drawing before a bake)."""
+def plan(clip, points, segments, library=None, clamp=False, preset="auto", source="path", max_turn_deg=40.0):
+    """Footprints for the clip's skeleton along the path (cheap: for drawing before a bake).
+
+    max_turn_deg: the largest change of foot heading from one footprint to the next (10-90 degrees);
+    corners are rounded for it, and sharper ones get turning steps (result["turning_steps"])."""
+    turn = _max_turn(max_turn_deg, source)
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
-    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, source), source)
+    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, turn, source), source)
     out["points"] = p.tolist()
     return out
 
 
 def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="auto", step_seconds=0.0,
-         source="path"):
+         source="path", max_turn_deg=40.0):
     """The walk along the path on the clip's skeleton: a dict with clip (the walk), footsteps, swings,
     steps, segments, ground, warnings, frame_count, fps, leg_length_m, ankle_height_m and toe_height_m
-    (planted joint heights above the ground, per side L, R) and points (the path)."""
+    (planted joint heights above the ground, per side L, R), max_turn_deg, turning_steps, sole_m and
+    points (the path). max_turn_deg as for plan()."""
+    turn = _max_turn(max_turn_deg, source)
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and 0 < fps <= 1000):
         raise PathWalkError("%s: fps must be a number in (0, 1000], found %r" % (source, fps))
     out = _run(lambda: _native().walk_path(clip, p, s, index, float(fps), float(step_seconds), bool(clamp),
-                                          preset, source), source)
+                                          preset, turn, source), source)
     out["points"] = p.tolist()
     return out

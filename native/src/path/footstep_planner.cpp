@@ -1,6 +1,8 @@
 #include "walktune/path/footstep_planner.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -38,6 +40,66 @@ double Limit(const FootstepRequest& r, size_t k, const char* field, double value
   return limit;
 }
 
+
+// Corners of a footprint's sole in the ground plane.
+std::array<Eigen::Vector2d, 4> SoleCorners(const Footprint& f, const SoleRectangle& sole) {
+  const Eigen::Vector2d p = f.position.head<2>(), fwd = DirectionOf(f.heading_rad), left = LeftOf(f.heading_rad);
+  return {p - sole.heel_m * fwd + sole.half_width_m * left, p + sole.front_m * fwd + sole.half_width_m * left,
+          p + sole.front_m * fwd - sole.half_width_m * left, p - sole.heel_m * fwd - sole.half_width_m * left};
+}
+
+// Separating axes of two rectangles: overlapping when no edge direction of either separates them.
+bool SolesOverlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* rect : {&a, &b})
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d edge = (*rect)[size_t(e + 1)] - (*rect)[size_t(e)];
+      const Eigen::Vector2d axis(-edge.y(), edge.x());
+      double a_lo = 1e300, a_hi = -1e300, b_lo = 1e300, b_hi = -1e300;
+      for (const Eigen::Vector2d& p : a) a_lo = std::min(a_lo, axis.dot(p)), a_hi = std::max(a_hi, axis.dot(p));
+      for (const Eigen::Vector2d& p : b) b_lo = std::min(b_lo, axis.dot(p)), b_hi = std::max(b_hi, axis.dot(p));
+      if (a_hi <= b_lo || b_hi <= a_lo) return false;
+    }
+  return true;
+}
+
+// The inner foot of a turn (the left one turning left) reaching past the outer footprint's line:
+// the line through its ankle along its heading. Walking straight, neither may.
+bool SolesCross(const Footprint& a, const Footprint& b, const SoleRectangle sole[2]) {
+  const Footprint& left = a.foot == 0 ? a : b;
+  const Footprint& right = a.foot == 0 ? b : a;
+  const double turn = AngleDifference(b.heading_rad, a.heading_rad);
+  auto beyond = [&](const Footprint& inner, const Footprint& outer, double side) {
+    for (const Eigen::Vector2d& p : SoleCorners(inner, sole[inner.foot]))
+      if (side * (p - outer.position.head<2>()).dot(LeftOf(outer.heading_rad)) <= 0.0) return true;
+    return false;
+  };
+  return (turn >= 0.0 && beyond(left, right, 1.0)) || (turn <= 0.0 && beyond(right, left, -1.0));
+}
+
+// Moves each footprint outward, a little at a time, while its sole overlaps the previous one's or
+// crosses its line. Only turning on the spot or nearly so needs it.
+void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
+  const bool has_sole = r.sole[0].front_m + r.sole[0].heel_m > 0.0 && r.sole[1].front_m + r.sole[1].heel_m > 0.0;
+  if (!has_sole) return;
+  const double nudge = 0.002 * r.leg_length_m, most = 0.5 * r.leg_length_m;
+  std::vector<Footprint>& F = plan->footprints;
+  for (size_t k = 1; k < F.size(); ++k) {
+    Footprint& b = F[k];
+    const Eigen::Vector2d out = LeftOf(b.heading_rad) * (b.foot == 0 ? 1.0 : -1.0);
+    while (SolesOverlap(SoleCorners(F[k - 1], r.sole[F[k - 1].foot]), SoleCorners(b, r.sole[b.foot])) ||
+           SolesCross(F[k - 1], b, r.sole)) {
+      if (b.widened_m >= most) {
+        plan->warnings.push_back(r.source + ": footprint " + std::to_string(k) +
+                                 " still touches the one before it after moving it out by " + Metres(b.widened_m));
+        break;
+      }
+      b.position.head<2>() += nudge * out;
+      b.widened_m += nudge;
+    }
+    if (b.widened_m > 0.0) ++plan->widened_steps;
+  }
+}
+
 }  // namespace
 
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
@@ -58,9 +120,19 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
   if (r.segments.empty()) throw Error(r.source + ": no segments; give at least one (start_m 0)");
   if (!r.segment_step_widths_m.empty() && r.segment_step_widths_m.size() != r.segments.size())
     throw Error(r.source + ": one step width per segment is needed");
+  const double turn_deg = r.limits.max_turn_per_step_deg;
+  if (!(turn_deg >= kMinTurnPerStepDeg && turn_deg <= kMaxTurnPerStepDeg)) {
+    std::ostringstream msg;
+    msg << r.source << ": the turn limit per step (max_turn_per_step_deg) must be between " << kMinTurnPerStepDeg
+        << " and " << kMaxTurnPerStepDeg << " degrees (got " << turn_deg << ")";
+    throw Error(msg.str());
+  }
   const double leg = r.leg_length_m;
   const double total = path.length();
   FootstepPlan plan;
+  plan.max_turn_per_step_deg = turn_deg;
+  plan.sole[0] = r.sole[0];
+  plan.sole[1] = r.sole[1];
 
   // Starts first: a segment's length depends on where the next one starts.
   for (size_t k = 0; k < r.segments.size(); ++k) {
@@ -75,6 +147,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
       throw Error(Where(r, k, "start_m") + " = " + Metres(in.start_m) + " is not before the end of the path (" +
                   Metres(total) + " long)");
   }
+  std::vector<double> wanted(r.segments.size(), 0.0);
+  const double lo = r.limits.min_step_length * leg, hi = r.limits.max_step_length * leg;
   for (size_t k = 0; k < r.segments.size(); ++k) {
     const StepSegment& in = r.segments[k];
     CheckFinite(r, k, "step_length_m", in.step_length_m);
@@ -89,9 +163,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     seg.end_m = k + 1 < r.segments.size() ? r.segments[k + 1].start_m : total;
     seg.requested_step_length_m = in.step_length_m;
     seg.step_width_m = r.segment_step_widths_m.empty() ? r.step_width_m : r.segment_step_widths_m[k];
-    const double lo = r.limits.min_step_length * leg, hi = r.limits.max_step_length * leg;
-    const double wanted = Limit(r, k, "step_length_m", in.step_length_m, lo, hi, "leg length " + Metres(leg),
-                                &plan, &seg.clamped);
+    wanted[k] = Limit(r, k, "step_length_m", in.step_length_m, lo, hi, "leg length " + Metres(leg), &plan,
+                      &seg.clamped);
     seg.step_height_m = Limit(r, k, "step_height_m", in.step_height_m, 0.0, r.limits.max_step_height * leg,
                               "half a leg length", &plan, &seg.clamped);
     seg.rise_m = in.rise_m;
@@ -101,12 +174,44 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
                                 "height change from the previous segment, at most 0.3 leg lengths", &plan,
                                 &seg.clamped);
     }
+    plan.segments.push_back(seg);
+  }
 
-    // A whole number of steps: the nearest count, then fewer or more if that leaves the limits.
-    const double len = seg.end_m - seg.start_m;
-    int n = std::max(1, int(std::lround(len / wanted)));
+  // The body's trajectory: each corner rounded for the longest step walked within reach of it.
+  const double max_turn = turn_deg * M_PI / 180.0;
+  const double longest = *std::max_element(wanted.begin(), wanted.end());
+  double widest = 0.0;
+  for (const SegmentPlan& seg : plan.segments) widest = std::max(widest, seg.step_width_m);
+  auto step_at = [&](double s) {
+    const double reach = longest / max_turn;
+    double step = 0.0;
+    for (size_t k = 0; k < plan.segments.size(); ++k)
+      if (plan.segments[k].start_m - reach <= s && s <= plan.segments[k].end_m + reach) step = std::max(step, wanted[k]);
+    return step > 0.0 ? step : longest;
+  };
+  // Below half the step width the inner foot would step backwards: such a corner is turned on the spot.
+  plan.trajectory = BodyTrajectory::Round(path, step_at, max_turn, 0.5 * widest);
+  const BodyTrajectory& traj = plan.trajectory;
+  const std::vector<BodyTrajectory::Corner>& corners = traj.corners();
+
+  // A whole number of steps per segment, along the walking distance: the nearest count, then fewer or
+  // more if that leaves the limits, and more where a step through a corner would turn too far.
+  std::vector<double> seg_from(plan.segments.size(), 0.0);
+  for (size_t k = 0; k < plan.segments.size(); ++k) {
+    SegmentPlan& seg = plan.segments[k];
+    const StepSegment& in = r.segments[k];
+    const double from = traj.DistanceOfPathArc(seg.start_m);
+    const double to = k + 1 < plan.segments.size() ? traj.DistanceOfPathArc(seg.end_m) : traj.length();
+    seg_from[k] = from;
+    const double len = to - from;
+    int n = std::max(1, int(std::lround(len / wanted[k])));
     if (len / n > hi) n = int(std::ceil(len / hi - 1e-9));
     if (len / n < lo && n > 1) n = std::max(1, int(std::floor(len / lo + 1e-9)));
+    // A step of walking distance x through a corner turns by x / wanted radius.
+    double cap = std::numeric_limits<double>::infinity();
+    for (const BodyTrajectory::Corner& c : corners)
+      if (c.end_m >= from - 0.5 * hi && c.start_m <= to + 0.5 * hi) cap = std::min(cap, max_turn * c.wanted_radius_m);
+    if (len / n > cap * (1.0 + 1e-12)) n = int(std::ceil(len / cap - 1e-9));
     seg.step_count = n;
     seg.step_length_m = len / n;
     seg.stretch = seg.step_length_m / in.step_length_m;
@@ -121,33 +226,41 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
       plan.warnings.push_back(Where(r, k, "") + ": steps of " + Metres(seg.step_length_m) + " instead of " +
                               Metres(in.step_length_m) + " to fit " + std::to_string(n) + " whole steps in " +
                               Metres(len));
-    plan.segments.push_back(seg);
   }
 
-  auto add = [&](double centre_s, int foot, int segment) {
-    const double s = centre_s - r.sole_center_offset_m;
+  auto add = [&](double centre_d, int foot, int segment) {
+    const double d = centre_d - r.sole_center_offset_m;
+    const BodyTrajectory::Sample at = traj.At(d);
     Footprint f;
     f.foot = foot;
     f.segment = segment;
-    f.arc_m = s;
-    f.heading_rad = path.SmoothHeading(s, 0.3 * leg);
-    const SegmentPlan& seg = plan.segments[size_t(segment)];
-    const Eigen::Vector2d centre = path.At(s).position.head<2>();
+    f.arc_m = at.path_arc_m;
+    f.trajectory_m = d;
+    f.heading_rad = traj.Heading(d, 0.3 * leg);
+    SegmentPlan& seg = plan.segments[size_t(segment)];
+    const Eigen::Vector2d centre = at.position.head<2>();
     const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
-    f.ground_z = path.At(s).position.z() + seg.rise_m;
+    f.ground_z = at.position.z() + seg.rise_m;
     f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
+    for (const BodyTrajectory::Corner& c : corners)
+      if (c.tight() && centre_d >= c.start_m && centre_d <= c.end_m) f.turning = true;
+    if (f.turning) {
+      ++seg.turning_steps;
+      ++plan.turning_steps;
+    }
     plan.footprints.push_back(f);
   };
-  // The trailing foot stands one step behind the first footprint, on the path's extension.
+  // The trailing foot stands one step behind the first footprint, on the trajectory's extension.
   const SegmentPlan& first = plan.segments.front();
-  add(first.start_m + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
+  add(seg_from[0] + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
   int foot = 0;
   for (const SegmentPlan& seg : plan.segments) {
     for (int j = 0; j < seg.step_count; ++j) {
-      add(seg.start_m + seg.step_length_m * (j + 0.5), foot, seg.index);
+      add(seg_from[size_t(seg.index)] + seg.step_length_m * (j + 0.5), foot, seg.index);
       foot = 1 - foot;
     }
   }
+  KeepSolesApart(r, &plan);
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);
   for (size_t k = 0; k < plan.footprints.size(); ++k) {
     const double here = plan.segments[size_t(plan.footprints[k].segment)].step_height_m;

@@ -62,6 +62,16 @@ FootGeometry FootOf(const WalkRig& rig, int s) {
   return g;
 }
 
+// The sole the planner keeps clear of the other foot's: the heel behind the ankle, the toes beyond
+// the ball by as much again, and a human foot's width (about 0.6 of the ankle-to-ball length).
+SoleRectangle SoleOf(const FootGeometry& g) {
+  SoleRectangle sole;
+  sole.heel_m = g.heel_length;
+  sole.front_m = g.toe_length + g.heel_length;
+  sole.half_width_m = 0.3 * g.toe_length;
+  return sole;
+}
+
 // The ground a swing passes over, as the lowest ankle height that keeps the sole clear at each
 // progress along the chord from its start to its end footprint.
 struct SwingEnvelope {
@@ -195,6 +205,8 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   const FootGeometry left = FootOf(rig, 0), right = FootOf(rig, 1);
   request.sole_center_offset_m =
       0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
+  request.sole[0] = SoleOf(left);
+  request.sole[1] = SoleOf(right);
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
@@ -224,6 +236,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   walk.plan = PlanPathFootsteps(rig, path, segments, library, options);
   walk.warnings = walk.plan.warnings;
   const std::vector<Footprint>& F = walk.plan.footprints;
+  const BodyTrajectory& trajectory = walk.plan.trajectory;
   const int M = int(F.size());  // Footprint 0 stands before the path; the walk runs from 1 to M - 1.
   const double leg = rig.leg_length_m;
   const FootGeometry foot[2] = {FootOf(rig, 0), FootOf(rig, 1)};
@@ -241,7 +254,9 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   for (int i = 1; i <= step_count; ++i) {
     PathWalkStep st;
     st.from_footprint = i;
-    st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i)].arc_m);
+    // The ground the step covers: a turning step is short.
+    st.step_length_m = std::abs(walk.plan.trajectory.Covered(F[size_t(i + 1)].trajectory_m) -
+                                walk.plan.trajectory.Covered(F[size_t(i)].trajectory_m));
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
@@ -379,18 +394,18 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       }
     }
 
-    // Body: carried along the path between the two footprints of the step (the pelvis lead ahead of
-    // their midpoint), at their mean ground height.
-    const double mid_a = 0.5 * (F[size_t(step - 1)].arc_m + F[size_t(step)].arc_m);
-    const double mid_b = 0.5 * (F[size_t(step)].arc_m + F[size_t(step + 1)].arc_m);
+    // Body: carried along the planner's trajectory (the path, corners rounded) between the two
+    // footprints of the step (the pelvis lead ahead of their midpoint), at their mean ground height.
+    const double mid_a = 0.5 * (F[size_t(step - 1)].trajectory_m + F[size_t(step)].trajectory_m);
+    const double mid_b = 0.5 * (F[size_t(step)].trajectory_m + F[size_t(step + 1)].trajectory_m);
     const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
     const double ground_b = 0.5 * (F[size_t(step)].ground_z + F[size_t(step + 1)].ground_z);
-    const double arc = mid_a + (mid_b - mid_a) * u;
-    const double heading = path.SmoothHeading(arc, 0.3 * leg);
+    const double along = mid_a + (mid_b - mid_a) * u;
+    const double heading = trajectory.Heading(along, 0.3 * leg);
     const Eigen::Quaterniond turn = AxisAngle(heading, Z);
     Eigen::Quaterniond yaw_rotation;
     f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
-    const Eigen::Vector2d centre = path.At(arc).position.head<2>() +
+    const Eigen::Vector2d centre = trajectory.At(along).position.head<2>() +
                                    LeftOf(heading) * (curves.Value(kChPelvisSway, phase) * leg) +
                                    DirectionOf(heading) * ((curves.Value(kChPelvisSurge, phase) + params[kPelvisLead]) * leg);
     Eigen::Vector3d pelvis(centre.x(), centre.y(),

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -142,6 +143,177 @@ TEST(FootstepPlanner, ClampingWarnsAndStaysWithinTheLimits) {
   EXPECT_TRUE(plan.segments[1].clamped);
   ASSERT_GE(plan.warnings.size(), 2u);
   EXPECT_NE(plan.warnings[0].find("clamped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace walktune
+
+// Turning: corners rounded so that no step turns the feet by more than the limit, turning steps where
+// the path leaves no room, soles that neither overlap nor cross.
+namespace walktune {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+FootstepRequest TurningRequest(double step_length = 0.7) {
+  FootstepRequest r = Request({{0.0, step_length, 0.1, 0.0}});
+  r.sole[0] = r.sole[1] = SoleRectangle{0.05, 0.2, 0.045};
+  r.sole_center_offset_m = 0.05;
+  return r;
+}
+
+std::array<Eigen::Vector2d, 4> Corners(const Footprint& f, const SoleRectangle& s) {
+  const Eigen::Vector2d p = f.position.head<2>(), fwd = DirectionOf(f.heading_rad), left = LeftOf(f.heading_rad);
+  return {p - s.heel_m * fwd + s.half_width_m * left, p + s.front_m * fwd + s.half_width_m * left,
+          p + s.front_m * fwd - s.half_width_m * left, p - s.heel_m * fwd - s.half_width_m * left};
+}
+
+// Projections of two rectangles on every edge normal overlap: the rectangles do.
+bool Overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* r : {&a, &b})
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d d = (*r)[size_t(e + 1)] - (*r)[size_t(e)], axis(-d.y(), d.x());
+      double alo = 1e9, ahi = -1e9, blo = 1e9, bhi = -1e9;
+      for (const auto& p : a) alo = std::min(alo, axis.dot(p)), ahi = std::max(ahi, axis.dot(p));
+      for (const auto& p : b) blo = std::min(blo, axis.dot(p)), bhi = std::max(bhi, axis.dot(p));
+      if (ahi <= blo || bhi <= alo) return false;
+    }
+  return true;
+}
+
+struct TurnFigures {
+  double max_turn_deg = 0.0;
+  bool overlap = false, crossing = false;
+};
+
+TurnFigures Measure(const FootstepPlan& plan, const FootstepRequest& r) {
+  TurnFigures out;
+  const std::vector<Footprint>& F = plan.footprints;
+  for (size_t k = 1; k < F.size(); ++k) {
+    const Footprint &a = F[k - 1], &b = F[k];
+    const double turn = AngleDifference(b.heading_rad, a.heading_rad);
+    out.max_turn_deg = std::max(out.max_turn_deg, std::abs(turn) / kDeg);
+    out.overlap = out.overlap || Overlap(Corners(a, r.sole[a.foot]), Corners(b, r.sole[b.foot]));
+    const Footprint& left = a.foot == 0 ? a : b;
+    const Footprint& right = a.foot == 0 ? b : a;
+    // The inner foot of a turn stays on its side of the outer footprint's line.
+    if (turn >= 0.0)
+      for (const auto& p : Corners(left, r.sole[0]))
+        out.crossing = out.crossing || (p - right.position.head<2>()).dot(LeftOf(right.heading_rad)) <= 0.0;
+    if (turn <= 0.0)
+      for (const auto& p : Corners(right, r.sole[1]))
+        out.crossing = out.crossing || (p - left.position.head<2>()).dot(LeftOf(left.heading_rad)) >= 0.0;
+  }
+  return out;
+}
+
+TEST(Turning, ARightAngleCornerIsRoundedWithinTheLimit) {
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}, {-3, 3, 0}});  // 3 m, then left.
+  const FootstepRequest r = TurningRequest();
+  const FootstepPlan plan = PlanFootsteps(path, r);
+  ASSERT_EQ(plan.trajectory.corners().size(), 1u);
+  const BodyTrajectory::Corner& c = plan.trajectory.corners()[0];
+  // A 0.7 m step turning 40 degrees: a 1.003 m radius, room for it on both 3 m legs.
+  EXPECT_NEAR(c.radius_m, 0.7 / (40.0 * kDeg), 1e-9);
+  EXPECT_FALSE(c.tight());
+  EXPECT_EQ(plan.turning_steps, 0);
+  const TurnFigures m = Measure(plan, r);
+  EXPECT_LE(m.max_turn_deg, 40.0 + 1e-9);
+  EXPECT_GT(m.max_turn_deg, 25.0);  // It does turn: the corner is not smeared over the whole path.
+  EXPECT_FALSE(m.overlap);
+  EXPECT_FALSE(m.crossing);
+  EXPECT_NEAR(AngleDifference(plan.footprints.back().heading_rad, M_PI / 2), 0.0, 1e-9);
+  // Before the rounding begins the footprints are those of the straight leg.
+  for (const Footprint& f : plan.footprints)
+    if (f.position.y() < 3.0 - c.tangent_m - 0.3) {
+      EXPECT_NEAR(f.heading_rad, 0.0, 1e-12);
+      EXPECT_NEAR(f.position.x(), f.foot == 0 ? -0.07 : 0.07, 1e-12);
+    }
+  // A smaller limit rounds wider and takes more steps through the corner.
+  FootstepRequest tight = r;
+  tight.limits.max_turn_per_step_deg = 25.0;
+  const FootstepPlan wide = PlanFootsteps(path, tight);
+  EXPECT_LE(Measure(wide, tight).max_turn_deg, 25.0 + 1e-9);
+  EXPECT_GT(wide.trajectory.corners()[0].radius_m, c.radius_m);
+}
+
+TEST(Turning, ANarrowUTurnGetsTurningSteps) {
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}, {0.6, 3, 0}, {0.6, 0, 0}});  // Right, 0.6 m wide.
+  const FootstepRequest r = TurningRequest();
+  const FootstepPlan plan = PlanFootsteps(path, r);
+  ASSERT_EQ(plan.trajectory.corners().size(), 2u);
+  for (const BodyTrajectory::Corner& c : plan.trajectory.corners()) {
+    EXPECT_NEAR(c.radius_m, 0.3, 1e-9);  // Half the width: the two corners make one half circle.
+    EXPECT_TRUE(c.tight());
+  }
+  EXPECT_GT(plan.turning_steps, 0);
+  const TurnFigures m = Measure(plan, r);
+  EXPECT_LE(m.max_turn_deg, 40.0 + 1e-9);
+  EXPECT_FALSE(m.overlap);
+  EXPECT_FALSE(m.crossing);
+  EXPECT_NEAR(AngleDifference(plan.footprints.back().heading_rad, M_PI), 0.0, 1e-9);
+  int turning = 0;
+  for (const SegmentPlan& s : plan.segments) turning += s.turning_steps;
+  EXPECT_EQ(turning, plan.turning_steps);
+  // Turning steps are short: the body covers less ground than its walking distance through them.
+  EXPECT_LT(plan.trajectory.Covered(plan.trajectory.length()), plan.trajectory.length() - 0.1);
+}
+
+TEST(Turning, APathThatDoublesBackTurnsOnTheSpot) {
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}, {0, 0.5, 0}});
+  const FootstepRequest r = TurningRequest();
+  const FootstepPlan plan = PlanFootsteps(path, r);
+  ASSERT_EQ(plan.trajectory.corners().size(), 1u);
+  EXPECT_EQ(plan.trajectory.corners()[0].radius_m, 0.0);
+  // 180 degrees at 40 a step: at least five footprints turn on the spot, beside the vertex.
+  int near_vertex = 0;
+  for (const Footprint& f : plan.footprints)
+    if (f.turning) {
+      EXPECT_LT((f.position.head<2>() - Eigen::Vector2d(0, 3)).norm(), 0.2);
+      ++near_vertex;
+    }
+  EXPECT_GE(near_vertex, 4);
+  EXPECT_EQ(near_vertex, plan.turning_steps);
+  const TurnFigures m = Measure(plan, r);
+  EXPECT_LE(m.max_turn_deg, 40.0 + 1e-9);
+  EXPECT_FALSE(m.overlap);
+  EXPECT_FALSE(m.crossing);
+  EXPECT_NEAR(std::abs(AngleDifference(plan.footprints.back().heading_rad, 0.0)), M_PI, 1e-9);
+}
+
+TEST(Turning, AnSCurveStaysWithinTheLimitBothWays) {
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 2, 0}, {-2, 2, 0}, {-2, 4, 0}, {0, 4, 0}});
+  const FootstepRequest r = TurningRequest(0.8);
+  const FootstepPlan plan = PlanFootsteps(path, r);
+  ASSERT_EQ(plan.trajectory.corners().size(), 3u);
+  const TurnFigures m = Measure(plan, r);
+  EXPECT_LE(m.max_turn_deg, 40.0 + 1e-9);
+  EXPECT_FALSE(m.overlap);
+  EXPECT_FALSE(m.crossing);
+}
+
+TEST(Turning, AStraightPathIsItsOwnTrajectory) {
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {1, 2, 0.1}, {2, 4, 0.2}, {3, 6, 0.1}});
+  const BodyTrajectory t = BodyTrajectory::Round(path, [](double) { return 0.7; }, 40.0 * kDeg, 0.07);
+  EXPECT_TRUE(t.corners().empty());
+  EXPECT_EQ(t.length(), path.length());
+  for (double s = -0.5; s < path.length() + 0.5; s += 0.37) {
+    EXPECT_EQ(t.At(s).position, path.At(s).position) << s;
+    EXPECT_EQ(t.DistanceOfPathArc(s), s);
+    EXPECT_EQ(t.Covered(s), s);
+    EXPECT_EQ(t.Heading(s, 0.27), path.At(s).heading_rad);
+  }
+}
+
+TEST(Turning, TheLimitIsValidated) {
+  const PathPolyline path = Straight(3.0);
+  FootstepRequest r = TurningRequest();
+  r.limits.max_turn_per_step_deg = 5.0;
+  EXPECT_NE(ErrorOf(path, r).find("max_turn_per_step_deg) must be between 10 and 90 degrees (got 5)"),
+            std::string::npos)
+      << ErrorOf(path, r);
+  r.limits.max_turn_per_step_deg = NAN;
+  EXPECT_NE(ErrorOf(path, r).find("must be between"), std::string::npos);
 }
 
 }  // namespace

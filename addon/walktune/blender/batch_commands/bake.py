@@ -1,4 +1,4 @@
-"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json]``: walks the rig along the
+"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--max-turn-deg D]``: walks the rig along the
 path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
 
 Without --segments the segments stored on the curve are used; with it, the file's segments replace
@@ -26,12 +26,23 @@ def add_arguments(parser):
     parser.add_argument("--push-to-nla", action="store_true", help="put the baked Action on an NLA track")
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible steps (with a warning) instead of failing on them")
+    parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
+                        help="largest change of foot heading from one footprint to the next, degrees "
+                             "(10-90, default 40)")
     parser.add_argument("--save", metavar="OUT.blend", help="save the scene to this .blend file afterwards")
 
 
 def check_arguments(args):
     from . import ArgumentError, check_save
 
+    import math
+
+    from ...path_walk import MAX_TURN_RANGE_DEG
+
+    lo, hi = MAX_TURN_RANGE_DEG
+    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
+        raise ArgumentError("walktune batch bake: --max-turn-deg must be a number of degrees in [%g, %g] (got %r)"
+                            % (lo, hi, args.max_turn_deg))
     if args.segments is not None:
         args.segments_list = _read_segments(args.segments, ArgumentError)
     if args.library is not None:
@@ -94,6 +105,7 @@ def run(args):
     settings.frame_start = args.frame_start
     settings.push_to_nla = args.push_to_nla
     settings.clamp = args.clamp
+    settings.max_turn_deg = args.max_turn_deg
     library = os.path.abspath(args.library) if args.library else ""
     if not library:
         settings.library = 'DEFAULT'

@@ -4,11 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "walktune/path/body_trajectory.h"
 #include "walktune/path/path_polyline.h"
 
 // Footstep planning along a path (the paper's Fig. 3): segments by arc length ask for a step length,
 // a step height and a ground rise; the planner fits a whole number of steps into each segment and lays
-// alternating left/right footprints beside the path.
+// alternating left/right footprints beside the path, or rather beside the body's trajectory: the path
+// with its corners rounded so that no step turns the feet by more than a limit (BodyTrajectory).
 namespace walktune {
 
 // One segment of the request. It runs from start_m to the next segment's start (the last one to the
@@ -26,6 +28,20 @@ struct StepLimits {
   double max_step_length = 1.2;    // Beyond this the stance leg cannot reach the next footprint.
   double max_step_height = 0.5;    // The procedure's step_height upper bound.
   double max_rise_per_step = 0.3;  // Ground height change between successive footprints.
+  // Largest change of foot heading from one footprint to the next (left to right), degrees; people
+  // turn by about 30-45 degrees a step at walking pace. Valid range kMinTurnPerStepDeg..kMaxTurnPerStepDeg.
+  double max_turn_per_step_deg = 40.0;
+};
+
+// Range of StepLimits::max_turn_per_step_deg: below it a corner takes a crowd of steps, above it the
+// feet of a turning step cross.
+constexpr double kMinTurnPerStepDeg = 10.0;
+constexpr double kMaxTurnPerStepDeg = 90.0;
+
+// The sole of a foot standing on a footprint, in the footprint's frame: from heel_m behind the ankle to
+// front_m ahead of it (beyond the toes), half_width_m to each side. All zero: the footprint is a point.
+struct SoleRectangle {
+  double heel_m = 0.0, front_m = 0.0, half_width_m = 0.0;
 };
 
 struct FootstepRequest {
@@ -39,6 +55,9 @@ struct FootstepRequest {
   // How far the middle of the sole is ahead of the ankle. Footprints are laid out so that the sole,
   // not the ankle, is centred where the steps fall (a stair tread holds the whole foot).
   double sole_center_offset_m = 0.0;
+  // Soles of the left and right foot: a footprint whose sole would overlap the previous one's, or
+  // reach past its line on the inside of a turn, is moved outward until it does not.
+  SoleRectangle sole[2];
   // false: an infeasible segment is an error naming it. true: its values are clamped into the limits
   // and a warning says so.
   bool clamp = false;
@@ -52,6 +71,9 @@ struct Footprint {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // Ground point under the ankle.
   double heading_rad = 0.0;
   double ground_z = 0.0;      // position.z(): the path's height plus the segment's rise.
+  double trajectory_m = 0.0;  // Walking distance along the body's trajectory (arc_m on straight paths).
+  bool turning = false;       // A turning step: in a corner too tight for the step length, shortened.
+  double widened_m = 0.0;     // How far it was moved outward to keep the soles apart.
 };
 
 struct SegmentPlan {
@@ -64,6 +86,7 @@ struct SegmentPlan {
   double step_height_m = 0.0;
   double rise_m = 0.0;
   double step_width_m = 0.0;
+  int turning_steps = 0;       // Footprints of the segment that are turning steps.
   bool clamped = false;
 };
 
@@ -77,6 +100,12 @@ struct FootstepPlan {
   // Requested swing clearance of the swing that lands on footprint k (k >= 2): the larger step height
   // of the segments of the footprint it passes and the one it lands on.
   std::vector<double> landing_step_height_m;
+  // The path with its corners rounded: the footprints lie beside it and the body walks it.
+  BodyTrajectory trajectory;
+  double max_turn_per_step_deg = 40.0;
+  int turning_steps = 0;    // Turning steps (short step-turns, or spin-turns on the spot) in all.
+  int widened_steps = 0;    // Footprints moved outward to keep the soles apart.
+  SoleRectangle sole[2];
 };
 
 // Ground height under arc length s: the path's height there plus the rise of the segment holding s
@@ -87,7 +116,7 @@ int SegmentAt(const std::vector<SegmentPlan>& segments, double s);
 
 // Plans the footprints. Throws walktune::Error naming the segment (source, index, field) when the
 // request is invalid (no segments, first start not 0, starts not increasing or past the path's end,
-// values not finite) or infeasible without clamping.
+// values not finite, the turn limit out of its range) or infeasible without clamping.
 FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& request);
 
 }  // namespace walktune
