@@ -183,3 +183,69 @@ def test_plan_gives_the_footprints_the_walk_stands_on(clip):
         assert a["foot"] == b["foot"] and a["segment"] == b["segment"]
         assert a["position"] == pytest.approx(b["position"], abs=1e-12)
         assert a["toe_position"] == pytest.approx(b["toe_position"], abs=1e-12)
+
+
+# Turning: a 3 m leg and a right angle, a U-turn 0.6 m wide, a path that doubles back.
+CORNER = [[0, 0, 0], [0, 3, 0], [-3, 3, 0]]
+U_TURN = [[0, 0, 0], [0, 3, 0], [0.6, 3, 0], [0.6, 0, 0]]
+DOUBLES_BACK = [[0, 0, 0], [0, 3, 0], [0, 0.5, 0]]
+ONE_SEGMENT = [{"start_m": 0.0, "step_length_m": 0.7, "step_height_m": 0.1}]
+
+
+@pytest.mark.parametrize("points, limit, turning", [
+    (CORNER, 40.0, False), (CORNER, 25.0, False), (U_TURN, 40.0, True), (DOUBLES_BACK, 30.0, True)])
+def test_corners_keep_the_heading_change_per_step_within_the_limit(clip, points, limit, turning):
+    from walktune import path_walk, walk_checks
+
+    result = path_walk.plan(clip, points, ONE_SEGMENT, max_turn_deg=limit)
+    assert result["max_turn_deg"] == limit
+    metrics = walk_checks.measure_footprints(result)
+    assert metrics["max_turn_deg"] <= limit + 1e-6
+    assert walk_checks.footprint_failures(metrics) == []
+    assert (result["turning_steps"] > 0) == turning
+    assert sum(f["turning"] for f in result["footsteps"]) == result["turning_steps"]
+    assert sum(s["turning_steps"] for s in result["segments"]) == result["turning_steps"]
+
+
+def test_a_straight_path_has_no_turning_steps_and_keeps_its_footprints(clip):
+    from walktune import path_walk
+
+    result = path_walk.plan(clip, [[0, 0, 0], [0, 5, 0]], SEGMENTS)
+    assert result["turning_steps"] == 0 and result["widened_steps"] == 0
+    widths = {s["index"]: s["step_width_m"] for s in result["segments"]}
+    for f in result["footsteps"]:
+        assert f["heading_rad"] == 0.0 and f["widened_m"] == 0.0
+        assert abs(f["position"][0]) == pytest.approx(0.5 * widths[f["segment"]], abs=1e-12)
+
+
+@pytest.mark.parametrize("value", [5.0, 95.0, float("nan"), True, "40"])
+def test_max_turn_deg_is_validated(clip, value):
+    from walktune import path_walk
+
+    message = _error(lambda: path_walk.plan(clip, CORNER, ONE_SEGMENT, max_turn_deg=value, source="P.json"))
+    assert "P.json: max_turn_deg must be a number of degrees in [10, 90]" in message
+    message = _error(lambda: path_walk.walk(clip, CORNER, ONE_SEGMENT, max_turn_deg=value, source="P.json"))
+    assert "max_turn_deg must be a number of degrees in [10, 90]" in message
+
+
+def test_walk_cli_turns_a_u_turn_with_turning_steps(native, tmp_path):
+    from walktune import walk_checks
+
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": U_TURN, "segments": ONE_SEGMENT}))
+    out, steps = tmp_path / "walk.bvh", tmp_path / "F.json"
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out),
+                     "--footsteps-json", str(steps), "--max-turn-deg", "35")
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(steps.read_text())
+    assert doc["max_turn_deg"] == 35.0 and doc["turning_steps"] > 0
+    assert "turning: at most 35 degrees a step, %d turning steps at sharp corners" % doc["turning_steps"] \
+        in result.stdout
+    assert "turning" not in result.stderr  # Turning steps are the plan, not a warning.
+    metrics = walk_checks.measure_footprints(doc)
+    assert metrics["max_turn_deg"] <= 35.0 + 1e-6 and walk_checks.footprint_failures(metrics) == []
+    for bad in ("5", "nan", "120"):
+        result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(tmp_path / "x.bvh"),
+                         "--max-turn-deg", bad)
+        assert result.returncode == 2 and "--max-turn-deg: must be a number of degrees in [10, 90]" in result.stderr
+        assert not (tmp_path / "x.bvh").exists()

@@ -212,3 +212,83 @@ def test_bad_inputs_name_the_field(mutate, message):
 def test_tolerances_are_the_acceptance_limits():
     assert walk_checks.TOLERANCES == {"planted_m": 0.01, "slide_m": 0.005, "clearance_m": 0.01,
                                       "penetration_m": 0.01}
+
+
+# --- measure_footprints: heading change per step, sole overlap and crossing on the sole rectangles ---
+
+SOLE = {"heel_m": 0.05, "front_m": 0.2, "half_width_m": 0.045}
+
+
+def footprint_plan(headings_deg, lateral=0.1, step=0.6, limit=40.0):
+    """Footprints alternating L, R along +Y, `lateral` to either side of the path, with the given headings."""
+    steps = []
+    for k, heading in enumerate(headings_deg):
+        foot = "LR"[k % 2]
+        x = -lateral if foot == "L" else lateral
+        steps.append({"foot": foot, "position": [x, k * step, 0.0], "heading_rad": float(np.radians(heading))})
+    return {"footsteps": steps, "sole_m": {"L": dict(SOLE), "R": dict(SOLE)}, "max_turn_deg": limit,
+            "turning_steps": 0}
+
+
+def test_a_straight_walk_has_no_turn_overlap_or_crossing():
+    metrics = walk_checks.measure_footprints(footprint_plan([0.0] * 6))
+    assert metrics["max_turn_deg"] == 0.0 and metrics["max_turn_same_foot_deg"] == 0.0
+    assert metrics["sole_overlap_m"] == 0.0 and metrics["crossing_m"] == 0.0
+    assert metrics["limit_deg"] == 40.0
+    assert walk_checks.footprint_failures(metrics) == []
+
+
+def test_a_corner_taken_in_one_step_exceeds_the_limit():
+    # Successive footprints 0, 0, 90: the limit applies from one footprint to the next.
+    metrics = walk_checks.measure_footprints(footprint_plan([0.0, 0.0, 0.0, 90.0, 90.0]))
+    assert metrics["max_turn_deg"] == pytest.approx(90.0)
+    assert metrics["turn_worst"] == {"footstep": 3}
+    assert metrics["max_turn_same_foot_deg"] == pytest.approx(90.0)
+    (line, *rest) = walk_checks.footprint_failures(metrics)
+    assert "heading changes by 90.00 degrees from footprint 2 to 3 (limit 40)" in line
+    # Headings wrap: 170 to -170 degrees is a 20-degree turn.
+    assert walk_checks.measure_footprints(footprint_plan([170.0, -170.0]))["max_turn_deg"] == pytest.approx(20.0)
+
+
+def test_soles_too_close_overlap_and_then_cross():
+    # Rectangles 0.09 wide with ankles 0.06 apart: 0.03 of overlap across, each foot on its side of
+    # the other's line.
+    metrics = walk_checks.measure_footprints(footprint_plan([0.0, 0.0, 0.0], lateral=0.03, step=0.1))
+    assert metrics["sole_overlap_m"] == pytest.approx(0.03)
+    assert metrics["crossing_m"] == 0.0
+    assert len(walk_checks.footprint_failures(metrics)) == 1
+    # Ankles 0.02 apart: the left sole reaches 0.035 - 0.01 past the right ankle's line.
+    metrics = walk_checks.measure_footprints(footprint_plan([0.0, 0.0, 0.0], lateral=0.01, step=0.1))
+    assert metrics["crossing_m"] == pytest.approx(0.025)
+    assert len(walk_checks.footprint_failures(metrics)) == 2
+
+
+def test_the_inner_foot_past_the_outer_line_is_crossing():
+    # Turning left by 30 degrees on the spot, feet 0.1 m apart: the right (outer) foot turned ahead
+    # points its line across the left (inner) foot's toes.
+    metrics = walk_checks.measure_footprints(footprint_plan([0.0, 30.0], lateral=0.05, step=0.0))
+    # The left toe's outer corner, 0.2 ahead and 0.1 - 0.045 across from the right ankle.
+    a = np.radians(30.0)
+    assert metrics["crossing_m"] == pytest.approx(0.2 * np.sin(a) - (0.1 - 0.045) * np.cos(a), abs=1e-12)
+    assert metrics["crossing_worst"] == {"footstep": 1}
+    # Set wider, or with the inner foot turning first (away from the other), it does not.
+    assert walk_checks.measure_footprints(footprint_plan([0.0, 30.0], lateral=0.2, step=0.0))["crossing_m"] == 0.0
+    plan = footprint_plan([0.0, 30.0], lateral=0.05, step=0.0)
+    for step in plan["footsteps"]:
+        step["foot"] = "R" if step["foot"] == "L" else "L"
+        step["position"][0] *= -1
+    assert walk_checks.measure_footprints(plan)["crossing_m"] == 0.0
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda r: r.pop("sole_m"), r"result\['sole_m'\]: expected"),
+    (lambda r: r["sole_m"]["R"].__setitem__("front_m", -1), r"result\['sole_m'\]\['R'\]\['front_m'\]"),
+    (lambda r: r["footsteps"][1].__setitem__("heading_rad", "north"), r"\[1\]\['heading_rad'\]: expected a number"),
+    (lambda r: r["footsteps"][0].__setitem__("position", [0, 1]), r"\[0\]\['position'\]: expected"),
+    (lambda r: r.__setitem__("footsteps", r["footsteps"][:1]), r"at least two footprints"),
+])
+def test_bad_footprints_name_the_field(mutate, message):
+    plan = footprint_plan([0.0, 0.0, 0.0])
+    mutate(plan)
+    with pytest.raises(WalkCheckError, match=message):
+        walk_checks.measure_footprints(plan)

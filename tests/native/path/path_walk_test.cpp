@@ -42,6 +42,10 @@ std::vector<Scenario> Scenarios() {
     arc.emplace_back(2.5 - 2.5 * std::cos(a), 2.5 * std::sin(a), 0.0);  // Turning right.
   }
   out.push_back({"curve", arc, {{0, 0.7, 0.1, 0}}});
+  // Turning (the planner rounds the corners; turning steps where there is no room).
+  out.push_back({"corner", {{0, 0, 0}, {0, 3, 0}, {-3, 3, 0}}, {{0, 0.7, 0.1, 0}}});
+  out.push_back({"u_turn", {{0, 0, 0}, {0, 3, 0}, {0.6, 3, 0}, {0.6, 0, 0}}, {{0, 0.7, 0.1, 0}}});
+  out.push_back({"doubles_back", {{0, 0, 0}, {0, 3, 0}, {0, 0.5, 0}}, {{0, 0.7, 0.1, 0}}});
   return out;
 }
 
@@ -104,9 +108,12 @@ void CheckWalk(const std::string& skeleton, const Scenario& sc) {
     }
     if (f > 0)
       for (int j = 0; j < n; ++j) worst_jump = std::max(worst_jump, (at(f, j) - at(f - 1, j)).norm());
+    // The pelvis stays near the body's trajectory (the path with its corners rounded).
     const Eigen::Vector3d pelvis = at(f, loaded.roles.pelvis);
-    const double s = path.Project(pelvis.head<2>());
-    worst_off_path = std::max(worst_off_path, (path.At(s).position.head<2>() - pelvis.head<2>()).norm());
+    double off = 1e9;
+    for (double d = -1.0; d <= walk.plan.trajectory.length() + 1.0; d += 0.01)
+      off = std::min(off, (walk.plan.trajectory.At(d).position.head<2>() - pelvis.head<2>()).norm());
+    worst_off_path = std::max(worst_off_path, off);
   }
   EXPECT_LT(worst_penetration, 0.005);
   EXPECT_LT(worst_jump, 0.1);  // 6 m/s at 60 fps: a swinging hand, not a jump.
