@@ -149,6 +149,54 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     heights = {s["index"]: s["step_height_m"] for s in result["segments"]}
     for swing in metrics["swings"]:
         assert swing["requested_m"] >= heights[swing["segment"]] * bake["scale"] - 1e-6, swing
+    _assert_footprints_turn_within_the_limit(name, result)
+
+
+def _assert_footprints_turn_within_the_limit(name, result):
+    footprints = walk_checks.measure_footprints(result)
+    print("%s: footprints turn at most %.1f degrees a step (limit %g), %d turning steps, soles overlap %.4f m, "
+          "cross %.4f m" % (name, footprints["max_turn_deg"], footprints["limit_deg"], footprints["turning_steps"],
+                            footprints["sole_overlap_m"], footprints["crossing_m"]))
+    problems = walk_checks.footprint_failures(footprints)
+    assert problems == [], "%s:\n  %s" % (name, "\n  ".join(problems))
+    return footprints
+
+
+# Turning: a 3 m leg and a right angle, and a U-turn 0.6 m wide, drawn as poly curves in the curved-path
+# scene (its Rigify metarig walks them), baked with a turn limit per step.
+TURN_PATHS = {
+    "corner": ([(0, 0, 0), (0, 3, 0), (-3, 3, 0)], 40.0, False),
+    "u_turn": ([(0, 0, 0), (0, 3, 0), (0.6, 3, 0), (0.6, 0, 0)], 35.0, True),
+}
+
+
+@pytest.mark.parametrize("name", sorted(TURN_PATHS))
+def test_a_corner_is_turned_within_the_limit_on_the_footprints(scenes, name, tmp_path):
+    folder, manifest = scenes
+    entry = manifest["curved_path"]
+    points, limit, turning = TURN_PATHS[name]
+    bpy.ops.wm.open_mainfile(filepath=str(folder / entry["blend"]))
+    curve = bpy.data.curves.new(name, 'CURVE')
+    curve.dimensions = '3D'
+    spline = curve.splines.new('POLY')
+    spline.points.add(len(points) - 1)
+    for point, xyz in zip(spline.points, points):
+        point.co = (*xyz, 1.0)
+    path = bpy.data.objects.new(name, curve)
+    bpy.context.scene.collection.objects.link(path)
+    walk_props.set_segments(path, [{"start_m": 0.0, "step_length_m": 0.7, "step_height_m": 0.1}])
+    blend = tmp_path / (name + ".blend")
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
+    baked = tmp_path / (name + "_baked.blend")
+    run = _bake(blend, entry["rig"], name, baked, "--max-turn-deg", str(limit))
+    metrics, result, _, bake = measure_baked(baked, entry["rig"], name)
+    _assert_accepted(name, metrics, result)
+    assert result["max_turn_deg"] == limit and bake["max_turn_deg"] == limit
+    footprints = _assert_footprints_turn_within_the_limit(name, result)
+    assert footprints["max_turn_deg"] > 0.5 * limit  # It turns, a step at a time.
+    assert (result["turning_steps"] > 0) == turning
+    assert "walktune bake: turning: at most %g degrees a step, %d turning steps" % (
+        limit, result["turning_steps"]) in run.stdout
 
 
 def _with_rig(scenes, tmp_path, clip, rig_name):

@@ -195,37 +195,18 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
   const std::vector<BodyTrajectory::Corner>& corners = traj.corners();
 
   // A whole number of steps per segment, along the walking distance: the nearest count, then fewer or
-  // more if that leaves the limits, and more where a step through a corner would turn too far.
-  std::vector<double> seg_from(plan.segments.size(), 0.0);
+  // more if that leaves the limits.
+  std::vector<double> seg_from(plan.segments.size(), 0.0), seg_len(plan.segments.size(), 0.0);
   for (size_t k = 0; k < plan.segments.size(); ++k) {
     SegmentPlan& seg = plan.segments[k];
-    const StepSegment& in = r.segments[k];
     const double from = traj.DistanceOfPathArc(seg.start_m);
     const double to = k + 1 < plan.segments.size() ? traj.DistanceOfPathArc(seg.end_m) : traj.length();
     seg_from[k] = from;
-    const double len = to - from;
+    const double len = seg_len[k] = to - from;
     int n = std::max(1, int(std::lround(len / wanted[k])));
     if (len / n > hi) n = int(std::ceil(len / hi - 1e-9));
     if (len / n < lo && n > 1) n = std::max(1, int(std::floor(len / lo + 1e-9)));
-    // A step of walking distance x through a corner turns by x / wanted radius.
-    double cap = std::numeric_limits<double>::infinity();
-    for (const BodyTrajectory::Corner& c : corners)
-      if (c.end_m >= from - 0.5 * hi && c.start_m <= to + 0.5 * hi) cap = std::min(cap, max_turn * c.wanted_radius_m);
-    if (len / n > cap * (1.0 + 1e-12)) n = int(std::ceil(len / cap - 1e-9));
     seg.step_count = n;
-    seg.step_length_m = len / n;
-    seg.stretch = seg.step_length_m / in.step_length_m;
-    if (seg.step_length_m < lo - 1e-9) {
-      const std::string msg = Where(r, k, "") + " is " + Metres(len) + " long, shorter than the shortest step (" +
-                              Metres(lo) + ")";
-      if (!r.clamp) throw Error(msg + "; make it longer or merge it with a neighbour");
-      plan.warnings.push_back(msg + "; it gets one short step");
-      seg.clamped = true;
-    }
-    if (std::abs(seg.stretch - 1.0) > 0.1)
-      plan.warnings.push_back(Where(r, k, "") + ": steps of " + Metres(seg.step_length_m) + " instead of " +
-                              Metres(in.step_length_m) + " to fit " + std::to_string(n) + " whole steps in " +
-                              Metres(len));
   }
 
   auto add = [&](double centre_d, int foot, int segment) {
@@ -250,15 +231,67 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     }
     plan.footprints.push_back(f);
   };
-  // The trailing foot stands one step behind the first footprint, on the trajectory's extension.
-  const SegmentPlan& first = plan.segments.front();
-  add(seg_from[0] + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
-  int foot = 0;
-  for (const SegmentPlan& seg : plan.segments) {
-    for (int j = 0; j < seg.step_count; ++j) {
-      add(seg_from[size_t(seg.index)] + seg.step_length_m * (j + 0.5), foot, seg.index);
-      foot = 1 - foot;
+  auto lay = [&]() {
+    plan.footprints.clear();
+    plan.turning_steps = 0;
+    for (SegmentPlan& seg : plan.segments) {
+      seg.step_length_m = seg_len[size_t(seg.index)] / seg.step_count;
+      seg.turning_steps = 0;
     }
+    // The trailing foot stands one step behind the first footprint, on the trajectory's extension.
+    const SegmentPlan& first = plan.segments.front();
+    add(seg_from[0] + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
+    int foot = 0;
+    for (const SegmentPlan& seg : plan.segments) {
+      for (int j = 0; j < seg.step_count; ++j) {
+        add(seg_from[size_t(seg.index)] + seg.step_length_m * (j + 0.5), foot, seg.index);
+        foot = 1 - foot;
+      }
+    }
+  };
+  // More steps in a segment where one of its steps turns the feet by more than the limit (a step of
+  // walking distance x through a corner turns by at most x / its wanted radius, so this ends).
+  const double tolerance = 1e-9;
+  for (int round = 0;; ++round) {
+    lay();
+    std::vector<char> more(plan.segments.size(), 0);
+    bool any = false;
+    for (size_t k = 1; k < plan.footprints.size(); ++k) {
+      const Footprint &a = plan.footprints[k - 1], &b = plan.footprints[k];
+      if (std::abs(AngleDifference(b.heading_rad, a.heading_rad)) <= max_turn + tolerance) continue;
+      const SegmentPlan &sa = plan.segments[size_t(a.segment)], &sb = plan.segments[size_t(b.segment)];
+      more[size_t(sa.step_length_m > sb.step_length_m ? a.segment : b.segment)] = 1;
+      any = true;
+    }
+    if (!any) break;
+    if (round >= 64) {
+      // Without convergence (it has not been seen), the bound: no step longer than a corner allows.
+      for (size_t k = 0; k < plan.segments.size(); ++k)
+        for (const BodyTrajectory::Corner& c : corners)
+          plan.segments[k].step_count = std::max(plan.segments[k].step_count,
+                                                 int(std::ceil(seg_len[k] / (max_turn * c.wanted_radius_m))));
+      lay();
+      break;
+    }
+    for (size_t k = 0; k < plan.segments.size(); ++k) plan.segments[k].step_count += more[k];
+  }
+
+  for (size_t k = 0; k < plan.segments.size(); ++k) {
+    SegmentPlan& seg = plan.segments[k];
+    const StepSegment& in = r.segments[k];
+    const double len = seg_len[k];
+    seg.stretch = seg.step_length_m / in.step_length_m;
+    if (seg.step_length_m < lo - 1e-9) {
+      const std::string msg = Where(r, k, "") + " is " + Metres(len) + " long, shorter than the shortest step (" +
+                              Metres(lo) + ")";
+      if (!r.clamp) throw Error(msg + "; make it longer or merge it with a neighbour");
+      plan.warnings.push_back(msg + "; it gets one short step");
+      seg.clamped = true;
+    }
+    if (std::abs(seg.stretch - 1.0) > 0.1)
+      plan.warnings.push_back(Where(r, k, "") + ": steps of " + Metres(seg.step_length_m) + " instead of " +
+                              Metres(in.step_length_m) + " to fit " + std::to_string(seg.step_count) +
+                              " whole steps in " + Metres(len));
   }
   KeepSolesApart(r, &plan);
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);
