@@ -199,7 +199,7 @@ def planned_footsteps(rig, path):
 
     inputs = walk_ops.WalkInputs(bpy.context, rig.name, path.name)
     result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments, library=inputs.library,
-                            fps=inputs.fps, preset=inputs.skeleton.preset)
+                            fps=inputs.fps, preset=inputs.skeleton.preset, max_turn_deg=inputs.max_turn_deg)
     walk_props.store_plan(path, rig, inputs.segments, result)
     matrix = rig.matrix_world
     steps = []

@@ -397,11 +397,12 @@ class GaitLibraryIndex:
 
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,
                    library: Optional[GaitLibraryIndex] = None, clamp: bool = False, preset: str = "auto",
-                   source: str = "path") -> Dict[str, Any]:
-    """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m."""
+                   max_turn_deg: float = 40.0, source: str = "path") -> Dict[str, Any]:
+    """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m;
+    max_turn_deg: largest heading change from one footprint to the next (10-90)."""
 def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Optional[GaitLibraryIndex] = None,
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
-              source: str = "path") -> Dict[str, Any]:
+              max_turn_deg: float = 40.0, source: str = "path") -> Dict[str, Any]:
     """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ..."""
 
 

@@ -166,6 +166,28 @@ std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m,
   return v;
 }
 
+// Ground point under a swinging ankle at `progress` from footprint a to b. Through a turn it follows the
+// body's trajectory at the lateral offset of the two footprints (the chord between them cuts across
+// the stance foot on the inside of a curve); on a path without corners the trajectory is straight and
+// the chord is that path.
+Eigen::Vector2d SwingGround(const BodyTrajectory& t, const Footprint& a, const Footprint& b, double progress,
+                            double leg) {
+  const Eigen::Vector2d pa = a.position.head<2>(), pb = b.position.head<2>();
+  if (t.corners().empty()) return pa + progress * (pb - pa);
+  const double window = 0.3 * leg;  // The planner's heading window.
+  auto beside = [&](double d, double lateral) {
+    return Eigen::Vector2d(t.At(d).position.head<2>() + LeftOf(t.Heading(d, window)) * lateral);
+  };
+  auto lateral = [&](const Footprint& f) {
+    return (f.position.head<2>() - t.At(f.trajectory_m).position.head<2>()).dot(LeftOf(t.Heading(f.trajectory_m, window)));
+  };
+  const double la = lateral(a), lb = lateral(b);
+  const Eigen::Vector2d xy = beside(a.trajectory_m + progress * (b.trajectory_m - a.trajectory_m),
+                                    la + progress * (lb - la));
+  // What rounding leaves at the ends is blended out, so the swing leaves and lands exactly on them.
+  return xy + (1.0 - progress) * (pa - beside(a.trajectory_m, la)) + progress * (pb - beside(b.trajectory_m, lb));
+}
+
 void CheckLibrary(const GaitLibraryIndex* library, const std::string& source) {
   if (library != nullptr && library->dimension() != kParamCount)
     throw Error(source + ": the gait library holds " + std::to_string(library->dimension()) +
@@ -351,8 +373,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
       } else {
         const SwingEnvelope& e = envelopes.at(from);
-        const Eigen::Vector2d xy =
-            e.a + progress * (e.b - e.a) + e.outward * (curves.Left(kChFootLateral, own) * leg);
+        const Eigen::Vector2d xy = SwingGround(trajectory, F[size_t(from)], F[size_t(from + 2)], progress, leg) +
+                                   e.outward * (curves.Left(kChFootLateral, own) * leg);
         const double nominal = g.ankle_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
                                lift * (e.top + e.height);
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
