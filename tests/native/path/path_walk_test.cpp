@@ -98,8 +98,9 @@ void CheckWalk(const std::string& skeleton, const Scenario& sc) {
     for (int f = sw.start_frame; f <= sw.end_frame; ++f) apex = std::max(apex, at(f, ankle[s]).z());
     EXPECT_GE(apex - walk.ankle_height_m[s] - top, sw.clearance_m - 0.005) << "swing to " << sw.to_footprint;
   }
-  double worst_penetration = 0.0, worst_jump = 0.0, worst_off_path = 0.0;
+  double worst_penetration = 0.0, worst_jump = 0.0, worst_off_path = 0.0, closest_ankles = 1e9;
   for (int f = 0; f < m.frame_count; ++f) {
+    closest_ankles = std::min(closest_ankles, (at(f, ankle[0]) - at(f, ankle[1])).head<2>().norm());
     for (int s = 0; s < 2; ++s) {
       worst_penetration = std::max(
           worst_penetration, Ground(path, walk.plan, at(f, ankle[s])) + walk.ankle_height_m[s] - at(f, ankle[s]).z());
@@ -118,6 +119,11 @@ void CheckWalk(const std::string& skeleton, const Scenario& sc) {
   EXPECT_LT(worst_penetration, 0.005);
   EXPECT_LT(worst_jump, 0.1);  // 6 m/s at 60 fps: a swinging hand, not a jump.
   EXPECT_LT(worst_off_path, 0.15);
+  // The feet pass each other beside, not through, each other: through turns as walking straight
+  // (where the ankles come within about 0.75 of a step width).
+  double narrowest = 1e9;
+  for (const SegmentPlan& seg : walk.plan.segments) narrowest = std::min(narrowest, seg.step_width_m);
+  EXPECT_GT(closest_ankles, 0.5 * narrowest);
 }
 
 TEST(PathWalk, StanceClearanceAndGroundOnEveryFixtureSkeleton) {
