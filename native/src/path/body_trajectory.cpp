@@ -130,35 +130,25 @@ BodyTrajectory::Sample BodyTrajectory::At(double d) const {
 }
 
 double BodyTrajectory::Heading(double d, double half_window) const {
+  if (!(half_window > 0.0)) return At(d).heading_rad;
   const double a = d - half_window, b = d + half_window;
+  // Knots strictly inside the window.
+  auto first = std::upper_bound(knots_.begin(), knots_.end(), a, [](double v, const Knot& k) { return v < k.d; });
+  auto last = std::lower_bound(first, knots_.end(), b, [](const Knot& k, double v) { return k.d < v; });
+  const double ha = At(a).heading_rad, hb = At(b).heading_rad;
   // Constant over the window (a straight stretch): exactly that heading.
-  double lo = At(a).heading_rad, hi = lo;
-  const double hb = At(b).heading_rad;
-  lo = std::min(lo, hb);
-  hi = std::max(hi, hb);
-  for (const Knot& k : knots_)
-    if (k.d > a && k.d < b) {
-      lo = std::min(lo, k.heading);
-      hi = std::max(hi, k.heading);
-    }
-  if (lo == hi || !(half_window > 0.0)) return At(d).heading_rad;
+  bool constant = ha == hb;
+  for (auto k = first; constant && k != last; ++k) constant = k->heading == ha;
+  if (constant) return ha;
   // The heading is piecewise linear in d: integrate it exactly over the window.
-  auto integral = [&](double x0, double x1) {
-    double sum = 0.0;
-    double x = x0;
-    while (x < x1) {
-      double next = x1;
-      for (const Knot& k : knots_)
-        if (k.d > x) {
-          next = std::min(next, k.d);
-          break;
-        }
-      sum += 0.5 * (At(x).heading_rad + At(next).heading_rad) * (next - x);
-      x = next;
-    }
-    return sum;
-  };
-  return integral(a, b) / (b - a);
+  double sum = 0.0, x = a, hx = ha;
+  for (auto k = first; k != last; ++k) {
+    sum += 0.5 * (hx + k->heading) * (k->d - x);
+    x = k->d;
+    hx = k->heading;
+  }
+  sum += 0.5 * (hx + hb) * (b - x);
+  return sum / (b - a);
 }
 
 double BodyTrajectory::Covered(double d) const {
