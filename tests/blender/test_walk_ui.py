@@ -247,6 +247,7 @@ else:
 
     import label_fit
     import support
+    from walktune import walk_checks
     from walktune.blender import batch_commands, curve_path, footprint_draw, walk_props
 
     def _bezier_path(points, name="curve"):
@@ -588,6 +589,24 @@ else:
         assert items.index(("operator", "walktune.walk_bake")) < at
         assert items[at - 1][0] == "label" and items[at - 1][1].endswith(" footprints")
         assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 3 steps, 0.680 m")
+
+    def test_the_turn_limit_is_set_in_the_panel_and_its_turning_steps_shown():
+        _, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        items = _panel()
+        assert items.index(("prop", "max_turn_deg")) < items.index(("operator", "walktune.walk_plan"))
+        # A U-turn 0.6 m wide, planned with 30 degrees a step at most.
+        spline = path.data.splines[0]
+        spline.points.add(2)
+        for point, (x, y) in zip(spline.points, [(0.0, 0.0), (0.0, 3.0), (0.6, 3.0), (0.6, 0.0)]):
+            point.co = (x, y, -1.03, 1.0)
+        settings.max_turn_deg = 30.0
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        plan = walk_props.stored_plan(path)
+        assert plan["max_turn_deg"] == 30.0 and plan["turning_steps"] > 0
+        assert "%d turning steps" % plan["turning_steps"] in _labels(_panel())
+        turns = walk_checks.measure_footprints(plan)
+        assert turns["max_turn_deg"] <= 30.0 + 1e-6 and walk_checks.footprint_failures(turns) == []
 
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)
