@@ -164,9 +164,10 @@ def _run(operator, context, operation, work):
 def _segment_lines(result):
     from ..cli.cmd_walk import turning_line
 
-    return [turning_line(result).strip()] + ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
-            % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
-               s["step_height_m"], s["rise_m"]) for s in result.get("segments") or []]
+    return [turning_line(result).strip()] + [
+        "segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
+        % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
+           s["step_height_m"], s["rise_m"]) for s in result.get("segments") or []]
 
 
 class WALKTUNE_OT_walk_plan(bpy.types.Operator):

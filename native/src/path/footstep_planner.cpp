@@ -186,7 +186,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     const double reach = longest / max_turn;
     double step = 0.0;
     for (size_t k = 0; k < plan.segments.size(); ++k)
-      if (plan.segments[k].start_m - reach <= s && s <= plan.segments[k].end_m + reach) step = std::max(step, wanted[k]);
+      if (plan.segments[k].start_m - reach <= s && s <= plan.segments[k].end_m + reach)
+        step = std::max(step, wanted[k]);
     return step > 0.0 ? step : longest;
   };
   // Below half the step width the inner foot would step backwards: such a corner is turned on the spot.

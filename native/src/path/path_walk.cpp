@@ -179,7 +179,8 @@ Eigen::Vector2d SwingGround(const BodyTrajectory& t, const Footprint& a, const F
     return Eigen::Vector2d(t.At(d).position.head<2>() + LeftOf(t.Heading(d, window)) * lateral);
   };
   auto lateral = [&](const Footprint& f) {
-    return (f.position.head<2>() - t.At(f.trajectory_m).position.head<2>()).dot(LeftOf(t.Heading(f.trajectory_m, window)));
+    const Eigen::Vector2d off = f.position.head<2>() - t.At(f.trajectory_m).position.head<2>();
+    return off.dot(LeftOf(t.Heading(f.trajectory_m, window)));
   };
   const double la = lateral(a), lb = lateral(b);
   const Eigen::Vector2d xy = beside(a.trajectory_m + progress * (b.trajectory_m - a.trajectory_m),

@@ -238,7 +238,8 @@ TEST(Turning, ARightAngleCornerIsRoundedWithinTheLimit) {
 }
 
 TEST(Turning, ANarrowUTurnGetsTurningSteps) {
-  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}, {0.6, 3, 0}, {0.6, 0, 0}});  // Right, 0.6 m wide.
+  // Turning right twice, 0.6 m apart.
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}, {0.6, 3, 0}, {0.6, 0, 0}});
   const FootstepRequest r = TurningRequest();
   const FootstepPlan plan = PlanFootsteps(path, r);
   ASSERT_EQ(plan.trajectory.corners().size(), 2u);

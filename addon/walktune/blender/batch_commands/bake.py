@@ -1,5 +1,5 @@
-"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--max-turn-deg D]``: walks the rig along the
-path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
+"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--max-turn-deg D]``: walks
+the rig along the path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
 
 Without --segments the segments stored on the curve are used; with it, the file's segments replace
 the curve's, so the saved scene shows (and re-bakes) what was baked. Without --library the shipped
