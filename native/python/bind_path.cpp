@@ -82,6 +82,9 @@ py::dict FootprintDict(const Footprint& f) {
   d["segment"] = f.segment;
   d["arc_m"] = f.arc_m;
   d["ground_z"] = f.ground_z;
+  d["trajectory_m"] = f.trajectory_m;
+  d["turning"] = f.turning;
+  d["widened_m"] = f.widened_m;
   return d;
 }
 
@@ -112,6 +115,7 @@ py::dict PlanDict(const FootstepPlan& plan) {
     e["step_height_m"] = s.step_height_m;
     e["rise_m"] = s.rise_m;
     e["step_width_m"] = s.step_width_m;
+    e["turning_steps"] = s.turning_steps;
     e["clamped"] = s.clamped;
     segments.append(e);
     py::dict g;
@@ -124,6 +128,18 @@ py::dict PlanDict(const FootstepPlan& plan) {
   d["segments"] = segments;
   d["ground"] = ground;
   d["warnings"] = plan.warnings;
+  d["max_turn_deg"] = plan.max_turn_per_step_deg;
+  d["turning_steps"] = plan.turning_steps;
+  d["widened_steps"] = plan.widened_steps;
+  py::dict sole;
+  for (int s = 0; s < 2; ++s) {
+    py::dict e;
+    e["heel_m"] = plan.sole[s].heel_m;
+    e["front_m"] = plan.sole[s].front_m;
+    e["half_width_m"] = plan.sole[s].half_width_m;
+    sole[s == 0 ? "L" : "R"] = e;
+  }
+  d["sole_m"] = sole;
   return d;
 }
 
@@ -138,13 +154,14 @@ struct Prepared {
 };
 
 Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const DoubleArray& segments,
-                 const std::string& preset, bool clamp, const std::string& source, const std::string& start,
-                 const std::string& end) {
+                 const std::string& preset, bool clamp, double max_turn_deg, const std::string& source,
+                 const std::string& start, const std::string& end) {
   Prepared p;
   p.options.source = source;
   p.options.clamp = clamp;
   p.options.start = WalkEndOf(start, source, "start");
   p.options.end = WalkEndOf(end, source, "end");
+  p.options.limits.max_turn_per_step_deg = max_turn_deg;
   p.path = PathPolyline::Build(Points(points, source), source);
   p.segments = Segments(segments, source);
   const RoleMap roles = MapRoles(clip.skeleton.names, clip.skeleton.parents, preset);
@@ -160,8 +177,8 @@ void BindPath(py::module_& m) {
   m.def(
       "plan_footsteps",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         bool clamp, const std::string& preset, const std::string& source, const std::string& start,
-         const std::string& end) {
+         bool clamp, const std::string& preset, double max_turn_deg, const std::string& source,
+         const std::string& start, const std::string& end) {
         const ImportedClip& c = ClipOf(clip, "plan_footsteps");
         const GaitLibraryIndex* lib = LibraryOf(library);
         FootstepPlan plan;
@@ -169,7 +186,7 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source, start, end);
+          Prepared p = Prepare(c, points, segments, preset, clamp, max_turn_deg, source, start, end);
           plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
           toes = PlannedToePositions(*p.rig, plan);
           leg = p.rig->leg_length_m;
@@ -181,18 +198,21 @@ void BindPath(py::module_& m) {
         return d;
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
-      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
-      py::arg("start") = "standing", py::arg("end") = "standing",
+      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("max_turn_deg") = 40.0,
+      py::arg("source") = "path", py::arg("start") = "standing", py::arg("end") = "standing",
       "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
-      "start_m, step_length_m, step_height_m, rise_m; start, end: \"standing\" (feet side by side) or "
-      "\"mid-stride\". Returns a dict: start, end, footsteps (with toe_position), segments, ground, warnings, "
-      "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
+      "start_m, step_length_m, step_height_m, rise_m; max_turn_deg: largest heading change from one footprint "
+      "to the next (10-90); start, end: \"standing\" (feet side by side) or \"mid-stride\". Returns a dict: "
+      "start, end, footsteps (with toe_position, turning, widened_m), segments, ground, warnings, max_turn_deg, "
+      "turning_steps, widened_steps, sole_m (per foot L/R: heel_m, front_m, half_width_m), leg_length_m. "
+      "Raises Error naming the segment when the request is infeasible (unless clamp).");
 
   m.def(
       "walk_path",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source,
-         const std::string& start, const std::string& end, int hold_start, int hold_end) {
+         double fps, double step_seconds, bool clamp, const std::string& preset, double max_turn_deg,
+         const std::string& source, const std::string& start, const std::string& end, int hold_start,
+         int hold_end) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
         auto out = std::make_shared<ImportedClip>();
@@ -204,7 +224,7 @@ void BindPath(py::module_& m) {
         double leg = 0.0;
         {
           py::gil_scoped_release release;
-          Prepared p = Prepare(c, points, segments, preset, clamp, source, start, end);
+          Prepared p = Prepare(c, points, segments, preset, clamp, max_turn_deg, source, start, end);
           p.options.fps = fps;
           p.options.step_seconds = step_seconds;
           p.options.hold_start_frames = hold_start;
@@ -277,10 +297,10 @@ void BindPath(py::module_& m) {
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(), py::arg("fps") = 30.0,
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
-      py::arg("source") = "path", py::arg("start") = "standing", py::arg("end") = "standing",
-      py::arg("hold_start") = 0, py::arg("hold_end") = 0,
-      "The walk along a path on the clip's skeleton (see plan_footsteps for points, segments, start and end; "
-      "hold_start, hold_end: frames of the standing pose before and after). Returns the "
+      py::arg("max_turn_deg") = 40.0, py::arg("source") = "path", py::arg("start") = "standing",
+      py::arg("end") = "standing", py::arg("hold_start") = 0, py::arg("hold_end") = 0,
+      "The walk along a path on the clip's skeleton (see plan_footsteps for points, segments, max_turn_deg, "
+      "start and end; hold_start, hold_end: frames of the standing pose before and after). Returns the "
       "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
       "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "
       "frame ranges, swings, steps, frame_count, fps, ankle_height_m and toe_height_m per side (L, R).");

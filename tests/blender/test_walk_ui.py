@@ -247,6 +247,7 @@ else:
 
     import label_fit
     import support
+    from walktune import walk_checks
     from walktune.blender import batch_commands, curve_path, footprint_draw, walk_props
 
     def _bezier_path(points, name="curve"):
@@ -591,6 +592,24 @@ else:
         assert items[at - 1][0] == "label" and items[at - 1][1].endswith(" footprints")
         assert items[at + 1][0] == "label" and items[at + 1][1].startswith("0: 4 steps, 0.742 m")
 
+    def test_the_turn_limit_is_set_in_the_panel_and_its_turning_steps_shown():
+        _, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        items = _panel()
+        assert items.index(("prop", "max_turn_deg")) < items.index(("operator", "walktune.walk_plan"))
+        # A U-turn 0.6 m wide, planned with 30 degrees a step at most.
+        spline = path.data.splines[0]
+        spline.points.add(2)
+        for point, (x, y) in zip(spline.points, [(0.0, 0.0), (0.0, 3.0), (0.6, 3.0), (0.6, 0.0)]):
+            point.co = (x, y, -1.03, 1.0)
+        settings.max_turn_deg = 30.0
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        plan = walk_props.stored_plan(path)
+        assert plan["max_turn_deg"] == 30.0 and plan["turning_steps"] > 0
+        assert "%d turning steps" % plan["turning_steps"] in _labels(_panel())
+        turns = walk_checks.measure_footprints(plan)
+        assert turns["max_turn_deg"] <= 30.0 + 1e-6 and walk_checks.footprint_failures(turns) == []
+
     def _batch_error(argv, capsys):
         status = batch_commands.run(argv)
         err = capsys.readouterr().err.strip().splitlines()
@@ -605,6 +624,9 @@ else:
             (["bake", "--rig", "r", "--path", "p", "--segments", str(bad)], "unknown field 'step_hieght_m'"),
             (["bake", "--rig", "r", "--path", "p", "--library", str(bad)], "--library"),
             (["bake", "--rig", "r", "--path", "p", "--save", str(tmp_path / "out.txt")], "must end in .blend"),
+            (["bake", "--rig", "r", "--path", "p", "--max-turn-deg", "5"],
+             "--max-turn-deg must be a number of degrees in [10, 90] (got 5.0)"),
+            (["bake", "--rig", "r", "--path", "p", "--max-turn-deg", "nan"], "--max-turn-deg must be"),
         ]
         for argv, message in cases:
             status, line = _batch_error(argv, capsys)

@@ -1,7 +1,7 @@
 """``walktune walk``: a walk along a path with per-segment step constraints, written as BVH.
 
     walktune walk [--library LIB.json] --path PATH.json --skeleton CLIP.bvh -o OUT.bvh
-                  [--footsteps-json F.json] [--fps F] [--clamp]
+                  [--footsteps-json F.json] [--fps F] [--clamp] [--max-turn-deg D]
                   [--start standing|mid-stride] [--end standing|mid-stride] [--hold-start N] [--hold-end N]
 
 PATH.json is ``{"points": [[x, y, z], ...], "segments": [{"start_m", "step_length_m", "step_height_m",
@@ -10,6 +10,9 @@ per step interpolated from the gait library (default: the shipped one), and writ
 units, axes and channel layout. F.json lists the footprints (the ground point under the ankle during
 each stance) with the frame of each contact. By default the walk starts from standing and stops
 standing (feet side by side, every joint at rest); ``mid-stride`` cuts it out of a steady gait instead.
+--max-turn-deg limits the change of foot heading from one footprint to the next (default 40): corners
+are rounded for it, and where the path leaves no room (a narrow U-turn, a path that doubles back) the
+walk takes turning steps, counted in the summary.
 """
 
 import math
@@ -38,6 +41,9 @@ def register(subparsers):
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible segments (too long a step, too high a rise) with a warning "
                              "instead of failing")
+    parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
+                        help="largest change of foot heading from one footprint to the next, degrees "
+                             "(10-90, default 40)")
     parser.add_argument("--start", choices=("standing", "mid-stride"), default="standing",
                         help="standing: start with both feet side by side (default); mid-stride: already walking")
     parser.add_argument("--end", choices=("standing", "mid-stride"), default="standing",
@@ -61,7 +67,7 @@ def _check_output(option, path):
 def footsteps_document(result):
     """The F.json document of a walk() result."""
     keys = ("foot", "position", "toe_position", "heading_rad", "segment", "contact_frame", "ankle_planted",
-            "toe_planted", "ground_z")
+            "toe_planted", "ground_z", "turning")
     return {
         "format": "walktune.footsteps",
         "version": 1,
@@ -74,7 +80,16 @@ def footsteps_document(result):
         "footsteps": [{k: f[k] for k in keys} for f in result["footsteps"]],
         "segments": result["segments"],
         "warnings": result["warnings"],
+        "max_turn_deg": result["max_turn_deg"],
+        "turning_steps": result["turning_steps"],
+        "sole_m": result["sole_m"],
     }
+
+
+def turning_line(result):
+    """The summary's line on turning: the limit and the turning steps the planner inserted."""
+    return ("  turning: at most %g degrees a step, %d turning steps at sharp corners"
+            % (result["max_turn_deg"], result["turning_steps"]))
 
 
 def run(args):
@@ -85,6 +100,9 @@ def run(args):
 
     if not (math.isfinite(args.fps) and 0 < args.fps <= 1000):
         raise CliError("--fps: must be a number in (0, 1000] (got %r)" % args.fps)
+    lo, hi = path_walk.MAX_TURN_RANGE_DEG
+    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
+        raise CliError("--max-turn-deg: must be a number of degrees in [%g, %g] (got %r)" % (lo, hi, args.max_turn_deg))
     if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
         raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
     for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
@@ -104,7 +122,7 @@ def run(args):
         result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
                                 preset=args.preset, step_seconds=args.step_seconds, source=args.path,
                                 start=args.start, end=args.end, hold_start=args.hold_start,
-                                hold_end=args.hold_end)
+                                hold_end=args.hold_end, max_turn_deg=args.max_turn_deg)
     except path_walk.PathWalkError as exc:
         raise CliError(str(exc)) from None
     walk = result["clip"]
@@ -123,6 +141,7 @@ def run(args):
         print("  segment %d: %.2f-%.2f m, %d steps of %.3f m (asked %.3f m, stretch %.3f), height %.3f m, rise %.3f m"
               % (s["index"], s["start_m"], s["end_m"], s["step_count"], s["step_length_m"],
                  s["requested_step_length_m"], s["stretch"], s["step_height_m"], s["rise_m"]))
+    print(turning_line(result))
     if args.footsteps_json:
         print("wrote %s: %d footprints" % (args.footsteps_json, len(result["footsteps"])))
     return 0

@@ -1,6 +1,8 @@
 #include "walktune/path/footstep_planner.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -38,6 +40,7 @@ double Limit(const FootstepRequest& r, size_t k, const char* field, double value
   return limit;
 }
 
+
 // Step length next to a standing end, as a fraction of the segment's step: the first step from
 // standing (or the last before the feet close) is half a step, the next three quarters, then full
 // steps; so the swings grow 0.5, 1.25, 1.75, 2 steps (and shrink back the same way).
@@ -61,6 +64,65 @@ struct RampLayout {
   }
 };
 
+// Corners of a footprint's sole in the ground plane.
+std::array<Eigen::Vector2d, 4> SoleCorners(const Footprint& f, const SoleRectangle& sole) {
+  const Eigen::Vector2d p = f.position.head<2>(), fwd = DirectionOf(f.heading_rad), left = LeftOf(f.heading_rad);
+  return {p - sole.heel_m * fwd + sole.half_width_m * left, p + sole.front_m * fwd + sole.half_width_m * left,
+          p + sole.front_m * fwd - sole.half_width_m * left, p - sole.heel_m * fwd - sole.half_width_m * left};
+}
+
+// Separating axes of two rectangles: overlapping when no edge direction of either separates them.
+bool SolesOverlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* rect : {&a, &b})
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d edge = (*rect)[size_t(e + 1)] - (*rect)[size_t(e)];
+      const Eigen::Vector2d axis(-edge.y(), edge.x());
+      double a_lo = 1e300, a_hi = -1e300, b_lo = 1e300, b_hi = -1e300;
+      for (const Eigen::Vector2d& p : a) a_lo = std::min(a_lo, axis.dot(p)), a_hi = std::max(a_hi, axis.dot(p));
+      for (const Eigen::Vector2d& p : b) b_lo = std::min(b_lo, axis.dot(p)), b_hi = std::max(b_hi, axis.dot(p));
+      if (a_hi <= b_lo || b_hi <= a_lo) return false;
+    }
+  return true;
+}
+
+// The inner foot of a turn (the left one turning left) reaching past the outer footprint's line:
+// the line through its ankle along its heading. Walking straight, neither may.
+bool SolesCross(const Footprint& a, const Footprint& b, const SoleRectangle sole[2]) {
+  const Footprint& left = a.foot == 0 ? a : b;
+  const Footprint& right = a.foot == 0 ? b : a;
+  const double turn = AngleDifference(b.heading_rad, a.heading_rad);
+  auto beyond = [&](const Footprint& inner, const Footprint& outer, double side) {
+    for (const Eigen::Vector2d& p : SoleCorners(inner, sole[inner.foot]))
+      if (side * (p - outer.position.head<2>()).dot(LeftOf(outer.heading_rad)) <= 0.0) return true;
+    return false;
+  };
+  return (turn >= 0.0 && beyond(left, right, 1.0)) || (turn <= 0.0 && beyond(right, left, -1.0));
+}
+
+// Moves each footprint outward, a little at a time, while its sole overlaps the previous one's or
+// crosses its line. Only turning on the spot or nearly so needs it.
+void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
+  const bool has_sole = r.sole[0].front_m + r.sole[0].heel_m > 0.0 && r.sole[1].front_m + r.sole[1].heel_m > 0.0;
+  if (!has_sole) return;
+  const double nudge = 0.002 * r.leg_length_m, most = 0.5 * r.leg_length_m;
+  std::vector<Footprint>& F = plan->footprints;
+  for (size_t k = 1; k < F.size(); ++k) {
+    Footprint& b = F[k];
+    const Eigen::Vector2d out = LeftOf(b.heading_rad) * (b.foot == 0 ? 1.0 : -1.0);
+    while (SolesOverlap(SoleCorners(F[k - 1], r.sole[F[k - 1].foot]), SoleCorners(b, r.sole[b.foot])) ||
+           SolesCross(F[k - 1], b, r.sole)) {
+      if (b.widened_m >= most) {
+        plan->warnings.push_back(r.source + ": footprint " + std::to_string(k) +
+                                 " still touches the one before it after moving it out by " + Metres(b.widened_m));
+        break;
+      }
+      b.position.head<2>() += nudge * out;
+      b.widened_m += nudge;
+    }
+    if (b.widened_m > 0.0) ++plan->widened_steps;
+  }
+}
+
 }  // namespace
 
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
@@ -81,9 +143,21 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
   if (r.segments.empty()) throw Error(r.source + ": no segments; give at least one (start_m 0)");
   if (!r.segment_step_widths_m.empty() && r.segment_step_widths_m.size() != r.segments.size())
     throw Error(r.source + ": one step width per segment is needed");
+  const double turn_deg = r.limits.max_turn_per_step_deg;
+  if (!(turn_deg >= kMinTurnPerStepDeg && turn_deg <= kMaxTurnPerStepDeg)) {
+    std::ostringstream msg;
+    msg << r.source << ": the turn limit per step (max_turn_per_step_deg) must be between " << kMinTurnPerStepDeg
+        << " and " << kMaxTurnPerStepDeg << " degrees (got " << turn_deg << ")";
+    throw Error(msg.str());
+  }
   const double leg = r.leg_length_m;
   const double total = path.length();
   FootstepPlan plan;
+  plan.max_turn_per_step_deg = turn_deg;
+  plan.start = r.start;
+  plan.end = r.end;
+  plan.sole[0] = r.sole[0];
+  plan.sole[1] = r.sole[1];
 
   // Starts first: a segment's length depends on where the next one starts.
   for (size_t k = 0; k < r.segments.size(); ++k) {
@@ -98,8 +172,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
       throw Error(Where(r, k, "start_m") + " = " + Metres(in.start_m) + " is not before the end of the path (" +
                   Metres(total) + " long)");
   }
-  plan.start = r.start;
-  plan.end = r.end;
+  std::vector<double> wanted(r.segments.size(), 0.0);
+  const double lo = r.limits.min_step_length * leg, hi = r.limits.max_step_length * leg;
   for (size_t k = 0; k < r.segments.size(); ++k) {
     const StepSegment& in = r.segments[k];
     CheckFinite(r, k, "step_length_m", in.step_length_m);
@@ -114,9 +188,8 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     seg.end_m = k + 1 < r.segments.size() ? r.segments[k + 1].start_m : total;
     seg.requested_step_length_m = in.step_length_m;
     seg.step_width_m = r.segment_step_widths_m.empty() ? r.step_width_m : r.segment_step_widths_m[k];
-    const double lo = r.limits.min_step_length * leg, hi = r.limits.max_step_length * leg;
-    const double wanted = Limit(r, k, "step_length_m", in.step_length_m, lo, hi, "leg length " + Metres(leg),
-                                &plan, &seg.clamped);
+    wanted[k] = Limit(r, k, "step_length_m", in.step_length_m, lo, hi, "leg length " + Metres(leg), &plan,
+                      &seg.clamped);
     seg.step_height_m = Limit(r, k, "step_height_m", in.step_height_m, 0.0, r.limits.max_step_height * leg,
                               "half a leg length", &plan, &seg.clamped);
     seg.rise_m = in.rise_m;
@@ -126,35 +199,154 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
                                 "height change from the previous segment, at most 0.3 leg lengths", &plan,
                                 &seg.clamped);
     }
+    plan.segments.push_back(seg);
+  }
 
-    // A whole number of steps: the nearest count, then fewer or more if that leaves the limits.
-    const double len = seg.end_m - seg.start_m;
-    RampLayout ramp;
+  // The body's trajectory: each corner rounded for the longest step walked within reach of it.
+  const double max_turn = turn_deg * M_PI / 180.0;
+  const double longest = *std::max_element(wanted.begin(), wanted.end());
+  double widest = 0.0;
+  for (const SegmentPlan& seg : plan.segments) widest = std::max(widest, seg.step_width_m);
+  auto step_at = [&](double s) {
+    const double reach = longest / max_turn;
+    double step = 0.0;
+    for (size_t k = 0; k < plan.segments.size(); ++k)
+      if (plan.segments[k].start_m - reach <= s && s <= plan.segments[k].end_m + reach)
+        step = std::max(step, wanted[k]);
+    return step > 0.0 ? step : longest;
+  };
+  // Below half the step width the inner foot would step backwards: such a corner is turned on the spot.
+  plan.trajectory = BodyTrajectory::Round(path, step_at, max_turn, 0.5 * widest);
+  const BodyTrajectory& traj = plan.trajectory;
+  const std::vector<BodyTrajectory::Corner>& corners = traj.corners();
+
+  // A whole number of steps per segment, along the walking distance: the nearest count, then fewer or
+  // more if that leaves the limits.
+  std::vector<double> seg_from(plan.segments.size(), 0.0), seg_len(plan.segments.size(), 0.0);
+  std::vector<RampLayout> ramps(plan.segments.size());
+  for (size_t k = 0; k < plan.segments.size(); ++k) {
+    SegmentPlan& seg = plan.segments[k];
+    const double from = traj.DistanceOfPathArc(seg.start_m);
+    const double to = k + 1 < plan.segments.size() ? traj.DistanceOfPathArc(seg.end_m) : traj.length();
+    seg_from[k] = from;
+    const double len = seg_len[k] = to - from;
+    RampLayout& ramp = ramps[k];
     ramp.ramp_in = k == 0 && r.start == WalkEnd::kStanding;
-    ramp.ramp_out = k + 1 == r.segments.size() && r.end == WalkEnd::kStanding;
-    int n = 0;
+    ramp.ramp_out = k + 1 == plan.segments.size() && r.end == WalkEnd::kStanding;
     if (!ramp.ramp_in && !ramp.ramp_out) {
-      n = std::max(1, int(std::lround(len / wanted)));
+      int n = std::max(1, int(std::lround(len / wanted[k])));
       if (len / n > hi) n = int(std::ceil(len / hi - 1e-9));
       if (len / n < lo && n > 1) n = std::max(1, int(std::floor(len / lo + 1e-9)));
-      seg.step_length_m = len / n;
-    } else {
-      // The shorter steps next to a standing end make the count a search: the step count whose full
-      // step is nearest the wanted one within the limits, else the one nearest the limits.
-      const int least = ramp.ramp_in && ramp.ramp_out ? 1 : 0;
-      const int most = least + int(std::ceil(len / lo)) + 4;
-      double best_cost = 1e300;
-      int best = least;
-      for (int inner = least; inner <= most; ++inner) {
-        const double step = len / ramp.Units(inner);
-        const double outside = std::max({0.0, lo - step, step - hi});
-        const double cost = outside > 0.0 ? 1e6 + outside : std::abs(step - wanted);
-        if (cost < best_cost) best_cost = cost, best = inner;
-      }
-      n = best + 1;
-      seg.step_length_m = len / ramp.Units(best);
+      seg.step_count = n;
+      continue;
     }
-    seg.step_count = n;
+    // The shorter steps next to a standing end make the count a search: the step count whose full
+    // step is nearest the wanted one within the limits, else the one nearest the limits.
+    const int least = ramp.ramp_in && ramp.ramp_out ? 1 : 0;
+    const int most = least + int(std::ceil(len / lo)) + 4;
+    double best_cost = 1e300;
+    int best = least;
+    for (int inner = least; inner <= most; ++inner) {
+      const double step = len / ramp.Units(inner);
+      const double outside = std::max({0.0, lo - step, step - hi});
+      const double cost = outside > 0.0 ? 1e6 + outside : std::abs(step - wanted[k]);
+      if (cost < best_cost) best_cost = cost, best = inner;
+    }
+    seg.step_count = best + 1;
+  }
+
+  auto add = [&](double centre_d, int foot, int segment) {
+    const double d = centre_d - r.sole_center_offset_m;
+    const BodyTrajectory::Sample at = traj.At(d);
+    Footprint f;
+    f.foot = foot;
+    f.segment = segment;
+    f.arc_m = at.path_arc_m;
+    f.trajectory_m = d;
+    f.heading_rad = traj.Heading(d, 0.3 * leg);
+    SegmentPlan& seg = plan.segments[size_t(segment)];
+    const Eigen::Vector2d centre = at.position.head<2>();
+    const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
+    f.ground_z = at.position.z() + seg.rise_m;
+    f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
+    for (const BodyTrajectory::Corner& c : corners)
+      if (c.tight() && centre_d >= c.start_m && centre_d <= c.end_m) f.turning = true;
+    if (f.turning) {
+      ++seg.turning_steps;
+      ++plan.turning_steps;
+    }
+    plan.footprints.push_back(f);
+  };
+  auto lay = [&]() {
+    plan.footprints.clear();
+    plan.turning_steps = 0;
+    for (SegmentPlan& seg : plan.segments) {
+      const RampLayout& ramp = ramps[size_t(seg.index)];
+      const double units = ramp.ramp_in || ramp.ramp_out ? ramp.Units(seg.step_count - 1) : seg.step_count;
+      seg.step_length_m = seg_len[size_t(seg.index)] / units;
+      seg.turning_steps = 0;
+    }
+    // Mid-stride, the trailing foot stands one step behind the first footprint, on the trajectory's
+    // extension; standing, it stands beside it.
+    const SegmentPlan& first = plan.segments.front();
+    if (r.start == WalkEnd::kStanding)
+      add(seg_from[0], 1, 0);
+    else
+      add(seg_from[0] + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
+    int foot = 0;
+    for (const SegmentPlan& seg : plan.segments) {
+      const RampLayout& ramp = ramps[size_t(seg.index)];
+      const double from = seg_from[size_t(seg.index)];
+      if (!ramp.ramp_in && !ramp.ramp_out) {
+        for (int j = 0; j < seg.step_count; ++j) {
+          add(from + seg.step_length_m * (j + 0.5), foot, seg.index);
+          foot = 1 - foot;
+        }
+        continue;
+      }
+      const int inner = seg.step_count - 1;
+      double centre = from + (ramp.ramp_in ? 0.0 : 0.5 * seg.step_length_m);
+      for (int j = 0; j <= inner; ++j) {
+        if (j > 0) centre += ramp.Factor(j, inner) * seg.step_length_m;
+        // Rounding must not move the stop off the end.
+        if (j == inner && ramp.ramp_out) centre = from + seg_len[size_t(seg.index)];
+        add(centre, foot, seg.index);
+        foot = 1 - foot;
+      }
+      if (ramp.ramp_out) add(centre, foot, seg.index);  // The trailing foot closes beside the leading one.
+    }
+  };
+  // More steps in a segment where one of its steps turns the feet by more than the limit (a step of
+  // walking distance x through a corner turns by at most x / its wanted radius, so this ends).
+  const double tolerance = 1e-9;
+  for (int round = 0;; ++round) {
+    lay();
+    std::vector<char> more(plan.segments.size(), 0);
+    bool any = false;
+    for (size_t k = 1; k < plan.footprints.size(); ++k) {
+      const Footprint &a = plan.footprints[k - 1], &b = plan.footprints[k];
+      if (std::abs(AngleDifference(b.heading_rad, a.heading_rad)) <= max_turn + tolerance) continue;
+      const SegmentPlan &sa = plan.segments[size_t(a.segment)], &sb = plan.segments[size_t(b.segment)];
+      more[size_t(sa.step_length_m > sb.step_length_m ? a.segment : b.segment)] = 1;
+      any = true;
+    }
+    if (!any) break;
+    if (round >= 64) {
+      // Without convergence (it has not been seen), the bound: no step longer than a corner allows.
+      for (size_t k = 0; k < plan.segments.size(); ++k)
+        for (const BodyTrajectory::Corner& c : corners)
+          plan.segments[k].step_count = std::max(plan.segments[k].step_count,
+                                                 int(std::ceil(seg_len[k] / (max_turn * c.wanted_radius_m))));
+      lay();
+      break;
+    }
+    for (size_t k = 0; k < plan.segments.size(); ++k) plan.segments[k].step_count += more[k];
+  }
+
+  for (size_t k = 0; k < plan.segments.size(); ++k) {
+    SegmentPlan& seg = plan.segments[k];
+    const StepSegment& in = r.segments[k];
+    const double len = seg_len[k];
     seg.stretch = seg.step_length_m / in.step_length_m;
     if (seg.step_length_m < lo - 1e-9) {
       const std::string msg = Where(r, k, "") + " is " + Metres(len) + " long, shorter than the shortest step (" +
@@ -165,54 +357,10 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     }
     if (std::abs(seg.stretch - 1.0) > 0.1)
       plan.warnings.push_back(Where(r, k, "") + ": steps of " + Metres(seg.step_length_m) + " instead of " +
-                              Metres(in.step_length_m) + " to fit " + std::to_string(n) + " whole steps in " +
-                              Metres(len));
-    plan.segments.push_back(seg);
+                              Metres(in.step_length_m) + " to fit " + std::to_string(seg.step_count) +
+                              " whole steps in " + Metres(len));
   }
-
-  auto add = [&](double centre_s, int foot, int segment) {
-    const double s = centre_s - r.sole_center_offset_m;
-    Footprint f;
-    f.foot = foot;
-    f.segment = segment;
-    f.arc_m = s;
-    f.heading_rad = path.SmoothHeading(s, 0.3 * leg);
-    const SegmentPlan& seg = plan.segments[size_t(segment)];
-    const Eigen::Vector2d centre = path.At(s).position.head<2>();
-    const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
-    f.ground_z = path.At(s).position.z() + seg.rise_m;
-    f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
-    plan.footprints.push_back(f);
-  };
-  // Mid-stride, the trailing foot stands one step behind the first footprint, on the path's extension;
-  // standing, it stands beside it.
-  const SegmentPlan& first = plan.segments.front();
-  if (r.start == WalkEnd::kStanding)
-    add(first.start_m, 1, 0);
-  else
-    add(first.start_m + 0.5 * first.step_length_m - first.step_length_m, 1, 0);
-  int foot = 0;
-  for (const SegmentPlan& seg : plan.segments) {
-    RampLayout ramp;
-    ramp.ramp_in = seg.index == 0 && r.start == WalkEnd::kStanding;
-    ramp.ramp_out = seg.index + 1 == int(plan.segments.size()) && r.end == WalkEnd::kStanding;
-    if (!ramp.ramp_in && !ramp.ramp_out) {
-      for (int j = 0; j < seg.step_count; ++j) {
-        add(seg.start_m + seg.step_length_m * (j + 0.5), foot, seg.index);
-        foot = 1 - foot;
-      }
-      continue;
-    }
-    const int inner = seg.step_count - 1;
-    double centre = seg.start_m + (ramp.ramp_in ? 0.0 : 0.5 * seg.step_length_m);
-    for (int j = 0; j <= inner; ++j) {
-      if (j > 0) centre += ramp.Factor(j, inner) * seg.step_length_m;
-      if (j == inner && ramp.ramp_out) centre = seg.end_m;  // Rounding must not move the stop off the end.
-      add(centre, foot, seg.index);
-      foot = 1 - foot;
-    }
-    if (ramp.ramp_out) add(centre, foot, seg.index);  // The trailing foot closes beside the leading one.
-  }
+  KeepSolesApart(r, &plan);
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);
   for (size_t k = 0; k < plan.footprints.size(); ++k) {
     const double here = plan.segments[size_t(plan.footprints[k].segment)].step_height_m;

@@ -86,7 +86,7 @@ double CycleMean(const ChannelCurves& c, int channel) {
   return sum / kMeanSamples;
 }
 
-// Body progress along the path, as arc length over time: through the midpoint of the two footprints
+// Body progress along the trajectory, as walking distance over time: through the midpoint of the two footprints
 // of each contact at its time. Mid-stride walks keep the straight lines between contacts (so a cut
 // walk stays what it was); a walk with a standing end gets a monotone cubic (Fritsch-Carlson) with
 // zero speed at that end, so the body accelerates from rest and comes to rest without a speed jump
@@ -124,7 +124,7 @@ BodyProgress BuildBodyProgress(const std::vector<Footprint>& F, const std::vecto
   p.rest_end = rest_end;
   for (int j = 1; j < M; ++j) {
     p.t.push_back(contact_time[size_t(j)]);
-    p.arc.push_back(0.5 * (F[size_t(j - 1)].arc_m + F[size_t(j)].arc_m));
+    p.arc.push_back(0.5 * (F[size_t(j - 1)].trajectory_m + F[size_t(j)].trajectory_m));
   }
   const size_t n = p.t.size();
   std::vector<double> d(n > 1 ? n - 1 : 0);
@@ -170,6 +170,16 @@ FootGeometry FootOf(const WalkRig& rig, int s) {
   // A heel is not a joint; about a third of the ankle-to-ball length sits behind the ankle.
   g.heel_length = 0.35 * g.toe_length;
   return g;
+}
+
+// The sole the planner keeps clear of the other foot's: the heel behind the ankle, the toes beyond
+// the ball by as much again, and a human foot's width (about 0.6 of the ankle-to-ball length).
+SoleRectangle SoleOf(const FootGeometry& g) {
+  SoleRectangle sole;
+  sole.heel_m = g.heel_length;
+  sole.front_m = g.toe_length + g.heel_length;
+  sole.half_width_m = 0.3 * g.toe_length;
+  return sole;
 }
 
 // The ground a swing passes over, as the lowest ankle height that keeps the sole clear at each
@@ -266,6 +276,29 @@ std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m,
   return v;
 }
 
+// Ground point under a swinging ankle at `progress` from footprint a to b. Through a turn it follows the
+// body's trajectory at the lateral offset of the two footprints (the chord between them cuts across
+// the stance foot on the inside of a curve); on a path without corners the trajectory is straight and
+// the chord is that path.
+Eigen::Vector2d SwingGround(const BodyTrajectory& t, const Footprint& a, const Footprint& b, double progress,
+                            double leg) {
+  const Eigen::Vector2d pa = a.position.head<2>(), pb = b.position.head<2>();
+  if (t.corners().empty()) return pa + progress * (pb - pa);
+  const double window = 0.3 * leg;  // The planner's heading window.
+  auto beside = [&](double d, double lateral) {
+    return Eigen::Vector2d(t.At(d).position.head<2>() + LeftOf(t.Heading(d, window)) * lateral);
+  };
+  auto lateral = [&](const Footprint& f) {
+    const Eigen::Vector2d off = f.position.head<2>() - t.At(f.trajectory_m).position.head<2>();
+    return off.dot(LeftOf(t.Heading(f.trajectory_m, window)));
+  };
+  const double la = lateral(a), lb = lateral(b);
+  const Eigen::Vector2d xy = beside(a.trajectory_m + progress * (b.trajectory_m - a.trajectory_m),
+                                    la + progress * (lb - la));
+  // What rounding leaves at the ends is blended out, so the swing leaves and lands exactly on them.
+  return xy + (1.0 - progress) * (pa - beside(a.trajectory_m, la)) + progress * (pb - beside(b.trajectory_m, lb));
+}
+
 void CheckLibrary(const GaitLibraryIndex* library, const std::string& source) {
   if (library != nullptr && library->dimension() != kParamCount)
     throw Error(source + ": the gait library holds " + std::to_string(library->dimension()) +
@@ -307,6 +340,8 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   const FootGeometry left = FootOf(rig, 0), right = FootOf(rig, 1);
   request.sole_center_offset_m =
       0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
+  request.sole[0] = SoleOf(left);
+  request.sole[1] = SoleOf(right);
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
@@ -348,6 +383,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   walk.plan = PlanPathFootsteps(rig, path, segments, library, options);
   walk.warnings = walk.plan.warnings;
   const std::vector<Footprint>& F = walk.plan.footprints;
+  const BodyTrajectory& trajectory = walk.plan.trajectory;
   const int M = int(F.size());  // Footprint 0 stands before the path; the walk runs from 1 to M - 1.
   const double leg = rig.leg_length_m;
   const FootGeometry foot[2] = {FootOf(rig, 0), FootOf(rig, 1)};
@@ -365,9 +401,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   for (int i = 1; i <= step_count; ++i) {
     PathWalkStep st;
     st.from_footprint = i;
-    st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i)].arc_m);
-    // The closing step of a standing end lands beside the other foot: its length is the swing's.
-    if (rest_end && i == step_count) st.step_length_m = std::abs(F[size_t(i + 1)].arc_m - F[size_t(i - 1)].arc_m);
+    // The ground the step covers: a turning step is short. The closing step of a standing end lands
+    // beside the other foot: its length is the swing's.
+    const int behind = rest_end && i == step_count ? i - 1 : i;
+    st.step_length_m = std::abs(walk.plan.trajectory.Covered(F[size_t(i + 1)].trajectory_m) -
+                                walk.plan.trajectory.Covered(F[size_t(behind)].trajectory_m));
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
@@ -493,8 +531,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
       } else {
         const SwingEnvelope& e = envelopes.at(from);
-        const Eigen::Vector2d xy =
-            e.a + progress * (e.b - e.a) + e.outward * (curves.Left(kChFootLateral, own) * leg);
+        const Eigen::Vector2d xy = SwingGround(trajectory, F[size_t(from)], F[size_t(from + 2)], progress, leg) +
+                                   e.outward * (curves.Left(kChFootLateral, own) * leg);
         const double nominal = g.ankle_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
                                lift * (e.top + e.height);
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
@@ -549,14 +587,14 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       }
     }
 
-    // Body: carried along the path between the two footprints of the step (the pelvis lead ahead of
-    // their midpoint), at their mean ground height.
-    const double mid_a = 0.5 * (F[size_t(step - 1)].arc_m + F[size_t(step)].arc_m);
-    const double mid_b = 0.5 * (F[size_t(step)].arc_m + F[size_t(step + 1)].arc_m);
+    // Body: carried along the planner's trajectory (the path, corners rounded) between the two
+    // footprints of the step (the pelvis lead ahead of their midpoint), at their mean ground height.
+    const double mid_a = 0.5 * (F[size_t(step - 1)].trajectory_m + F[size_t(step)].trajectory_m);
+    const double mid_b = 0.5 * (F[size_t(step)].trajectory_m + F[size_t(step + 1)].trajectory_m);
     const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
     const double ground_b = 0.5 * (F[size_t(step)].ground_z + F[size_t(step + 1)].ground_z);
-    const double arc = body.cubic ? body.At(t, step, u) : mid_a + (mid_b - mid_a) * u;
-    const double heading = path.SmoothHeading(arc, 0.3 * leg);
+    const double along = body.cubic ? body.At(t, step, u) : mid_a + (mid_b - mid_a) * u;
+    const double heading = trajectory.Heading(along, 0.3 * leg);
     const Eigen::Quaterniond turn = AxisAngle(heading, Z);
     Eigen::Quaterniond yaw_rotation;
     double lead = params[kPelvisLead];
@@ -572,7 +610,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       for (int ch : kStandingCentre) centre[ch] = curves.Value(ch, phase);
       f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
     }
-    const Eigen::Vector2d middle = path.At(arc).position.head<2>() + LeftOf(heading) * (centre[kChPelvisSway] * leg) +
+    const Eigen::Vector2d middle = trajectory.At(along).position.head<2>() + LeftOf(heading) * (centre[kChPelvisSway] * leg) +
                                    DirectionOf(heading) * ((centre[kChPelvisSurge] + lead) * leg);
     Eigen::Vector3d pelvis(middle.x(), middle.y(),
                            ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +

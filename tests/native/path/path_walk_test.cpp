@@ -43,6 +43,10 @@ std::vector<Scenario> Scenarios() {
     arc.emplace_back(2.5 - 2.5 * std::cos(a), 2.5 * std::sin(a), 0.0);  // Turning right.
   }
   out.push_back({"curve", arc, {{0, 0.7, 0.1, 0}}});
+  // Turning (the planner rounds the corners; turning steps where there is no room).
+  out.push_back({"corner", {{0, 0, 0}, {0, 3, 0}, {-3, 3, 0}}, {{0, 0.7, 0.1, 0}}});
+  out.push_back({"u_turn", {{0, 0, 0}, {0, 3, 0}, {0.6, 3, 0}, {0.6, 0, 0}}, {{0, 0.7, 0.1, 0}}});
+  out.push_back({"doubles_back", {{0, 0, 0}, {0, 3, 0}, {0, 0.5, 0}}, {{0, 0.7, 0.1, 0}}});
   return out;
 }
 
@@ -96,8 +100,9 @@ void CheckWalk(const std::string& skeleton, const Scenario& sc, WalkEnd ends) {
     for (int f = sw.start_frame; f <= sw.end_frame; ++f) apex = std::max(apex, at(f, ankle[s]).z());
     EXPECT_GE(apex - walk.ankle_height_m[s] - top, sw.clearance_m - 0.005) << "swing to " << sw.to_footprint;
   }
-  double worst_penetration = 0.0, worst_jump = 0.0, worst_off_path = 0.0;
+  double worst_penetration = 0.0, worst_jump = 0.0, worst_off_path = 0.0, closest_ankles = 1e9;
   for (int f = 0; f < m.frame_count; ++f) {
+    closest_ankles = std::min(closest_ankles, (at(f, ankle[0]) - at(f, ankle[1])).head<2>().norm());
     for (int s = 0; s < 2; ++s) {
       worst_penetration = std::max(
           worst_penetration, Ground(path, walk.plan, at(f, ankle[s])) + walk.ankle_height_m[s] - at(f, ankle[s]).z());
@@ -106,13 +111,21 @@ void CheckWalk(const std::string& skeleton, const Scenario& sc, WalkEnd ends) {
     }
     if (f > 0)
       for (int j = 0; j < n; ++j) worst_jump = std::max(worst_jump, (at(f, j) - at(f - 1, j)).norm());
+    // The pelvis stays near the body's trajectory (the path with its corners rounded).
     const Eigen::Vector3d pelvis = at(f, loaded.roles.pelvis);
-    const double s = path.Project(pelvis.head<2>());
-    worst_off_path = std::max(worst_off_path, (path.At(s).position.head<2>() - pelvis.head<2>()).norm());
+    double off = 1e9;
+    for (double d = -1.0; d <= walk.plan.trajectory.length() + 1.0; d += 0.01)
+      off = std::min(off, (walk.plan.trajectory.At(d).position.head<2>() - pelvis.head<2>()).norm());
+    worst_off_path = std::max(worst_off_path, off);
   }
   EXPECT_LT(worst_penetration, 0.005);
   EXPECT_LT(worst_jump, 0.1);  // 6 m/s at 60 fps: a swinging hand, not a jump.
   EXPECT_LT(worst_off_path, 0.15);
+  // The feet pass each other beside, not through, each other: through turns as walking straight
+  // (where the ankles come within about 0.75 of a step width).
+  double narrowest = 1e9;
+  for (const SegmentPlan& seg : walk.plan.segments) narrowest = std::min(narrowest, seg.step_width_m);
+  EXPECT_GT(closest_ankles, 0.5 * narrowest);
 }
 
 TEST(PathWalk, StanceClearanceAndGroundOnEveryFixtureSkeleton) {
