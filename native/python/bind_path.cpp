@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "walktune/error.h"
 #include "walktune/library/gait_library_index.h"
 #include "walktune/path/footstep_planner.h"
+#include "walktune/path/ground_surface.h"
 #include "walktune/path/path_polyline.h"
 #include "walktune/path/path_walk.h"
 #include "walktune/procedure/walk_procedure.h"
@@ -51,6 +53,14 @@ std::vector<StepSegment> Segments(const DoubleArray& a, const std::string& sourc
   return out;
 }
 
+const GroundSurface* GroundOf(const py::object& ground) {
+  if (ground.is_none()) return nullptr;
+  if (!py::isinstance<GroundSurface>(ground))
+    throw py::type_error("ground must be a walktune._native.GroundSurface or None, got " +
+                         std::string(py::str(py::type::of(ground).attr("__name__"))));
+  return &ground.cast<const GroundSurface&>();
+}
+
 const GaitLibraryIndex* LibraryOf(const py::object& library) {
   if (library.is_none()) return nullptr;
   if (!py::isinstance<GaitLibraryIndex>(library))
@@ -82,6 +92,7 @@ py::dict FootprintDict(const Footprint& f) {
   d["segment"] = f.segment;
   d["arc_m"] = f.arc_m;
   d["ground_z"] = f.ground_z;
+  d["pitch_rad"] = f.pitch_rad;
   return d;
 }
 
@@ -143,18 +154,100 @@ Prepared Prepare(const ImportedClip& clip, const DoubleArray& points, const Doub
 }  // namespace
 
 void BindPath(py::module_& m) {
+  py::class_<GroundSurface, std::shared_ptr<GroundSurface>>(
+      m, "GroundSurface",
+      "The ground from the scene: a triangle mesh (or a height field made into one) cast into from above, "
+      "with a uniform grid over the ground plane. Build it with ground_from_mesh or ground_from_height_field.")
+      .def_property_readonly("triangle_count", &GroundSurface::triangle_count)
+      .def_property_readonly("skipped_triangles", &GroundSurface::skipped_triangles,
+                             "Triangles of the input with no area, left out.")
+      .def_property_readonly("bounds",
+                             [](const GroundSurface& g) {
+                               const Eigen::Vector4d& b = g.bounds();
+                               return py::make_tuple(b[0], b[1], b[2], b[3]);
+                             },
+                             "(min x, min y, max x, max y) in metres.")
+      .def(
+          "cast",
+          [](const GroundSurface& g, double x, double y, double top) -> py::object {
+            const GroundHit hit = g.Cast(Eigen::Vector2d(x, y), top);
+            if (!hit.hit) return py::none();
+            return py::make_tuple(hit.z, Vec(hit.normal), hit.triangle);
+          },
+          py::arg("x"), py::arg("y"), py::arg("top") = std::numeric_limits<double>::infinity(),
+          "(z, normal, triangle index) of the highest surface point under (x, y) at or below top; None if none.")
+      .def(
+          "heights",
+          [](const GroundSurface& g, const DoubleArray& xy) {
+            if (xy.ndim() != 2 || xy.shape(1) != 2) throw Error("ground heights: xy must be an (N, 2) array");
+            py::array_t<double> out(xy.shape(0));
+            double* o = out.mutable_data();
+            const double* d = xy.data();
+            for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
+              const GroundHit hit = g.Cast(Eigen::Vector2d(d[2 * i], d[2 * i + 1]));
+              o[i] = hit.hit ? hit.z : std::numeric_limits<double>::quiet_NaN();
+            }
+            return out;
+          },
+          py::arg("xy"), "Highest surface height under each (x, y) row of an (N, 2) array; NaN where there is none.");
+
+  m.def(
+      "ground_from_mesh",
+      [](const DoubleArray& vertices, const py::array_t<long long, py::array::c_style | py::array::forcecast>& triangles,
+         const std::string& source) {
+        if (vertices.ndim() != 2 || vertices.shape(1) != 3)
+          throw Error(source + ": vertices must be an (N, 3) array of [x, y, z] in metres");
+        if (triangles.ndim() != 2 || triangles.shape(1) != 3)
+          throw Error(source + ": triangles must be a (T, 3) array of vertex indices");
+        std::vector<Eigen::Vector3d> v;
+        for (py::ssize_t i = 0; i < vertices.shape(0); ++i)
+          v.emplace_back(vertices.at(i, 0), vertices.at(i, 1), vertices.at(i, 2));
+        std::vector<std::array<int, 3>> t;
+        for (py::ssize_t i = 0; i < triangles.shape(0); ++i) {
+          std::array<int, 3> tri{};
+          for (int k = 0; k < 3; ++k) {
+            const long long idx = triangles.at(i, k);
+            tri[size_t(k)] = idx < -1 || idx > (long long)(1 << 30) ? -1 : int(idx);
+          }
+          t.push_back(tri);
+        }
+        py::gil_scoped_release release;
+        return std::make_shared<GroundSurface>(GroundSurface::FromMesh(v, t, source));
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("source") = "ground",
+      "A GroundSurface from an (N, 3) vertex array (metres, Z up) and a (T, 3) array of vertex indices. Raises "
+      "Error naming the vertex or triangle when one is not finite or out of range; triangles with no area are "
+      "skipped (skipped_triangles).");
+  m.def(
+      "ground_from_height_field",
+      [](double x0, double y0, double cell_m, const DoubleArray& heights, const std::string& source) {
+        if (heights.ndim() != 2) throw Error(source + ": heights must be a list of rows of heights");
+        std::vector<std::vector<double>> h(size_t(heights.shape(0)));
+        for (py::ssize_t i = 0; i < heights.shape(0); ++i)
+          for (py::ssize_t j = 0; j < heights.shape(1); ++j) h[size_t(i)].push_back(heights.at(i, j));
+        py::gil_scoped_release release;
+        return std::make_shared<GroundSurface>(
+            GroundSurface::FromHeightField(Eigen::Vector2d(x0, y0), cell_m, h, source));
+      },
+      py::arg("x0"), py::arg("y0"), py::arg("cell_m"), py::arg("heights"), py::arg("source") = "ground",
+      "A GroundSurface from a regular height field: heights[i][j] at (x0 + j * cell_m, y0 + i * cell_m).");
+  m.attr("GROUND_MAX_PITCH_DEG") = kMaxGroundPitchDeg;
+  m.attr("GROUND_CLEARANCE_MARGIN_M") = kGroundClearanceMarginM;
+
   m.def(
       "plan_footsteps",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         bool clamp, const std::string& preset, const std::string& source) {
+         bool clamp, const std::string& preset, const std::string& source, const py::object& ground) {
         const ImportedClip& c = ClipOf(clip, "plan_footsteps");
         const GaitLibraryIndex* lib = LibraryOf(library);
+        const GroundSurface* surface = GroundOf(ground);
         FootstepPlan plan;
         std::vector<Eigen::Vector3d> toes;
         double leg = 0.0;
         {
           py::gil_scoped_release release;
           Prepared p = Prepare(c, points, segments, preset, clamp, source);
+          p.options.ground = surface;
           plan = PlanPathFootsteps(*p.rig, p.path, p.segments, lib, p.options);
           toes = PlannedToePositions(*p.rig, plan);
           leg = p.rig->leg_length_m;
@@ -166,18 +259,21 @@ void BindPath(py::module_& m) {
         return d;
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(),
-      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path",
+      py::arg("clamp") = false, py::arg("preset") = "auto", py::arg("source") = "path", py::arg("ground") = py::none(),
       "Footprints along a path for the clip's skeleton. points: (N, 3) metres, Z up; segments: (K, 4) rows "
-      "start_m, step_length_m, step_height_m, rise_m. Returns a dict: footsteps (with toe_position), segments, "
+      "start_m, step_length_m, step_height_m, rise_m; ground: a GroundSurface the footprints are cast onto "
+      "(None: the path's height plus the segments' rise). Returns a dict: footsteps (with toe_position), segments, "
       "ground, warnings, "
       "leg_length_m. Raises Error naming the segment when the request is infeasible (unless clamp).");
 
   m.def(
       "walk_path",
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
-         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source) {
+         double fps, double step_seconds, bool clamp, const std::string& preset, const std::string& source,
+         const py::object& ground) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
+        const GroundSurface* surface = GroundOf(ground);
         auto out = std::make_shared<ImportedClip>();
         std::shared_ptr<bvh::RawClip> exported;
         py::object raw = py::none();
@@ -190,6 +286,7 @@ void BindPath(py::module_& m) {
           Prepared p = Prepare(c, points, segments, preset, clamp, source);
           p.options.fps = fps;
           p.options.step_seconds = step_seconds;
+          p.options.ground = surface;
           walk = SynthesizePathWalk(*p.rig, p.path, p.segments, lib, p.options);
           leg = p.rig->leg_length_m;
           out->skeleton = c.skeleton;
@@ -258,7 +355,7 @@ void BindPath(py::module_& m) {
       },
       py::arg("clip"), py::arg("points"), py::arg("segments"), py::arg("library") = py::none(), py::arg("fps") = 30.0,
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
-      py::arg("source") = "path",
+      py::arg("source") = "path", py::arg("ground") = py::none(),
       "The walk along a path on the clip's skeleton (see plan_footsteps for points and segments). Returns the "
       "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
       "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "

@@ -38,6 +38,39 @@ double Limit(const FootstepRequest& r, size_t k, const char* field, double value
   return limit;
 }
 
+// Puts a footprint's sole on the ground: pitched to the slope under the middle of the sole (up to
+// kMaxGroundPitchDeg), then raised until no point along the sole, heel to toe, is under the ground (a
+// sole over a stair nosing rests on the nosing). Its position stays where the planner put it.
+void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, FootstepPlan* plan,
+                   Footprint* f) {
+  const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
+  const Eigen::Vector2d centre = f->position.head<2>() + r.sole_center_offset_m * dir;
+  Eigen::Vector3d normal;
+  double zc = GroundHeightAt(path, plan->segments, r.ground, centre, &normal);
+  double slope = -(normal.x() * dir.x() + normal.y() * dir.y()) / normal.z();
+  const double limit = std::tan(kMaxGroundPitchDeg * M_PI / 180.0);
+  if (std::abs(slope) > limit + 1e-12) {
+    std::ostringstream msg;
+    msg.precision(1);
+    msg << std::fixed << r.source << ": ground: footprint " << index << " at (" << centre.x() << ", " << centre.y()
+        << ") stands on a slope of " << std::atan(std::abs(slope)) * 180.0 / M_PI
+        << " degrees along its heading, steeper than the " << kMaxGroundPitchDeg << " degrees a foot is pitched to";
+    if (!r.clamp) throw Error(msg.str() + "; change the path or allow clamping");
+    plan->warnings.push_back(msg.str() + "; pitched to " + std::to_string(int(kMaxGroundPitchDeg)) + " degrees");
+    slope = std::copysign(limit, slope);
+  }
+  constexpr int kSoleSamples = 9;
+  double lift = 0.0;
+  for (int k = 0; k < kSoleSamples && r.sole_length_m > 0.0; ++k) {
+    const double t = r.sole_length_m * (double(k) / (kSoleSamples - 1) - 0.5);
+    lift = std::max(lift, GroundHeightAt(path, plan->segments, r.ground, centre + t * dir) - (zc + slope * t));
+  }
+  zc += lift;
+  f->pitch_rad = std::atan(slope);
+  f->ground_z = zc - slope * r.sole_center_offset_m;
+  f->position.z() = f->ground_z;
+}
+
 }  // namespace
 
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
@@ -50,6 +83,16 @@ int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
 double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& segments, double s) {
   const double rise = segments.empty() ? 0.0 : segments[size_t(SegmentAt(segments, s))].rise_m;
   return path.At(s).position.z() + rise;
+}
+
+double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
+                      const Eigen::Vector2d& xy, Eigen::Vector3d* normal) {
+  if (normal != nullptr) *normal = Eigen::Vector3d::UnitZ();
+  if (ground == nullptr) return GroundHeight(path, segments, path.Project(xy));
+  const GroundHit hit = ground->Cast(xy);
+  if (!hit.hit) return path.At(path.Project(xy)).position.z();
+  if (normal != nullptr) *normal = hit.normal;
+  return hit.z;
 }
 
 FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
@@ -136,6 +179,7 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
     f.ground_z = path.At(s).position.z() + seg.rise_m;
     f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
+    if (r.ground != nullptr) PlaceOnGround(path, r, plan.footprints.size(), &plan, &f);
     plan.footprints.push_back(f);
   };
   // The trailing foot stands one step behind the first footprint, on the path's extension.
@@ -146,6 +190,17 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     for (int j = 0; j < seg.step_count; ++j) {
       add(seg.start_m + seg.step_length_m * (j + 0.5), foot, seg.index);
       foot = 1 - foot;
+    }
+  }
+  // The segments' rise is checked per segment; a ground from the scene is checked per footprint.
+  for (size_t k = 1; r.ground != nullptr && k < plan.footprints.size(); ++k) {
+    const double dz = plan.footprints[k].ground_z - plan.footprints[k - 1].ground_z;
+    if (std::abs(dz) > r.limits.max_rise_per_step * leg + 1e-9) {
+      const std::string msg = r.source + ": ground: footprint " + std::to_string(k) + " is " + Metres(dz) +
+                              " above footprint " + std::to_string(k - 1) + ", more than a step can climb (" +
+                              Metres(r.limits.max_rise_per_step * leg) + ", 0.3 leg lengths)";
+      if (!r.clamp) throw Error(msg + "; change the path or the ground");
+      plan.warnings.push_back(msg + "; the walk steps it anyway");
     }
   }
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);

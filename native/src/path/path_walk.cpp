@@ -30,6 +30,10 @@ constexpr double kEnvelopeEndBlend = 0.08;
 constexpr double kGroundMargin = 0.01;
 constexpr double kExact = 1e-7;  // "Exactly on the footprint", metres (rounding only).
 
+// Vertical distance from a joint to the ground under it when the foot stands on ground pitched by
+// `pitch` (the joint is `height` above the sole, square to it).
+double OverPitched(double height, double pitch) { return pitch == 0.0 ? height : height / std::cos(pitch); }
+
 double Smoothstep(double u) {
   u = std::clamp(u, 0.0, 1.0);
   return u * u * (3.0 - 2.0 * u);
@@ -68,6 +72,7 @@ struct SwingEnvelope {
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
   double za = 0.0, zb = 0.0;       // Ground of the two footprints.
   double ha = 0.0, dh = 0.0;       // Heading at the start and its change.
+  double pa = 0.0, pb = 0.0;       // Ground pitch of the two footprints.
   double top = 0.0;                // Highest ground under the swing (footprints included).
   double height = 0.0;             // Asked-for apex above `top`.
   Eigen::Vector2d outward = Eigen::Vector2d::Zero();  // Away from the body, for the lateral swing.
@@ -81,8 +86,9 @@ struct SwingEnvelope {
   }
 };
 
-SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const Footprint& from,
-                            const Footprint& to, int side, double height, const FootGeometry& foot) {
+SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const GroundSurface* surface,
+                            const Footprint& from, const Footprint& to, int side, double height,
+                            const FootGeometry& foot) {
   SwingEnvelope e;
   e.a = from.position.head<2>();
   e.b = to.position.head<2>();
@@ -90,6 +96,8 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
   e.zb = to.ground_z;
   e.ha = from.heading_rad;
   e.dh = AngleDifference(to.heading_rad, from.heading_rad);
+  e.pa = from.pitch_rad;
+  e.pb = to.pitch_rad;
   e.height = height;
   const Eigen::Vector2d chord = e.b - e.a;
   const double length = chord.norm();
@@ -106,10 +114,15 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     constexpr int kSpanSamples = 7;
     for (int k = 0; k < kSpanSamples; ++k) {
       const double d = -foot.heel_length + (foot.heel_length + foot.toe_length + kGroundMargin) * k / (kSpanSamples - 1);
-      g = std::max(g, GroundHeight(path, plan.segments, path.Project(centre + d * dir)));
+      g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir));
     }
     ground[size_t(i)] = g;
     e.top = std::max(e.top, g);
+  }
+  if (surface != nullptr) {
+    // The apex clears the highest geometry by the margin, or the segment's height if that is more.
+    const double over = e.top - std::max(e.za, e.zb);
+    e.height = std::max(height, over + kGroundClearanceMarginM) - over;
   }
   for (int i = 0; i <= kEnvelopeSamples; ++i) {
     const double p = double(i) / kEnvelopeSamples;
@@ -119,7 +132,9 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
       need = std::max(need, ground[size_t(k)] - kEnvelopeSlope * std::abs(p - q) * length);
     }
     const double w = Smoothstep(p / kEnvelopeEndBlend) * Smoothstep((1.0 - p) / kEnvelopeEndBlend);
-    const double ends = e.za + p * (e.zb - e.za);
+    // Near its ends the swing foot stands over its own footprint: on a ground from the scene, over
+    // that footprint's height (a straight line from one to the other would dip into the landing tread).
+    const double ends = surface == nullptr ? e.za + p * (e.zb - e.za) : (p < 0.5 ? e.za : e.zb);
     e.ankle_min[size_t(i)] = foot.ankle_height + w * need + (1.0 - w) * ends;
   }
   return e;
@@ -192,9 +207,11 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   request.limits = options.limits;
   request.clamp = options.clamp;
   request.source = options.source;
+  request.ground = options.ground;
   const FootGeometry left = FootOf(rig, 0), right = FootOf(rig, 1);
   request.sole_center_offset_m =
       0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
+  request.sole_length_m = 0.5 * (left.toe_length + left.heel_length + right.toe_length + right.heel_length);
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
@@ -208,7 +225,16 @@ std::vector<Eigen::Vector3d> PlannedToePositions(const WalkRig& rig, const Foots
   const FootGeometry foot[2] = {FootOf(rig, 0), FootOf(rig, 1)};
   std::vector<Eigen::Vector3d> out;
   for (const Footprint& f : plan.footprints) {
-    const Eigen::Vector3d offset = AxisAngle(f.heading_rad, Eigen::Vector3d::UnitZ()) * foot[f.foot].toe_offset;
+    const FootGeometry& g = foot[f.foot];
+    if (f.pitch_rad != 0.0) {
+      // The foot pitched to the ground about its ankle: the toe's ground point under the pitched toe.
+      const Eigen::Vector3d ankle = f.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, f.pitch_rad));
+      const Eigen::Vector3d toe = ankle + AxisAngle(f.heading_rad, Eigen::Vector3d::UnitZ()) *
+                                              (AxisAngle(f.pitch_rad, Eigen::Vector3d::UnitX()) * g.toe_offset);
+      out.push_back(toe - Eigen::Vector3d(0, 0, OverPitched(g.toe_height, f.pitch_rad)));
+      continue;
+    }
+    const Eigen::Vector3d offset = AxisAngle(f.heading_rad, Eigen::Vector3d::UnitZ()) * g.toe_offset;
     out.push_back(f.position + Eigen::Vector3d(offset.x(), offset.y(), 0.0));
   }
   return out;
@@ -230,6 +256,18 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   for (int s = 0; s < 2; ++s) {
     walk.ankle_height_m[s] = foot[s].ankle_height;
     walk.toe_height_m[s] = foot[s].toe_height;
+  }
+
+  // Swings, one per footprint it lands on (k >= 2), with their clearance envelopes. With a ground from
+  // the scene the envelope sets the step height: the geometry under the swing plus the margin.
+  std::map<int, SwingEnvelope> envelopes;  // Keyed by the footprint the swing leaves.
+  for (int k = 2; k < M; ++k) {
+    const int s = F[size_t(k)].foot;
+    SwingEnvelope& e = envelopes[k - 2];
+    e = BuildEnvelope(path, walk.plan, options.ground, F[size_t(k - 2)], F[size_t(k)], s,
+                      walk.plan.landing_step_height_m[size_t(k)], foot[s]);
+    if (options.ground != nullptr)
+      walk.plan.landing_step_height_m[size_t(k)] = e.top - std::max(e.za, e.zb) + e.height;
   }
 
   // Steps i = 1 .. M - 2 go from the contact of footprint i to that of i + 1; the foot landing on
@@ -270,14 +308,6 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
           0.5 * (step_params[size_t(before)][size_t(k)] + step_params[size_t(after)][size_t(k)]);
   }
 
-  // Swings, one per footprint it lands on (k >= 2), with their clearance envelopes.
-  std::map<int, SwingEnvelope> envelopes;  // Keyed by the footprint the swing leaves.
-  for (int k = 2; k < M; ++k) {
-    const int s = F[size_t(k)].foot;
-    envelopes[k - 2] = BuildEnvelope(path, walk.plan, F[size_t(k - 2)], F[size_t(k)], s,
-                                     walk.plan.landing_step_height_m[size_t(k)], foot[s]);
-  }
-
   walk.footprints.resize(size_t(M));
   std::vector<Eigen::Vector3d> planted_toe(static_cast<size_t>(M));
   const std::vector<Eigen::Vector3d> toe_positions = PlannedToePositions(rig, walk.plan);
@@ -286,7 +316,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     out.footprint = F[size_t(j)];
     const FootGeometry& g = foot[F[size_t(j)].foot];
     out.toe_position = toe_positions[size_t(j)];
-    planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, g.toe_height);
+    planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, OverPitched(g.toe_height, F[size_t(j)].pitch_rad));
     out.contact_seconds = contact_time[size_t(j)];
     out.contact_frame = std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, frame_count - 1);
   }
@@ -332,13 +362,19 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       const Footprint& base = F[size_t(from)];
       Eigen::Vector3d ankle;
       double heading = base.heading_rad;
+      double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
       if (!swinging) {
-        ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
+        ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
       } else {
         const SwingEnvelope& e = envelopes.at(from);
         const Eigen::Vector2d xy =
             e.a + progress * (e.b - e.a) + e.outward * (curves.Left(kChFootLateral, own) * leg);
-        const double nominal = g.ankle_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
+        double end_height = g.ankle_height;
+        if (e.pa != 0.0 || e.pb != 0.0) {
+          ground_pitch = e.pa + progress * (e.pb - e.pa);
+          end_height = (1.0 - progress) * OverPitched(g.ankle_height, e.pa) + progress * OverPitched(g.ankle_height, e.pb);
+        }
+        const double nominal = end_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
                                lift * (e.top + e.height);
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
         heading = e.ha + progress * e.dh;
@@ -346,7 +382,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         sf[0] = std::min(sf[0], frame);
         sf[1] = std::max(sf[1], frame);
       }
-      const Eigen::Quaterniond turn = AxisAngle(heading, Z);
+      const Eigen::Quaterniond turn =
+          ground_pitch == 0.0 ? AxisAngle(heading, Z) : AxisAngle(heading, Z) * AxisAngle(ground_pitch, X);
       f.foot[s] = turn * AxisAngle(pitch, X);
       f.toe[s] = f.foot[s] * AxisAngle(curves.Left(kChToePitch, own) * kDeg, X);
       if (g.has_toe) {
@@ -358,14 +395,16 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
           ankle += (1.0 - lift) * shift;
         }
         const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
-        const double floor = GroundHeight(path, walk.plan.segments, path.Project(ball.head<2>())) + g.toe_height;
+        const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>()) +
+                             OverPitched(g.toe_height, ground_pitch);
         if (ball.z() < floor) ankle.z() += floor - ball.z();
       }
       f.ankle[s] = ankle;
       procedure_internal::SetArmTargets(curves, s, own, &f);
 
       // Which joints sit exactly where this footprint planted them.
-      const Eigen::Vector3d planted_ankle = base.position + Eigen::Vector3d(0, 0, g.ankle_height);
+      const Eigen::Vector3d planted_ankle =
+          base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, base.pitch_rad));
       if ((ankle - planted_ankle).norm() < kExact)
         Extend(&walk.footprints[size_t(from)].ankle_planted, frame, &ankle_closed[size_t(from)]);
       else if (!walk.footprints[size_t(from)].ankle_planted.empty())

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "walktune/path/ground_surface.h"
 #include "walktune/path/path_polyline.h"
 
 // Footstep planning along a path (the paper's Fig. 3): segments by arc length ask for a step length,
@@ -43,6 +44,10 @@ struct FootstepRequest {
   // and a warning says so.
   bool clamp = false;
   std::string source = "segments";  // Names the input in messages.
+  // The ground from the scene (not owned; null: the path's height plus the segment's rise). With it,
+  // every footprint is cast onto the surface under its sole and the segments' rise is not used.
+  const GroundSurface* ground = nullptr;
+  double sole_length_m = 0.0;  // Heel to toe, for the cast under the sole.
 };
 
 struct Footprint {
@@ -51,7 +56,8 @@ struct Footprint {
   double arc_m = 0.0;         // Arc length of its projection on the path (negative before the start).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // Ground point under the ankle.
   double heading_rad = 0.0;
-  double ground_z = 0.0;      // position.z(): the path's height plus the segment's rise.
+  double ground_z = 0.0;      // position.z(): the path's height plus the segment's rise, or the ground's.
+  double pitch_rad = 0.0;     // The ground's slope along the heading (toes up > 0); 0 without a ground.
 };
 
 struct SegmentPlan {
@@ -82,6 +88,12 @@ struct FootstepPlan {
 // Ground height under arc length s: the path's height there plus the rise of the segment holding s
 // (segment 0 before the start, the last one after the end).
 double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& segments, double s);
+// The one ground height of the path module under a point of the ground plane. Without a surface it is
+// GroundHeight at the point's projection on the path; with one, the surface's highest point there (the
+// path's own height where the surface has none). `normal` (optional) gets the surface's normal (+Z
+// without a surface).
+double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
+                      const Eigen::Vector2d& xy, Eigen::Vector3d* normal = nullptr);
 // Index of the segment holding arc length s.
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s);
 

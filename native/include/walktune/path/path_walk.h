@@ -24,7 +24,15 @@ struct PathWalkOptions {
   bool clamp = false;  // Clamp infeasible segments with a warning instead of failing.
   StepLimits limits;
   std::string source = "path walk";
+  // The ground from the scene (not owned; null: the path's height plus the segments' rise). With it the
+  // footprints are cast onto it, and each swing clears the highest geometry under the swept sole by
+  // kGroundClearanceMarginM (a segment's step height is then a minimum).
+  const GroundSurface* ground = nullptr;
 };
+
+// Clearance of the swing sole over the highest ground under its path at the swing's apex, metres, when
+// the ground comes from the scene.
+constexpr double kGroundClearanceMarginM = 0.05;
 
 // Cadence model: a step of a leg-length-0.85 m walker takes 0.55 s (about 110 steps a minute), scaled
 // by sqrt(leg length) for other sizes (dynamic similarity: equal Froude number), and slowed down for
