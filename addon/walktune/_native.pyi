@@ -395,13 +395,35 @@ class GaitLibraryIndex:
 
 # --- Footsteps and the walk along a path -----------------------------------------------------------
 
+class GroundSurface:
+    """The ground from the scene: a triangle mesh cast into from above (uniform grid over x, y)."""
+
+    triangle_count: int
+    skipped_triangles: int
+    bounds: Tuple[float, float, float, float]
+    def cast(self, x: float, y: float, top: float = ...) -> Optional[Tuple[float, List[float], int]]:
+        """(z, normal, triangle index) of the highest surface point under (x, y) at or below top, or None."""
+    def heights(self, xy: FloatArray) -> FloatArray:
+        """Highest surface height under each (x, y) row of an (N, 2) array; NaN where there is none."""
+
+
+def ground_from_mesh(vertices: FloatArray, triangles: IntArray, source: str = "ground") -> GroundSurface: ...
+def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: FloatArray,
+                             source: str = "ground") -> GroundSurface:
+    """heights[i][j] is the ground at (x0 + j * cell_m, y0 + i * cell_m)."""
+
+
+GROUND_MAX_PITCH_DEG: float
+GROUND_CLEARANCE_MARGIN_M: float
+
+
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,
                    library: Optional[GaitLibraryIndex] = None, clamp: bool = False, preset: str = "auto",
-                   source: str = "path") -> Dict[str, Any]:
+                   source: str = "path", ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
     """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m."""
 def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Optional[GaitLibraryIndex] = None,
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
-              source: str = "path") -> Dict[str, Any]:
+              source: str = "path", ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
     """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ..."""
 
 

@@ -28,6 +28,7 @@ the arrays is frame i of the walk clip. bpy-free.
 import numpy as np
 
 __all__ = ["WalkCheckError", "measure", "failures", "FEET", "JOINTS", "TOLERANCES"]
+__all__ += ["measure_terrain", "terrain_failures", "TERRAIN_TOLERANCES"]
 
 FEET = ("L", "R")
 JOINTS = ("ankle", "toe")
@@ -276,4 +277,159 @@ def failures(metrics, tolerances=None):
         out.append("joint %.4f m through the ground (limit %g; %s)"
                    % (metrics["ground_penetration_m"], limits["penetration_m"],
                       where(metrics["penetration_worst"])))
+    return out
+
+
+# --- Terrain: a walk on a ground from the scene (path_walk.walk(ground=...)) ---------------------------
+
+# Sole to surface while planted, joint through the surface on any frame, and how far a swing's apex may
+# fall short of the clearance margin over the highest geometry under its swept sole (metres).
+TERRAIN_TOLERANCES = {"sole_m": 0.01, "penetration_m": 0.01, "margin_shortfall_m": 0.01}
+# Points along a sole (heel to toe) and along a swing's chord at which the surface is read.
+_SOLE_SAMPLES = 9
+_CHORD_SAMPLES = 41
+# The heel reaches this far behind the ankle, as a part of the ankle-to-toe length (as the walk assumes).
+_HEEL_PART = 0.35
+
+
+def _surface_of(ground):
+    from .path_walk import PathWalkError, ground_surface
+
+    try:
+        return ground_surface(ground, "ground")
+    except PathWalkError as exc:
+        raise WalkCheckError(str(exc)) from None
+
+
+def _surface_heights(surface, result, xy):
+    """Surface height under each (x, y) row, the path's own height where the surface has none."""
+    from .path_walk import ground_height
+
+    z = np.asarray(surface.heights(np.ascontiguousarray(xy, dtype=float)), dtype=float)
+    for i in np.flatnonzero(~np.isfinite(z)):
+        z[i] = ground_height(result, [xy[i, 0], xy[i, 1], 0.0], surface)
+    return z
+
+
+def _sole_points(ankle_ground, toe_ground, heel=True):
+    """(S, 3) points from behind the heel (or from the ankle's ground point) to the toe's ground point,
+    on the line through both."""
+    u = np.linspace(-_HEEL_PART if heel else 0.0, 1.0, _SOLE_SAMPLES)
+    return ankle_ground[None, :] + u[:, None] * (toe_ground - ankle_ground)[None, :]
+
+
+def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, margin_m=None):
+    """How a walk on a ground from the scene meets that ground, measured on the joint tracks (metres).
+
+    joints, result, planted_heights, scale: as for measure. ground: the ground the walk was made on (a
+    ground document, walktune.path_walk.ground_json's format, or a native GroundSurface), in the
+    result's space. margin_m: the swing clearance asked over the geometry (default: the walk's,
+    result["ground_surface"]["clearance_margin_m"]).
+
+    - sole gap: while a foot is planted (its ankle or its toe on the footprint: the foot rolls from
+      heel to toe), the lowest point of its sole, heel to toe, above the surface under it; 0 is a sole
+      resting on the surface, negative one in it;
+    - penetration: on every frame, how far an ankle or toe sinks below its planted height over the
+      surface under it;
+    - swing margin: per swing, the apex of the sole (ankle less its planted height) above the highest
+      surface under the sole swept from the footprint it leaves to the one it lands on, against the
+      margin.
+    """
+    if not isinstance(result, dict):
+        raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
+    frame_count = result.get("frame_count")
+    if not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
+        raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
+    frame_count = int(frame_count)
+    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
+        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    if margin_m is None:
+        margin_m = (result.get("ground_surface") or {}).get("clearance_margin_m")
+    if not (isinstance(margin_m, (int, float)) and np.isfinite(margin_m) and margin_m >= 0):
+        raise WalkCheckError("margin_m: expected a clearance in metres (the result has no ground_surface), got %r"
+                             % (margin_m,))
+    surface = _surface_of(ground)
+    tracks = _tracks(joints, frame_count)
+    steps = _footsteps(result, frame_count)
+    heights, _ = _heights(planted_heights, result, tracks, steps)
+
+    sole = None
+    for index, step in enumerate(steps):
+        foot = step["foot"]
+        planted = sorted({f for r in step["ranges"].values() if r is not None for f in range(r[0], r[1] + 1)})
+        for frame in planted:
+            a = tracks[foot, "ankle"][frame] - [0, 0, heights[foot, "ankle"]]
+            t = tracks[foot, "toe"][frame] - [0, 0, heights[foot, "toe"]]
+            # Ankle to toe: a heel striking toes-up reaches below the ankle's ground point.
+            points = _sole_points(a, t, heel=False)
+            gap = float(np.min(points[:, 2] - _surface_heights(surface, result, points[:, :2]))) * scale
+            if sole is None or abs(gap) > abs(sole["value"]):
+                sole = {"value": gap, "footstep": index, "foot": foot, "frame": frame}
+
+    penetration = None
+    for foot in FEET:
+        for joint in JOINTS:
+            track = tracks[foot, joint][:frame_count]
+            depth = (_surface_heights(surface, result, track[:, :2]) + heights[foot, joint] - track[:, 2]) * scale
+            frame = int(np.argmax(depth))
+            penetration = _worst(penetration, depth[frame], foot=foot, joint=joint, frame=frame)
+
+    swings = []
+    for index, swing in enumerate(result.get("swings") or []):
+        foot = swing.get("foot") if isinstance(swing, dict) else None
+        if foot not in FEET:
+            raise WalkCheckError("result['swings'][%d]['foot']: expected 'L' or 'R'" % index)
+        ends = []
+        for key in ("from_step", "to_step", "start_frame", "end_frame"):
+            value = swing.get(key)
+            if not isinstance(value, (int, np.integer)):
+                raise WalkCheckError("result['swings'][%d][%r]: expected an integer, got %r" % (index, key, value))
+            ends.append(int(value))
+        a, b, start, end = ends
+        if not (0 <= a < len(steps) and 0 <= b < len(steps) and 0 <= start <= end < frame_count):
+            raise WalkCheckError("result['swings'][%d]: footsteps %d-%d or frames %d-%d are outside the walk"
+                                 % (index, a, b, start, end))
+        sa = _sole_points(steps[a]["ankle"], steps[a]["toe"])
+        sb = _sole_points(steps[b]["ankle"], steps[b]["toe"])
+        u = np.linspace(0.0, 1.0, _CHORD_SAMPLES)[:, None, None]
+        swept = (sa[None] * (1.0 - u) + sb[None] * u).reshape(-1, 3)
+        highest = float(np.max(_surface_heights(surface, result, swept[:, :2])))
+        highest = max(highest, steps[a]["ankle"][2], steps[b]["ankle"][2])
+        ankle_z = tracks[foot, "ankle"][start:end + 1, 2]
+        apex = int(np.argmax(ankle_z))
+        over = (ankle_z[apex] - heights[foot, "ankle"] - highest) * scale
+        swings.append({"swing": index, "foot": foot, "from_step": a, "to_step": b, "highest_ground_m": highest * scale,
+                       "over_m": float(over), "apex_frame": start + apex})
+
+    return {
+        "frame_count": frame_count,
+        "margin_m": float(margin_m) * scale,
+        "sole_gap_m": sole["value"] if sole is not None else 0.0, "sole_worst": sole,
+        "penetration_m": float(max(penetration["value"], 0.0)), "penetration_worst": penetration,
+        "swing_margin_shortfall_m": float(max([float(margin_m) * scale - s["over_m"] for s in swings] + [0.0])),
+        "swings": swings,
+    }
+
+
+def terrain_failures(metrics, tolerances=None):
+    """One readable line per terrain limit that `metrics` (from measure_terrain) exceeds; empty when it passes."""
+    limits = dict(TERRAIN_TOLERANCES, **(tolerances or {}))
+    out = []
+
+    def where(worst):
+        return ", ".join("%s %s" % (key, worst[key]) for key in ("footstep", "foot", "joint", "frame")
+                         if key in worst)
+
+    if metrics["sole_worst"] is not None and abs(metrics["sole_gap_m"]) > limits["sole_m"]:
+        out.append("planted sole %.4f m %s the ground (limit %g; %s)"
+                   % (abs(metrics["sole_gap_m"]), "above" if metrics["sole_gap_m"] > 0 else "into",
+                      limits["sole_m"], where(metrics["sole_worst"])))
+    if metrics["penetration_m"] > limits["penetration_m"]:
+        out.append("joint %.4f m through the ground (limit %g; %s)"
+                   % (metrics["penetration_m"], limits["penetration_m"], where(metrics["penetration_worst"])))
+    for swing in metrics["swings"]:
+        if metrics["margin_m"] - swing["over_m"] > limits["margin_shortfall_m"]:
+            out.append("swing %d (%s, footsteps %d-%d) clears the ground under it by %.4f m, the margin is %.4f m "
+                       "(limit %g)" % (swing["swing"], swing["foot"], swing["from_step"], swing["to_step"],
+                                      swing["over_m"], metrics["margin_m"], limits["margin_shortfall_m"]))
     return out

@@ -8,6 +8,10 @@ PATH.json is ``{"points": [[x, y, z], ...], "segments": [{"start_m", "step_lengt
 per step interpolated from the gait library (default: the shipped one), and written in that file's
 units, axes and channel layout. F.json lists the footprints (the ground point under the ankle during
 each stance) with the frame of each contact.
+
+PATH.json may carry a "ground" (``{"mesh": {"vertices", "triangles"}}`` or ``{"height_field": {"origin",
+"cell_m", "heights"}}``, docs/walk.md): the footprints are then cast onto it (the segments' rise is not
+used) and every swing clears the geometry under it by the margin.
 """
 
 import math
@@ -25,7 +29,8 @@ def register(subparsers):
         description="Plan footsteps along a path (PATH.json), synthesise the walk on a BVH skeleton with "
                     "parameters from the gait library, and write it as BVH.",
     )
-    parser.add_argument("--path", required=True, metavar="PATH.json", help="path points and segments")
+    parser.add_argument("--path", required=True, metavar="PATH.json",
+                        help="path points and segments, and optionally the ground (a mesh or a height field)")
     parser.add_argument("--skeleton", required=True, metavar="CLIP.bvh", help="BVH file whose skeleton walks")
     parser.add_argument("--library", metavar="LIB.json", help="gait library (default: the shipped one)")
     parser.add_argument("-o", "--output", required=True, metavar="OUT.bvh", help="BVH file to write")
@@ -51,7 +56,7 @@ def _check_output(option, path):
 def footsteps_document(result):
     """The F.json document of a walk() result."""
     keys = ("foot", "position", "toe_position", "heading_rad", "segment", "contact_frame", "ankle_planted",
-            "toe_planted", "ground_z")
+            "toe_planted", "ground_z", "pitch_rad")
     return {
         "format": "walktune.footsteps",
         "version": 1,
@@ -79,14 +84,16 @@ def run(args):
     if args.footsteps_json:
         _check_output("--footsteps-json", args.footsteps_json)
     try:
-        points, segments = path_walk.path_from_json(read_json(args.path), args.path)
+        doc = read_json(args.path)
+        points, segments = path_walk.path_from_json(doc, args.path)
+        ground = path_walk.ground_of_path_json(doc, args.path)
         clip = load_clip(args.skeleton, args.unit_scale, args.axis_forward, args.axis_up)
         roles = _native.map_roles(clip.joint_names, clip.parents, args.preset)
         if not roles["complete"]:
             raise CliError("%s: the skeleton's joints do not map to every role the walk needs (preset %s); "
                            "missing: %s" % (args.skeleton, roles["preset"], ", ".join(roles["missing"])))
         result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
-                                preset=args.preset, step_seconds=args.step_seconds, source=args.path)
+                                preset=args.preset, step_seconds=args.step_seconds, source=args.path, ground=ground)
     except path_walk.PathWalkError as exc:
         raise CliError(str(exc)) from None
     walk = result["clip"]
@@ -101,6 +108,9 @@ def run(args):
     print("wrote %s: %d frames at %g fps (%.2f s), %d footsteps on the path, leg %.3f m"
           % (args.output, result["frame_count"], result["fps"], (result["frame_count"] - 1) / result["fps"],
              on_path, result["leg_length_m"]))
+    if "ground_surface" in result:
+        print("  ground from %s: %d triangles; footprints cast onto it, swings clear it by %.3f m"
+              % (args.path, result["ground_surface"]["triangles"], result["ground_surface"]["clearance_margin_m"]))
     for s in result["segments"]:
         print("  segment %d: %.2f-%.2f m, %d steps of %.3f m (asked %.3f m, stretch %.3f), height %.3f m, rise %.3f m"
               % (s["index"], s["start_m"], s["end_m"], s["step_count"], s["step_length_m"],

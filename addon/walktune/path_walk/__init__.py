@@ -8,19 +8,27 @@
 
 ``points`` is an (N, 3) polyline in metres, Z up, in the clip's space (for a Blender rig, its armature
 space). The path's own height is the ground; a segment's ``rise_m`` raises the ground over its span.
+``walk(..., ground=doc)`` walks on a ground from the scene instead (``ground_json``: a triangle mesh or
+a height field): footprints are cast onto it and swings clear it by the margin.
 """
 
 from .errors import PathWalkError
 from .ground import ground_height
-from .segments import path_from_json, segments_from_json, segments_to_json
+from .ground_json import ground_from_json, ground_surface
+from .ground_segments import segments_from_ground
+from .segments import ground_of_path_json, path_from_json, segments_from_json, segments_to_json
 from .synthesis import plan, resolve_library, walk
 
 __all__ = [
     "PathWalkError",
+    "ground_from_json",
     "ground_height",
+    "ground_of_path_json",
+    "ground_surface",
     "path_from_json",
     "plan",
     "resolve_library",
+    "segments_from_ground",
     "segments_from_json",
     "segments_to_json",
     "walk",

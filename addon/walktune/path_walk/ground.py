@@ -1,4 +1,6 @@
-"""The ground a walk stands on: the path's own height plus the rise of the segment under a point."""
+"""The ground a walk stands on: the path's own height plus the rise of the segment under a point, or,
+for a walk on a ground from the scene, that surface's highest point (the path's own height where it
+has none), as the native walk sees it."""
 
 import numpy as np
 
@@ -22,13 +24,21 @@ def _project(points, xy):
     return arc[i] + u[i] * lengths[i], i, u[i]
 
 
-def ground_height(result, xyz):
-    """Ground height under the point ``xyz`` for a plan() or walk() result (which carries its path)."""
+def ground_height(result, xyz, surface=None):
+    """Ground height under the point ``xyz`` for a plan() or walk() result (which carries its path).
+    surface: the native GroundSurface the walk was made on (None: the path and its segments' rise)."""
     points = np.asarray(result["points"], dtype=float)
     keep = np.r_[True, np.linalg.norm(np.diff(points[:, :2], axis=0), axis=1) > 1e-6]
     points = points[keep]
-    s, i, u = _project(points, np.asarray(xyz, dtype=float)[:2])
+    xy = np.asarray(xyz, dtype=float)[:2]
+    if surface is not None:
+        hit = surface.cast(float(xy[0]), float(xy[1]))
+        if hit is not None:
+            return float(hit[0])
+    s, i, u = _project(points, xy)
     z = points[i, 2] + u * (points[i + 1, 2] - points[i, 2])
+    if surface is not None:
+        return float(z)
     rise = 0.0
     for g in result["ground"]:
         if s >= g["start_m"] or g is result["ground"][0]:

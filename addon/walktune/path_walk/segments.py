@@ -1,7 +1,8 @@
 """Segment and path documents (SEG.json, PATH.json): validated, with the file and field named.
 
 SEG.json:  {"segments": [{"start_m": 0.0, "step_length_m": 0.7, "step_height_m": 0.08, "rise_m": 0.0}, ...]}
-PATH.json: {"points": [[x, y, z], ...], "segments": [...]}   (metres, Z up)
+PATH.json: {"points": [[x, y, z], ...], "segments": [...], "ground": {...}}   (metres, Z up; "ground"
+           optional, see ground_json)
 
 start_m is the arc length (in the ground plane) where a segment begins: 0 for the first, increasing.
 rise_m is optional (0): the ground of that segment above the path's own height.
@@ -87,8 +88,17 @@ def path_from_json(doc, source="path"):
             raise PathWalkError("%s: points[%d]: expected [x, y, z], three finite numbers in metres, found %r"
                                 % (source, i, p))
         out.append([float(v) for v in p])
-    unknown = sorted(set(doc) - {"points", "segments"})
+    unknown = sorted(set(doc) - {"points", "segments", "ground"})
     if unknown:
-        raise PathWalkError("%s: unknown field %s (known: points, segments)"
+        raise PathWalkError("%s: unknown field %s (known: points, segments, ground)"
                             % (source, ", ".join(repr(u) for u in unknown)))
     return out, segments_from_json(doc, source)
+
+
+def ground_of_path_json(doc, source="path"):
+    """The validated "ground" of a PATH.json document (ground_json's format), or None without one."""
+    from .ground_json import ground_from_json
+
+    if not isinstance(doc, dict) or "ground" not in doc:
+        return None
+    return ground_from_json(doc["ground"], source)

@@ -1,0 +1,208 @@
+"""The walk on a ground from the scene without Blender: the "ground" document (mesh or height field)
+validated with the field named, the walk cast onto it and measured with walk_checks.measure_terrain,
+segments read off it, and the `walk` CLI taking it from PATH.json."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from conftest import TEST_DATA_DIR, run_cli
+
+CMU_LIKE = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
+PATH = [[0.0, 0.0, 0.0], [0.0, 5.5, 0.0]]
+FLAT = [{"start_m": 0.0, "step_length_m": 0.6, "step_height_m": 0.08}]
+RISER_M, TREAD_M, FIRST_RISER_Y = 0.12, 0.35, 2.0
+
+
+def staircase():
+    """A floor and four steps the path's segments know nothing about, as a mesh document (lists)."""
+    vertices, triangles = [], []
+
+    def quad(*corners):
+        k = len(vertices)
+        vertices.extend([list(c) for c in corners])
+        triangles.extend([[k, k + 1, k + 2], [k, k + 2, k + 3]])
+
+    quad((-2, -2, 0), (2, -2, 0), (2, 7, 0), (-2, 7, 0))
+    for i in range(4):
+        z, y0 = RISER_M * (i + 1), FIRST_RISER_Y + TREAD_M * i
+        quad((-1, y0, z), (1, y0, z), (1, 7, z), (-1, 7, z))
+        quad((-1, y0, 0), (1, y0, 0), (1, y0, z), (-1, y0, z))
+    return {"mesh": {"vertices": vertices, "triangles": triangles}}
+
+
+@pytest.fixture(scope="module")
+def clip(native):
+    return native.import_clip(native.read_bvh(CMU_LIKE))
+
+
+def _joints(native, clip, result):
+    positions = result["clip"].model_positions()
+    roles = native.map_roles(clip.joint_names, clip.parents)
+    return {foot: {joint: positions[:, roles[side][joint]] for joint in ("ankle", "toe")}
+            for foot, side in (("L", "left"), ("R", "right"))}
+
+
+def _error(func, *args, **kwargs):
+    from walktune.path_walk import PathWalkError
+
+    with pytest.raises(PathWalkError) as info:
+        func(*args, **kwargs)
+    return str(info.value)
+
+
+def _mesh(vertices=None, triangles=None):
+    return {"mesh": {"vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]] if vertices is None else vertices,
+                     "triangles": [[0, 1, 2]] if triangles is None else triangles}}
+
+
+def _field(**kwargs):
+    return {"height_field": dict({"origin": [0, 0], "cell_m": 0.5, "heights": [[0, 0], [0, 0]]}, **kwargs)}
+
+
+@pytest.mark.parametrize("doc, expected", [
+    ([], "P.json: ground: expected an object with \"mesh\" or \"height_field\""),
+    ({}, "P.json: ground: expected exactly one of \"mesh\" and \"height_field\", found neither"),
+    (dict(_mesh(), **_field()), "found mesh and height_field"),
+    ({"meshes": {}}, "P.json: ground: unknown field 'meshes'"),
+    ({"mesh": {"vertices": [[0, 0, 0]]}}, "P.json: ground.mesh.triangles: missing"),
+    ({"mesh": dict(_mesh()["mesh"], normals=[])}, "P.json: ground.mesh: unknown field 'normals'"),
+    (_mesh(vertices=[[0, 0, 0], [1, 0], [0, 1, 0]]), "P.json: ground.mesh.vertices[1]: expected [x, y, z]"),
+    (_mesh(vertices=[[0, 0, 0], [1, 0, float("nan")], [0, 1, 0]]), "ground.mesh.vertices[1]: expected [x, y, z]"),
+    (_mesh(vertices=[[0, 0, 0], [1, 0, True], [0, 1, 0]]), "ground.mesh.vertices[1]: expected [x, y, z]"),
+    (_mesh(triangles=[[0, 1, 2], [0, 1, 3]]),
+     "P.json: ground.mesh.triangles[1][2]: 3 is not a vertex index (there are 3 vertices)"),
+    (_mesh(triangles=[[0, 1, -1]]), "ground.mesh.triangles[0][2]: -1 is not a vertex index"),
+    (_mesh(triangles=[[0, 1, 1.5]]), "P.json: ground.mesh.triangles[0][2]: 1.5 is not a whole vertex index"),
+    (_mesh(triangles=[[0, 1]]), "ground.mesh.triangles[0]: expected [i, j, k]"),
+    (_mesh(vertices=[[0, 0, 0], [1, 0, 0], [2, 0, 0]]), "P.json: ground.mesh: triangles: all 1 triangles have no area"),
+    (_field(origin=[0]), "P.json: ground.height_field.origin: expected [x0, y0]"),
+    (_field(cell_m=0), "P.json: ground.height_field.cell_m: expected a positive number"),
+    (_field(heights=[[0, 0]]), "ground.height_field.heights: at least 2 rows are needed"),
+    (_field(heights=[[0, 0], [0, 0, 0]]), "ground.height_field.heights[1]: 3 values; every row needs the same"),
+    (_field(heights=[[0, 0], [0, "x"]]), "ground.height_field.heights[1]: expected a row of finite heights"),
+])
+def test_ground_documents_are_validated_with_the_field_named(doc, expected):
+    from walktune import path_walk
+
+    assert expected in _error(path_walk.ground_surface, doc, "P.json")
+
+
+def test_a_path_document_may_carry_a_ground(tmp_path):
+    from walktune import path_walk
+
+    doc = {"points": PATH, "segments": FLAT, "ground": _field()}
+    points, segments = path_walk.path_from_json(doc, "P.json")
+    assert len(points) == 2 and len(segments) == 1
+    assert "height_field" in path_walk.ground_of_path_json(doc, "P.json")
+    assert path_walk.ground_of_path_json({"points": PATH, "segments": FLAT}, "P.json") is None
+    message = _error(path_walk.path_from_json, dict(doc, grund={}), "P.json")
+    assert "unknown field 'grund' (known: points, segments, ground)" in message
+
+
+def test_mesh_and_height_field_give_the_same_ground(native):
+    from walktune import path_walk
+
+    heights = [[0.05 * j + 0.02 * i + (0.1 if (i + j) % 3 == 0 else 0.0) for j in range(6)] for i in range(5)]
+    field = path_walk.ground_surface({"height_field": {"origin": [-1.0, 2.0], "cell_m": 0.25, "heights": heights}})
+    vertices = [[-1.0 + 0.25 * j, 2.0 + 0.25 * i, heights[i][j]] for i in range(5) for j in range(6)]
+    triangles = []
+    for i in range(4):
+        for j in range(5):
+            a, b, c, d = 6 * i + j, 6 * i + j + 1, 6 * (i + 1) + j + 1, 6 * (i + 1) + j
+            triangles += [[a, b, c], [a, c, d]]
+    mesh = path_walk.ground_surface({"mesh": {"vertices": vertices, "triangles": triangles}})
+    xy = np.random.default_rng(3).uniform([-1.0, 2.0], [0.25, 3.0], size=(500, 2))
+    assert np.allclose(field.heights(xy), mesh.heights(xy), atol=1e-12)
+    assert np.isnan(field.heights(np.array([[5.0, 5.0]])))[0]
+    z, normal, _ = field.cast(-0.9, 2.1)
+    assert abs(z - heights[0][0]) < 0.1 and normal[2] > 0.9
+
+
+def test_a_flat_ground_under_the_path_walks_as_without_one(native, clip):
+    from walktune import path_walk
+
+    flat = {"height_field": {"origin": [-3, -3], "cell_m": 1.0, "heights": [[0.0] * 7 for _ in range(11)]}}
+    a = path_walk.walk(clip, PATH, FLAT)
+    b = path_walk.walk(clip, PATH, FLAT, ground=flat)
+    assert np.array_equal(a["clip"].model_positions(), b["clip"].model_positions())
+    assert b["ground_surface"]["triangles"] == 2 * 6 * 10 and "ground_surface" not in a
+
+
+def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
+    from walktune import path_walk, walk_checks
+
+    ground = staircase()
+    result = path_walk.walk(clip, PATH, FLAT, ground=ground)
+    heights = sorted({round(f["ground_z"], 6) for f in result["footsteps"]})
+    assert heights[0] == 0.0 and heights[-1] == pytest.approx(4 * RISER_M)
+    assert len(heights) >= 3  # Some treads between the floor and the landing.
+    joints = _joints(native, clip, result)
+    metrics = walk_checks.measure_terrain(joints, result, ground)
+    assert walk_checks.terrain_failures(metrics) == [], metrics
+    assert metrics["margin_m"] == pytest.approx(native.GROUND_CLEARANCE_MARGIN_M)
+    assert len(metrics["swings"]) == len(result["swings"]) > 5
+    # The planted and slide checks hold on the surface too (its heights as the ground).
+    surface = path_walk.ground_surface(ground)
+    checks = walk_checks.measure(joints, result, ground_height=lambda r, p: path_walk.ground_height(r, p, surface))
+    assert walk_checks.failures(checks) == []
+    # Sunk by 2 cm, the same tracks fail on the sole and the penetration, naming them.
+    sunk = {foot: {joint: track - [0, 0, 0.02] for joint, track in per.items()} for foot, per in joints.items()}
+    problems = walk_checks.terrain_failures(walk_checks.measure_terrain(sunk, result, ground))
+    assert any("planted sole" in p and "into the ground" in p for p in problems)
+    assert any("through the ground" in p for p in problems)
+
+
+def test_measure_terrain_refuses_a_walk_without_a_margin(native, clip):
+    from walktune import path_walk, walk_checks
+
+    result = path_walk.walk(clip, PATH, FLAT)
+    with pytest.raises(walk_checks.WalkCheckError, match="margin_m"):
+        walk_checks.measure_terrain(_joints(native, clip, result), result, staircase())
+
+
+def test_segments_from_the_ground_follow_its_risers(native):
+    from walktune import path_walk
+
+    segments = path_walk.segments_from_ground(PATH, staircase(), template=FLAT)
+    assert [s["rise_m"] for s in segments] == pytest.approx([0.0, 0.12, 0.24, 0.36, 0.48])
+    starts = [s["start_m"] for s in segments]
+    assert starts[0] == 0.0
+    assert starts[1:] == pytest.approx([FIRST_RISER_Y + TREAD_M * i for i in range(4)], abs=0.011)
+    assert [s["step_length_m"] for s in segments[1:4]] == pytest.approx([TREAD_M] * 3, abs=0.011)
+    assert all(s["step_height_m"] >= native.GROUND_CLEARANCE_MARGIN_M for s in segments)
+    path_walk.segments_from_json({"segments": segments}, "from ground")  # A valid SEG.json.
+
+
+def test_walk_cli_walks_on_the_ground_of_the_path_document(native, tmp_path):
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": PATH, "segments": FLAT, "ground": staircase()}))
+    out, steps = tmp_path / "walk.bvh", tmp_path / "F.json"
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out),
+                     "--footsteps-json", str(steps))
+    assert result.returncode == 0, result.stderr
+    assert "ground from %s: 18 triangles" % path in result.stdout
+    doc = json.loads(steps.read_text())
+    assert max(f["ground_z"] for f in doc["footsteps"]) == pytest.approx(4 * RISER_M)
+    assert all("pitch_rad" in f for f in doc["footsteps"])
+
+
+def test_walk_cli_refuses_a_bad_ground_naming_the_field(tmp_path):
+    ground = staircase()
+    ground["mesh"]["triangles"][5][1] = 99
+    path = tmp_path / "PATH.json"
+    path.write_text(json.dumps({"points": PATH, "segments": FLAT, "ground": ground}))
+    out = tmp_path / "walk.bvh"
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out))
+    assert result.returncode == 2
+    assert "%s: ground.mesh.triangles[5][1]: 99 is not a vertex index" % path in result.stderr
+    assert not out.exists()
+    # A slope steeper than a foot is pitched to is refused, naming the footprint.
+    steep = {"height_field": {"origin": [-2, -2], "cell_m": 1.0,
+                              "heights": [[0.6 * max(0.0, i - 3) for _ in range(5)] for i in range(10)]}}
+    path.write_text(json.dumps({"points": PATH, "segments": FLAT, "ground": steep}))
+    result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out))
+    assert result.returncode == 2 and "ground: footprint" in result.stderr and "steeper than the 20.0" in result.stderr
+    assert not out.exists()
