@@ -13,7 +13,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, StringProperty
 
-from . import curve_path, library_store, scene_range, walk_props
+from . import curve_path, ground_collection, library_store, scene_range, walk_props
 
 
 class WalkInputError(Exception):
@@ -36,7 +36,7 @@ def _input_errors():
     from .rig_skeleton import RigError
 
     return (WalkInputError, path_walk.PathWalkError, curve_path.PathError, RigError, FormatError, _native.Error,
-            OSError)
+            OSError, ground_collection.GroundError)
 
 
 def _object(name, kind, fallback):
@@ -96,6 +96,12 @@ class WalkInputs:
         self.library, self.library_label = _library(context, settings, library_file)
         self.skeleton = rig_skeleton.rig_clip(self.rig)
         self.clamp = settings.clamp
+        # The ground from the scene, in the rig's armature space, where the walk is made.
+        self.ground_collection = settings.ground_collection
+        self.ground = None
+        if self.ground_collection is not None:
+            self.ground = ground_collection.armature_ground(self.ground_collection, context.evaluated_depsgraph_get(),
+                                                            self.rig)
         render = context.scene.render
         self.fps = render.fps / render.fps_base
 
@@ -160,6 +166,12 @@ def _run(operator, context, operation, work):
     return {'CANCELLED'}
 
 
+def _note_ground(result, inputs):
+    # Which collection the stored plan stood on (the acceptance test rebuilds the ground from it).
+    if inputs.ground_collection is not None:
+        result["ground_collection"] = inputs.ground_collection.name
+
+
 def _segment_lines(result):
     return ["segment %d: %d steps of %.3f m (asked %.3f, stretch %.3f), height %.3f m, rise %.3f m"
             % (s["index"], s["step_count"], s["step_length_m"], s["requested_step_length_m"], s["stretch"],
@@ -188,7 +200,9 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
 
         inputs = WalkInputs(context, self.rig, self.path)
         result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
-                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset)
+                                library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset,
+                                ground=inputs.ground)
+        _note_ground(result, inputs)
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
@@ -232,7 +246,8 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             progress.update(0.05, "synthesising the walk (%s)" % inputs.library_label)
             result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
                                     library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
-                                    preset=inputs.skeleton.preset)
+                                    preset=inputs.skeleton.preset, ground=inputs.ground)
+            _note_ground(result, inputs)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
             report = walk_bake.bake_walk(
@@ -360,5 +375,43 @@ class WALKTUNE_OT_walk_segment_remove(bpy.types.Operator):
         return {'FINISHED'}
 
 
+class WALKTUNE_OT_walk_segments_from_ground(bpy.types.Operator):
+    """Fill the path's segments from the Ground collection: a segment wherever the ground's height along
+    the path changes, with its rise and a step height that clears it"""
+
+    bl_idname = "walktune.walk_segments_from_ground"
+    bl_label = "Segments from Ground"
+    bl_description = ("Replace the path's segments with one per stretch of even ground under the path (from the "
+                      "Ground collection): its rise, the step length of the segment that was there (one step on a "
+                      "short tread) and a step height that clears it")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _path_curve(context) is not None and context.scene.walktune_path_walk.ground_collection is not None
+
+    def execute(self, context):
+        from .. import path_walk
+
+        settings = context.scene.walktune_path_walk
+        path, collection = _path_curve(context), settings.ground_collection
+        try:
+            context.view_layer.update()
+            ground = ground_collection.world_ground(collection, context.evaluated_depsgraph_get(), settings.rig)
+            points = curve_path.world_points(path)
+            segments = path_walk.segments_from_ground(points, ground, template=walk_props.segments_of(path),
+                                                      source="ground collection %r" % collection.name)
+        except (curve_path.PathError, ground_collection.GroundError, path_walk.PathWalkError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        walk_props.set_segments(path, segments)
+        path.walktune_segment_index = 0
+        walk_props.redraw_viewports()
+        rises = [s["rise_m"] for s in segments]
+        self.report({'INFO'}, "%d segments along %s from ground %s (rise %.3f to %.3f m)" % (
+            len(segments), path.name, collection.name, min(rises), max(rises)))
+        return {'FINISHED'}
+
+
 CLASSES = (WALKTUNE_OT_walk_plan, WALKTUNE_OT_walk_bake, WALKTUNE_OT_walk_remove_bake,
-           WALKTUNE_OT_walk_segment_add, WALKTUNE_OT_walk_segment_remove)
+           WALKTUNE_OT_walk_segment_add, WALKTUNE_OT_walk_segment_remove, WALKTUNE_OT_walk_segments_from_ground)

@@ -226,6 +226,11 @@ def draw_path_walk(layout, context):
         if not path.walktune_segments:
             layout.label(text="Add a segment (+)", icon='INFO')
         _draw_active_segment(layout, path)
+        col = layout.column(align=True)
+        col.prop(settings, "ground_collection", icon='OUTLINER_COLLECTION')
+        row = col.row(align=True)
+        row.enabled = settings.ground_collection is not None
+        row.operator(walk_ops.WALKTUNE_OT_walk_segments_from_ground.bl_idname, icon='MESH_DATA')
 
     col = layout.column(align=True)
     col.prop(settings, "library")

@@ -119,6 +119,11 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         name="Show Footprints", default=True, update=redraw_viewports,
         description="Draw the planned footprints of the path in the viewport",
     )
+    ground_collection: PointerProperty(
+        type=bpy.types.Collection, name="Ground", update=redraw_viewports,
+        description=("Collection of the objects the walk steps on (evaluated meshes, modifiers applied): each "
+                     "footprint is cast onto them and each swing clears them; the segments' rise is then not used"),
+    )
 
 
 CLASSES = (WalktuneWalkSegment, WalktunePathWalkSettings)

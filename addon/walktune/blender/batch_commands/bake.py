@@ -1,9 +1,11 @@
-"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json]``: walks the rig along the
-path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
+"""``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--ground COLLECTION]``:
+walks the rig along the path curve with walktune.walk_bake (the Path Walk panel's Bake), printing
+progress; may save.
 
 Without --segments the segments stored on the curve are used; with it, the file's segments replace
 the curve's, so the saved scene shows (and re-bakes) what was baked. Without --library the shipped
-default library is used.
+default library is used. --ground sets the Path Walk panel's Ground collection (kept in the saved
+scene): the walk steps on its meshes.
 """
 
 import os
@@ -26,6 +28,8 @@ def add_arguments(parser):
     parser.add_argument("--push-to-nla", action="store_true", help="put the baked Action on an NLA track")
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible steps (with a warning) instead of failing on them")
+    parser.add_argument("--ground", metavar="COLLECTION",
+                        help="collection whose meshes the walk steps on (default: the Path Walk panel's Ground)")
     parser.add_argument("--save", metavar="OUT.blend", help="save the scene to this .blend file afterwards")
 
 
@@ -86,6 +90,14 @@ def run(args):
         return 1
     scene = bpy.context.scene
     settings = scene.walktune_path_walk
+    if args.ground is not None:
+        collection = bpy.data.collections.get(args.ground)
+        if collection is None:
+            print("walktune bake: --ground %r: no such collection in the scene (collections: %s)" % (
+                args.ground, ", ".join(sorted(c.name for c in bpy.data.collections)) or "none"),
+                file=sys.stderr, flush=True)
+            return 2
+        settings.ground_collection = collection
     if args.segments is not None:
         walk_props.set_segments(path, args.segments_list)
         print("walktune bake: %d segments from %s stored on %s" % (len(path.walktune_segments), args.segments,
@@ -99,6 +111,8 @@ def run(args):
         settings.library = 'DEFAULT'
     print("walktune bake: %s along %s (%d segments), library %s" % (
         rig.name, path.name, len(path.walktune_segments), library or "default"), flush=True)
+    if settings.ground_collection is not None:
+        print("walktune bake: on the ground of collection %s" % settings.ground_collection.name, flush=True)
     try:
         bpy.ops.walktune.walk_bake(rig=rig.name, path=path.name, library_file=library, print_progress=True)
     except RuntimeError as exc:
