@@ -414,7 +414,7 @@ def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: Float
 
 
 GROUND_MAX_PITCH_DEG: float
-GROUND_CLEARANCE_MARGIN_M: float
+GROUND_CLEARANCE_LEGS: float  # The swing's clearance over the ground from the scene, in leg lengths.
 
 
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,

@@ -232,7 +232,7 @@ void BindPath(py::module_& m) {
       py::arg("x0"), py::arg("y0"), py::arg("cell_m"), py::arg("heights"), py::arg("source") = "ground",
       "A GroundSurface from a regular height field: heights[i][j] at (x0 + j * cell_m, y0 + i * cell_m).");
   m.attr("GROUND_MAX_PITCH_DEG") = kMaxGroundPitchDeg;
-  m.attr("GROUND_CLEARANCE_MARGIN_M") = kGroundClearanceMarginM;
+  m.attr("GROUND_CLEARANCE_LEGS") = kGroundClearanceLegs;
 
   m.def(
       "plan_footsteps",

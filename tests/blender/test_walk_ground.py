@@ -81,7 +81,10 @@ def test_segments_from_ground_fill_the_path_from_the_collection(tmp_path):
     assert starts[3:] == pytest.approx([FIRST_RISER_Y + TREAD_M * i for i in range(TREADS)], abs=0.011)
     # A short stretch gets one step; every step clears at least the margin.
     assert segments[1]["step_length_m"] == pytest.approx(BLOCK[1][1] - BLOCK[0][1], abs=0.011)
-    assert all(s["step_height_m"] >= 0.08 for s in segments)
+    from walktune.native import _native
+
+    leg = float(_native.leg_length(rig_skeleton.rig_clip(bpy.data.objects["walker"]).clip))
+    assert all(s["step_height_m"] >= max(0.08, _native.GROUND_CLEARANCE_LEGS * leg) - 1e-4 for s in segments)
     # Without a ground collection it is not offered; with an empty one it says why.
     empty = bpy.data.collections.new("nothing")
     bpy.context.scene.collection.children.link(empty)

@@ -142,7 +142,7 @@ def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
     joints = _joints(native, clip, result)
     metrics = walk_checks.measure_terrain(joints, result, ground)
     assert walk_checks.terrain_failures(metrics) == [], metrics
-    assert metrics["margin_m"] == pytest.approx(native.GROUND_CLEARANCE_MARGIN_M)
+    assert metrics["margin_m"] == pytest.approx(native.GROUND_CLEARANCE_LEGS * result["leg_length_m"])
     assert len(metrics["swings"]) == len(result["swings"]) > 5
     # The planted and slide checks hold on the surface too (its heights as the ground).
     surface = path_walk.ground_surface(ground)
@@ -166,13 +166,13 @@ def test_measure_terrain_refuses_a_walk_without_a_margin(native, clip):
 def test_segments_from_the_ground_follow_its_risers(native):
     from walktune import path_walk
 
-    segments = path_walk.segments_from_ground(PATH, staircase(), template=FLAT)
+    segments = path_walk.segments_from_ground(PATH, staircase(), template=FLAT, margin_m=0.1)
     assert [s["rise_m"] for s in segments] == pytest.approx([0.0, 0.12, 0.24, 0.36, 0.48])
     starts = [s["start_m"] for s in segments]
     assert starts[0] == 0.0
     assert starts[1:] == pytest.approx([FIRST_RISER_Y + TREAD_M * i for i in range(4)], abs=0.011)
     assert [s["step_length_m"] for s in segments[1:4]] == pytest.approx([TREAD_M] * 3, abs=0.011)
-    assert all(s["step_height_m"] >= native.GROUND_CLEARANCE_MARGIN_M for s in segments)
+    assert all(s["step_height_m"] == 0.1 for s in segments)  # The template's 0.08 is under the margin.
     path_walk.segments_from_json({"segments": segments}, "from ground")  # A valid SEG.json.
 
 

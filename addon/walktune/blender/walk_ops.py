@@ -375,6 +375,21 @@ class WALKTUNE_OT_walk_segment_remove(bpy.types.Operator):
         return {'FINISHED'}
 
 
+def _clearance_margin(rig):
+    """The walk's clearance over a ground from the scene for `rig`, world metres; None without a rig
+    that walks (the segments then keep their step heights)."""
+    from ..native import _native
+    from . import rig_skeleton
+
+    if rig is None:
+        return None
+    try:
+        clip = rig_skeleton.rig_clip(rig).clip
+        return _native.GROUND_CLEARANCE_LEGS * float(_native.leg_length(clip)) * curve_path.rig_scale(rig)
+    except _input_errors():
+        return None
+
+
 class WALKTUNE_OT_walk_segments_from_ground(bpy.types.Operator):
     """Fill the path's segments from the Ground collection: a segment wherever the ground's height along
     the path changes, with its rise and a step height that clears it"""
@@ -400,6 +415,7 @@ class WALKTUNE_OT_walk_segments_from_ground(bpy.types.Operator):
             ground = ground_collection.world_ground(collection, context.evaluated_depsgraph_get(), settings.rig)
             points = curve_path.world_points(path)
             segments = path_walk.segments_from_ground(points, ground, template=walk_props.segments_of(path),
+                                                      margin_m=_clearance_margin(settings.rig),
                                                       source="ground collection %r" % collection.name)
         except (curve_path.PathError, ground_collection.GroundError, path_walk.PathWalkError) as exc:
             self.report({'ERROR'}, str(exc))

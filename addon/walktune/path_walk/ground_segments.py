@@ -40,13 +40,12 @@ def segments_from_ground(points, ground, template=None, margin_m=None, source="g
     the same space as `ground`): one per stretch of even ground under the path, its rise the ground's
     height there above the path's. Each takes its step length from the `template` segment under its
     start (the path's segments before; default 0.7 m), one step per stretch when the stretch is shorter
-    (a stair tread), and its step height from there too, at least the clearance margin."""
-    from ..native import _native
-
+    (a stair tread), and its step height from there too, at least `margin_m` when given (the walk's
+    clearance over a ground from the scene: GROUND_CLEARANCE_LEGS leg lengths)."""
     p, arc = _path(points, source)
     surface = ground_surface(ground, source)
     template = [dict(DEFAULT_SEGMENT, **t) for t in (template or [])] or [dict(DEFAULT_SEGMENT)]
-    margin = _native.GROUND_CLEARANCE_MARGIN_M if margin_m is None else float(margin_m)
+    margin = 0.0 if margin_m is None else float(margin_m)
     total = float(arc[-1])
     s = np.linspace(0.0, total, max(2, int(np.ceil(total / SAMPLE_M)) + 1))
     xy = np.stack([np.interp(s, arc, p[:, 0]), np.interp(s, arc, p[:, 1])], axis=1)

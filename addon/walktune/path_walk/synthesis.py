@@ -65,7 +65,7 @@ def _with_ground(out, surface):
     if surface is not None:
         out["ground_surface"] = {"triangles": surface.triangle_count, "skipped_triangles": surface.skipped_triangles,
                                  "bounds": list(surface.bounds),
-                                 "clearance_margin_m": _native().GROUND_CLEARANCE_MARGIN_M,
+                                 "clearance_margin_m": _native().GROUND_CLEARANCE_LEGS * out["leg_length_m"],
                                  "max_pitch_deg": _native().GROUND_MAX_PITCH_DEG}
         if surface.skipped_triangles:
             out["warnings"].append("ground: %d triangles with no area were left out" % surface.skipped_triangles)

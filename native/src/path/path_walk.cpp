@@ -87,7 +87,7 @@ struct SwingEnvelope {
 };
 
 SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const GroundSurface* surface,
-                            const Footprint& from, const Footprint& to, int side, double height,
+                            double margin, const Footprint& from, const Footprint& to, int side, double height,
                             const FootGeometry& foot) {
   SwingEnvelope e;
   e.a = from.position.head<2>();
@@ -122,7 +122,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
   if (surface != nullptr) {
     // The apex clears the highest geometry by the margin, or the segment's height if that is more.
     const double over = e.top - std::max(e.za, e.zb);
-    e.height = std::max(height, over + kGroundClearanceMarginM) - over;
+    e.height = std::max(height, over + margin) - over;
   }
   for (int i = 0; i <= kEnvelopeSamples; ++i) {
     const double p = double(i) / kEnvelopeSamples;
@@ -264,7 +264,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   for (int k = 2; k < M; ++k) {
     const int s = F[size_t(k)].foot;
     SwingEnvelope& e = envelopes[k - 2];
-    e = BuildEnvelope(path, walk.plan, options.ground, F[size_t(k - 2)], F[size_t(k)], s,
+    e = BuildEnvelope(path, walk.plan, options.ground, kGroundClearanceLegs * leg, F[size_t(k - 2)], F[size_t(k)], s,
                       walk.plan.landing_step_height_m[size_t(k)], foot[s]);
     if (options.ground != nullptr)
       walk.plan.landing_step_height_m[size_t(k)] = e.top - std::max(e.za, e.zb) + e.height;

@@ -138,7 +138,8 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
       }
       double apex = -1e9;
       for (int f = sw.start_frame; f <= sw.end_frame; ++f) apex = std::max(apex, w.at(f, ankle[s]).z());
-      EXPECT_GE(apex - walk.ankle_height_m[s] - highest, kGroundClearanceMarginM - 0.005) << "swing " << sw.to_footprint;
+      EXPECT_GE(apex - walk.ankle_height_m[s] - highest, kGroundClearanceLegs * w.rig.leg_length_m - 0.005)
+          << "swing " << sw.to_footprint;
       EXPECT_GE(sw.clearance_m, 0.04 - 1e-12);
     }
   }

@@ -26,13 +26,13 @@ struct PathWalkOptions {
   std::string source = "path walk";
   // The ground from the scene (not owned; null: the path's height plus the segments' rise). With it the
   // footprints are cast onto it, and each swing clears the highest geometry under the swept sole by
-  // kGroundClearanceMarginM (a segment's step height is then a minimum).
+  // kGroundClearanceLegs leg lengths (a segment's step height is then a minimum).
   const GroundSurface* ground = nullptr;
 };
 
-// Clearance of the swing sole over the highest ground under its path at the swing's apex, metres, when
-// the ground comes from the scene.
-constexpr double kGroundClearanceMarginM = 0.05;
+// Clearance of the swing sole over the highest ground under its path at the swing's apex, when the
+// ground comes from the scene, in leg lengths (so it scales with the rig): 5 cm for a 0.85 m leg.
+constexpr double kGroundClearanceLegs = 0.06;
 
 // Cadence model: a step of a leg-length-0.85 m walker takes 0.55 s (about 110 steps a minute), scaled
 // by sqrt(leg length) for other sizes (dynamic similarity: equal Froude number), and slowed down for
