@@ -207,7 +207,11 @@ void BindPath(py::module_& m) {
           std::array<int, 3> tri{};
           for (int k = 0; k < 3; ++k) {
             const long long idx = triangles.at(i, k);
-            tri[size_t(k)] = idx < -1 || idx > (long long)(1 << 30) ? -1 : int(idx);
+            if (idx < 0 || idx >= (long long)v.size())
+              throw Error(source + ": triangles[" + std::to_string(i) + "][" + std::to_string(k) + "] = " +
+                          std::to_string(idx) + " is not a vertex index (there are " + std::to_string(v.size()) +
+                          " vertices)");
+            tri[size_t(k)] = int(idx);
           }
           t.push_back(tri);
         }

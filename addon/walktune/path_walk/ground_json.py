@@ -24,6 +24,9 @@ def _is_number(v):
 
 def _rows(value, width, where, what):
     """An (N, width) array of `value`, or an error naming the first entry that is not `what`."""
+    if (isinstance(value, np.ndarray) and value.ndim == 2 and len(value) and (width is None or value.shape[1] == width)
+            and np.issubdtype(value.dtype, np.number) and np.isfinite(value).all()):
+        return value  # A scene's mesh arrays: checked whole, not row by row.
     if isinstance(value, np.ndarray):
         value = value.tolist()
     if not isinstance(value, (list, tuple)) or not value:
