@@ -231,6 +231,9 @@ def draw_path_walk(layout, context):
         row = col.row(align=True)
         row.enabled = settings.ground_collection is not None
         row.operator(walk_ops.WALKTUNE_OT_walk_segments_from_ground.bl_idname, icon='MESH_DATA')
+        if settings.ground_collection is not None:
+            # The ground gives the heights: a segment's rise is ignored, its step height is a minimum.
+            col.label(text="Segments' rise not used", icon='INFO')
 
     col = layout.column(align=True)
     col.prop(settings, "library")
