@@ -15,7 +15,8 @@ import support
 from walktune import path_walk, walk_checks
 from walktune.blender import ground_collection, rig_skeleton, walk_props
 
-CMU_LIKE = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons", "cmu_like.bvh")
+FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
+CMU_LIKE = os.path.join(FIXTURES, "cmu_like.bvh")
 SEGMENTS = [{"start_m": 0.0, "step_length_m": 0.6, "step_height_m": 0.08, "rise_m": 0.0}]
 BLOCK = ((-0.5, 0.9, 0.0), (0.5, 1.25, 0.1))  # Across the path, 10 cm high.
 RISER_M, TREAD_M, FIRST_RISER_Y, TREADS = 0.12, 0.35, 2.2, 4
@@ -32,11 +33,21 @@ def _box(name, lo, hi, collection):
     return obj
 
 
-def _terrain_scene(tmp_path):
-    """The scene, saved: the rig at the origin facing +Y, the path along +Y, the collection "terrain"
-    (floor, block, stairs; the stairs in a nested collection, the floor a plane with a Solidify)."""
+def _metarig():
+    bpy.ops.preferences.addon_enable(module="rigify")
+    bpy.ops.object.armature_human_metarig_add()
+    return bpy.context.active_object
+
+
+def _terrain_scene(tmp_path, rig_kind="cmu_like"):
+    """The scene, saved: the rig ("walker": an imported fixture or a Rigify metarig) at the origin, the
+    path along +Y, the collection "terrain" (floor, block, stairs; the stairs in a nested collection, the
+    floor a plane with a Solidify)."""
     scene = bpy.context.scene
-    rig = support.walktune_import(CMU_LIKE)
+    if rig_kind == "metarig":
+        rig = _metarig()
+    else:
+        rig = support.walktune_import(os.path.join(FIXTURES, rig_kind + ".bvh"))
     rig.name = "walker"
     scene.render.fps, scene.render.fps_base = 30, 1.0
     curve = bpy.data.curves.new("path", 'CURVE')
@@ -105,6 +116,7 @@ def test_ground_in_armature_space_leaves_out_the_rig_s_own_meshes(tmp_path):
     body_obj.parent = rig
     bpy.data.collections["terrain"].objects.link(body_obj)
     rig.location = (0.5, -1.0, 0.0)
+    rig.rotation_euler = (0.0, 0.0, np.pi / 2)  # Armature +X is world +Y.
     bpy.context.view_layer.update()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     _, _, names = ground_collection.world_mesh(bpy.data.collections["terrain"], depsgraph, rig)
@@ -112,7 +124,9 @@ def test_ground_in_armature_space_leaves_out_the_rig_s_own_meshes(tmp_path):
     world = path_walk.ground_surface(ground_collection.world_ground(bpy.data.collections["terrain"], depsgraph, rig))
     local = path_walk.ground_surface(ground_collection.armature_ground(bpy.data.collections["terrain"], depsgraph, rig))
     assert world.cast(0.0, 1.0)[0] == pytest.approx(0.1)
-    assert local.cast(-0.5, 2.0)[0] == pytest.approx(0.1)  # The same block, seen from the moved rig.
+    # The same block seen from the moved, turned rig: world (0, 1) is armature (2, 0.5).
+    assert local.cast(2.0, 0.5)[0] == pytest.approx(0.1)
+    assert local.cast(0.5, 0.5)[0] == pytest.approx(0.0)
 
 
 def _joints_of(blend):
@@ -135,8 +149,10 @@ def _joints_of(blend):
     return joints, result, bake, ground
 
 
-def test_bake_with_ground_steps_on_the_blocks_and_stairs(tmp_path):
-    blend = _terrain_scene(tmp_path)
+# The Mixamo-named fixture is in centimetres: its armature space is not the world's metres.
+@pytest.mark.parametrize("rig_kind", ["cmu_like", "metarig", "mixamo_like"])
+def test_bake_with_ground_steps_on_the_blocks_and_stairs(tmp_path, rig_kind):
+    blend = _terrain_scene(tmp_path, rig_kind)
     assert bpy.ops.walktune.walk_segments_from_ground() == {'FINISHED'}
     bpy.context.scene.walktune_path_walk.ground_collection = None  # The batch option sets it again.
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
@@ -149,8 +165,8 @@ def test_bake_with_ground_steps_on_the_blocks_and_stairs(tmp_path):
     joints, result, bake, ground = _joints_of(baked)
     assert bpy.context.scene.walktune_path_walk.ground_collection.name == "terrain"
     terrain = walk_checks.measure_terrain(joints, result, ground, scale=bake["scale"])
-    print("terrain: sole gap %.2f mm, penetration %.2f mm, smallest swing margin %.1f mm over %d swings" % (
-        1000 * terrain["sole_gap_m"], 1000 * terrain["penetration_m"],
+    print("terrain (%s): sole gap %.2f mm, penetration %.2f mm, smallest swing margin %.1f mm over %d swings" % (
+        rig_kind, 1000 * terrain["sole_gap_m"], 1000 * terrain["penetration_m"],
         1000 * min(s["over_m"] for s in terrain["swings"]), len(terrain["swings"])))
     assert walk_checks.terrain_failures(terrain) == []
     # The block and the top tread are stepped on or over, the landing reached.
