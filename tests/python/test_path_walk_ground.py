@@ -148,6 +148,9 @@ def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
     surface = path_walk.ground_surface(ground)
     checks = walk_checks.measure(joints, result, ground_height=lambda r, p: path_walk.ground_height(r, p, surface))
     assert walk_checks.failures(checks) == []
+    # Without the surface, the path's ground is not this walk's: refused rather than answered wrongly.
+    with pytest.raises(path_walk.PathWalkError, match="stood on a ground from the scene"):
+        walk_checks.measure(joints, result)
     # Sunk by 2 cm, the same tracks fail on the sole and the penetration, naming them.
     sunk = {foot: {joint: track - [0, 0, 0.02] for joint, track in per.items()} for foot, per in joints.items()}
     problems = walk_checks.terrain_failures(walk_checks.measure_terrain(sunk, result, ground))

@@ -4,6 +4,8 @@ has none), as the native walk sees it."""
 
 import numpy as np
 
+from .errors import PathWalkError
+
 
 def _project(points, xy):
     """Arc length (ground plane) of the path point nearest ``xy``, the end pieces extended."""
@@ -31,6 +33,10 @@ def ground_height(result, xyz, surface=None):
     keep = np.r_[True, np.linalg.norm(np.diff(points[:, :2], axis=0), axis=1) > 1e-6]
     points = points[keep]
     xy = np.asarray(xyz, dtype=float)[:2]
+    if surface is None and "ground_surface" in result:
+        # The segments' rise was not this walk's ground: answering with it would be silently wrong.
+        raise PathWalkError("ground_height: the walk stood on a ground from the scene; pass its surface "
+                            "(walktune.path_walk.ground_surface of the walk's ground)")
     if surface is not None:
         hit = surface.cast(float(xy[0]), float(xy[1]))
         if hit is not None:
