@@ -158,6 +158,16 @@ def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
     assert any("through the ground" in p for p in problems)
 
 
+def test_plan_gives_the_footprints_the_walk_stands_on(clip):
+    from walktune import path_walk
+
+    planned = path_walk.plan(clip, PATH, FLAT, ground=staircase())
+    walked = path_walk.walk(clip, PATH, FLAT, ground=staircase())
+    for key in ("position", "toe_position", "ground_z", "pitch_rad"):
+        assert [f[key] for f in planned["footsteps"]] == [f[key] for f in walked["footsteps"]], key
+    assert planned["ground_surface"] == walked["ground_surface"]
+
+
 def test_measure_terrain_refuses_a_walk_without_a_margin(native, clip):
     from walktune import path_walk, walk_checks
 

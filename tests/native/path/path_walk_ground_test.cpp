@@ -145,6 +145,42 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
   }
 }
 
+TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
+  // A 10 cm step from y = 0.8, then a 40 cm one from y = 2.0. Footprints every 0.5 m; the sole runs
+  // from 5 cm behind the ankle to 15 cm ahead, so the one at y = 0.7 straddles the first edge.
+  MeshBuilder m;
+  m.Quad({-2, -2, 0}, {2, -2, 0}, {2, 5, 0}, {-2, 5, 0});
+  m.Box(-1, 1, 0.8, 5.0, 0.1);
+  const GroundSurface low = GroundSurface::FromMesh(m.v, m.t);
+  m.Box(-1, 1, 2.0, 5.0, 0.5);
+  const GroundSurface high = GroundSurface::FromMesh(m.v, m.t);
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 3, 0}});
+  FootstepRequest r;
+  r.segments = {{0, 0.5, 0.08, 0.3}};  // The rise is not used on a ground.
+  r.leg_length_m = 0.85;
+  r.step_width_m = 0.2;
+  r.sole_center_offset_m = 0.05;
+  r.sole_length_m = 0.2;
+  r.ground = &low;
+  const FootstepPlan plan = PlanFootsteps(path, r);
+  int straddling = 0;
+  for (const Footprint& f : plan.footprints) {
+    EXPECT_EQ(f.ground_z, f.position.y() + 0.15 >= 0.8 ? 0.1 : 0.0) << "footprint at y " << f.position.y();
+    if (f.position.y() < 0.8 && f.position.y() + 0.15 >= 0.8) ++straddling;
+  }
+  EXPECT_EQ(straddling, 1);
+  r.ground = &high;
+  try {
+    PlanFootsteps(path, r);
+    ADD_FAILURE() << "a 40 cm climb in one step was planned";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("segments: ground: footprint"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than a step can climb (0.255 m"), std::string::npos) << e.what();
+  }
+  r.clamp = true;
+  EXPECT_FALSE(PlanFootsteps(path, r).warnings.empty());
+}
+
 TEST(PathWalkGround, PitchesThePlantedFootToASlopeAndRefusesASteepOne) {
   const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 5, 0}});
   auto ramp = [](double slope) {
