@@ -103,8 +103,25 @@ def test_segments_from_ground_fill_the_path_from_the_collection(tmp_path):
     with pytest.raises(RuntimeError, match="ground collection 'nothing' holds no mesh object with faces"):
         bpy.ops.walktune.walk_segments_from_ground()
     assert walk_props.segments_of(path) == segments
+    with pytest.raises(RuntimeError, match="ground collection 'nothing' holds no mesh object with faces"):
+        bpy.ops.walktune.walk_plan()  # Plan and Bake say so too, under the buttons.
+    assert "holds no mesh object" in walk_props.current_error(path, bpy.data.objects["walker"])["message"]
     bpy.context.scene.walktune_path_walk.ground_collection = None
     assert not bpy.ops.walktune.walk_segments_from_ground.poll()
+
+
+def test_plan_puts_the_footprints_on_the_collection(tmp_path):
+    _terrain_scene(tmp_path)
+    path = bpy.data.objects["path"]
+    assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+    plan = walk_props.stored_plan(path)
+    assert plan["ground_collection"] == "terrain" and plan["ground_surface"]["triangles"] > 0
+    surface = path_walk.ground_surface(ground_collection.world_ground(
+        bpy.data.collections["terrain"], bpy.context.evaluated_depsgraph_get(), bpy.data.objects["walker"]))
+    for step in plan["footsteps"]:
+        x, y, z = step["position"]  # The rig stands at the origin, unrotated: armature space is the world's.
+        assert z >= surface.cast(x, y)[0] - 1e-9
+    assert max(step["position"][2] for step in plan["footsteps"]) == pytest.approx(RISER_M * TREADS)
 
 
 def test_ground_in_armature_space_leaves_out_the_rig_s_own_meshes(tmp_path):
