@@ -403,8 +403,9 @@ class GroundSurface:
     bounds: Tuple[float, float, float, float]
     def cast(self, x: float, y: float, top: float = ...) -> Optional[Tuple[float, List[float], int]]:
         """(z, normal, triangle index) of the highest surface point under (x, y) at or below top, or None."""
-    def heights(self, xy: FloatArray) -> FloatArray:
-        """Highest surface height under each (x, y) row of an (N, 2) array; NaN where there is none."""
+    def heights(self, xy: FloatArray, tops: Optional[FloatArray] = None) -> FloatArray:
+        """Highest surface height under each (x, y) row of an (N, 2) array at or below tops (one per row);
+        NaN where there is none."""
 
 
 def ground_from_mesh(vertices: FloatArray, triangles: IntArray, source: str = "ground") -> GroundSurface: ...
@@ -415,6 +416,7 @@ def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: Float
 
 GROUND_MAX_PITCH_DEG: float
 GROUND_CLEARANCE_LEGS: float  # The swing's clearance over the ground from the scene, in leg lengths.
+GROUND_REACH_LEGS: float  # Geometry higher than this above where the foot stands is overhead, leg lengths.
 
 
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,

@@ -301,13 +301,16 @@ def _surface_of(ground):
         raise WalkCheckError(str(exc)) from None
 
 
-def _surface_heights(surface, result, xy):
-    """Surface height under each (x, y) row, the path's own height where the surface has none."""
-    from .path_walk import ground_height
+def _surface_heights(surface, result, xy, below):
+    """Surface height under each (x, y) row, at most the walk's reach above `below` (a height per row or
+    one for all; higher geometry is overhead), the path's own height where the surface has none."""
+    from .path_walk import ground_height, reach
 
-    z = np.asarray(surface.heights(np.ascontiguousarray(xy, dtype=float)), dtype=float)
+    xy = np.ascontiguousarray(xy, dtype=float)
+    tops = np.ascontiguousarray(np.broadcast_to(np.asarray(below, dtype=float) + reach(result), (len(xy),)))
+    z = np.asarray(surface.heights(xy, tops), dtype=float)
     for i in np.flatnonzero(~np.isfinite(z)):
-        z[i] = ground_height(result, [xy[i, 0], xy[i, 1], 0.0], surface)
+        z[i] = ground_height(result, [xy[i, 0], xy[i, 1], tops[i] - reach(result)], surface)
     return z
 
 
@@ -348,6 +351,9 @@ def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, mar
     if not (isinstance(margin_m, (int, float)) and np.isfinite(margin_m) and margin_m >= 0):
         raise WalkCheckError("margin_m: expected a clearance in metres (the result has no ground_surface), got %r"
                              % (margin_m,))
+    leg = result.get("leg_length_m")
+    if not (isinstance(leg, (int, float)) and np.isfinite(leg) and leg > 0):
+        raise WalkCheckError("result['leg_length_m']: expected the rig's leg length, got %r" % (leg,))
     surface = _surface_of(ground)
     tracks = _tracks(joints, frame_count)
     steps = _footsteps(result, frame_count)
@@ -362,7 +368,8 @@ def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, mar
             t = tracks[foot, "toe"][frame] - [0, 0, heights[foot, "toe"]]
             # Ankle to toe: a heel striking toes-up reaches below the ankle's ground point.
             points = _sole_points(a, t, heel=False)
-            gap = float(np.min(points[:, 2] - _surface_heights(surface, result, points[:, :2]))) * scale
+            gap = float(np.min(points[:, 2] - _surface_heights(surface, result, points[:, :2], step["ankle"][2])))
+            gap *= scale
             if sole is None or abs(gap) > abs(sole["value"]):
                 sole = {"value": gap, "footstep": index, "foot": foot, "frame": frame}
 
@@ -370,7 +377,8 @@ def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, mar
     for foot in FEET:
         for joint in JOINTS:
             track = tracks[foot, joint][:frame_count]
-            depth = (_surface_heights(surface, result, track[:, :2]) + heights[foot, joint] - track[:, 2]) * scale
+            depth = (_surface_heights(surface, result, track[:, :2], track[:, 2]) + heights[foot, joint]
+                     - track[:, 2]) * scale
             frame = int(np.argmax(depth))
             penetration = _worst(penetration, depth[frame], foot=foot, joint=joint, frame=frame)
 
@@ -393,8 +401,8 @@ def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, mar
         sb = _sole_points(steps[b]["ankle"], steps[b]["toe"])
         u = np.linspace(0.0, 1.0, _CHORD_SAMPLES)[:, None, None]
         swept = (sa[None] * (1.0 - u) + sb[None] * u).reshape(-1, 3)
-        highest = float(np.max(_surface_heights(surface, result, swept[:, :2])))
-        highest = max(highest, steps[a]["ankle"][2], steps[b]["ankle"][2])
+        stands = max(steps[a]["ankle"][2], steps[b]["ankle"][2])
+        highest = max(float(np.max(_surface_heights(surface, result, swept[:, :2], stands))), stands)
         ankle_z = tracks[foot, "ankle"][start:end + 1, 2]
         apex = int(np.argmax(ankle_z))
         over = (ankle_z[apex] - heights[foot, "ankle"] - highest) * scale

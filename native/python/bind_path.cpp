@@ -178,18 +178,27 @@ void BindPath(py::module_& m) {
           "(z, normal, triangle index) of the highest surface point under (x, y) at or below top; None if none.")
       .def(
           "heights",
-          [](const GroundSurface& g, const DoubleArray& xy) {
+          [](const GroundSurface& g, const DoubleArray& xy, const py::object& tops) {
             if (xy.ndim() != 2 || xy.shape(1) != 2) throw Error("ground heights: xy must be an (N, 2) array");
+            DoubleArray top;
+            if (!tops.is_none()) {
+              top = tops.cast<DoubleArray>();
+              if (top.ndim() != 1 || top.shape(0) != xy.shape(0))
+                throw Error("ground heights: tops must be one height per row of xy");
+            }
             py::array_t<double> out(xy.shape(0));
             double* o = out.mutable_data();
             const double* d = xy.data();
             for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
-              const GroundHit hit = g.Cast(Eigen::Vector2d(d[2 * i], d[2 * i + 1]));
+              const double t = tops.is_none() ? std::numeric_limits<double>::infinity() : top.data()[i];
+              const GroundHit hit = g.Cast(Eigen::Vector2d(d[2 * i], d[2 * i + 1]), t);
               o[i] = hit.hit ? hit.z : std::numeric_limits<double>::quiet_NaN();
             }
             return out;
           },
-          py::arg("xy"), "Highest surface height under each (x, y) row of an (N, 2) array; NaN where there is none.");
+          py::arg("xy"), py::arg("tops") = py::none(),
+          "Highest surface height under each (x, y) row of an (N, 2) array, at or below tops (one per row; "
+          "None: no limit); NaN where there is none.");
 
   m.def(
       "ground_from_mesh",
@@ -237,6 +246,7 @@ void BindPath(py::module_& m) {
       "A GroundSurface from a regular height field: heights[i][j] at (x0 + j * cell_m, y0 + i * cell_m).");
   m.attr("GROUND_MAX_PITCH_DEG") = kMaxGroundPitchDeg;
   m.attr("GROUND_CLEARANCE_LEGS") = kGroundClearanceLegs;
+  m.attr("GROUND_REACH_LEGS") = kGroundReachLegs;
 
   m.def(
       "plan_footsteps",

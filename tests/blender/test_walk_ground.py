@@ -41,8 +41,8 @@ def _metarig():
 
 def _terrain_scene(tmp_path, rig_kind="cmu_like"):
     """The scene, saved: the rig ("walker": an imported fixture or a Rigify metarig) at the origin, the
-    path along +Y, the collection "terrain" (floor, block, stairs; the stairs in a nested collection, the
-    floor a plane with a Solidify)."""
+    path along +Y, the collection "terrain" (floor, block, stairs and a ceiling; the stairs in a nested
+    collection, the floor a plane with a Solidify)."""
     scene = bpy.context.scene
     if rig_kind == "metarig":
         rig = _metarig()
@@ -68,6 +68,9 @@ def _terrain_scene(tmp_path, rig_kind="cmu_like"):
     solid = floor.modifiers.new("solid", 'SOLIDIFY')  # Evaluated: the top stays at z = 0.
     solid.thickness, solid.offset = 0.05, -1.0
     _box("block", BLOCK[0], BLOCK[1], terrain)
+    ceiling = bpy.data.meshes.new("ceiling")  # Overhead: more than a leg above the floor and the stairs.
+    ceiling.from_pydata([(-2, -2, 2.6), (2, -2, 2.6), (2, 8, 2.6), (-2, 8, 2.6)], [], [(0, 1, 2, 3)])
+    terrain.objects.link(bpy.data.objects.new("ceiling", ceiling))
     stairs = bpy.data.collections.new("stairs")
     terrain.children.link(stairs)
     for i in range(TREADS):
@@ -120,7 +123,7 @@ def test_plan_puts_the_footprints_on_the_collection(tmp_path):
         bpy.data.collections["terrain"], bpy.context.evaluated_depsgraph_get(), bpy.data.objects["walker"]))
     for step in plan["footsteps"]:
         x, y, z = step["position"]  # The rig stands at the origin, unrotated: armature space is the world's.
-        assert z >= surface.cast(x, y)[0] - 1e-9
+        assert z >= surface.cast(x, y, z + 0.5)[0] - 1e-9
     assert max(step["position"][2] for step in plan["footsteps"]) == pytest.approx(RISER_M * TREADS)
 
 
@@ -137,13 +140,13 @@ def test_ground_in_armature_space_leaves_out_the_rig_s_own_meshes(tmp_path):
     bpy.context.view_layer.update()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     _, _, names = ground_collection.world_mesh(bpy.data.collections["terrain"], depsgraph, rig)
-    assert "body" not in names and {"floor", "block", "tread0"} <= set(names)
+    assert "body" not in names and {"floor", "block", "tread0", "ceiling"} <= set(names)
     world = path_walk.ground_surface(ground_collection.world_ground(bpy.data.collections["terrain"], depsgraph, rig))
     local = path_walk.ground_surface(ground_collection.armature_ground(bpy.data.collections["terrain"], depsgraph, rig))
-    assert world.cast(0.0, 1.0)[0] == pytest.approx(0.1)
+    assert world.cast(0.0, 1.0, 1.0)[0] == pytest.approx(0.1)
     # The same block seen from the moved, turned rig: world (0, 1) is armature (2, 0.5).
-    assert local.cast(2.0, 0.5)[0] == pytest.approx(0.1)
-    assert local.cast(0.5, 0.5)[0] == pytest.approx(0.0)
+    assert local.cast(2.0, 0.5, 1.0)[0] == pytest.approx(0.1)
+    assert local.cast(0.5, 0.5, 1.0)[0] == pytest.approx(0.0)
 
 
 def _joints_of(blend):

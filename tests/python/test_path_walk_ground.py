@@ -189,6 +189,29 @@ def test_segments_from_the_ground_follow_its_risers(native):
     path_walk.segments_from_json({"segments": segments}, "from ground")  # A valid SEG.json.
 
 
+def _with_ceiling(ground, z=2.4):
+    mesh = ground["mesh"]
+    k = len(mesh["vertices"])
+    return {"mesh": {"vertices": mesh["vertices"] + [[-3, -3, z], [3, -3, z], [3, 8, z], [-3, 8, z]],
+                     "triangles": mesh["triangles"] + [[k, k + 1, k + 2], [k, k + 2, k + 3]]}}
+
+
+def test_a_ceiling_is_overhead_for_the_walk_its_checks_and_its_segments(native, clip):
+    from walktune import path_walk, walk_checks
+
+    room = _with_ceiling(staircase())
+    a = path_walk.walk(clip, PATH, FLAT, ground=staircase())
+    b = path_walk.walk(clip, PATH, FLAT, ground=room)
+    assert np.array_equal(a["clip"].model_positions(), b["clip"].model_positions())
+    metrics = walk_checks.measure_terrain(_joints(native, clip, b), b, room)
+    assert walk_checks.terrain_failures(metrics) == []
+    reach = native.GROUND_REACH_LEGS * a["leg_length_m"]
+    assert path_walk.segments_from_ground(PATH, room, FLAT, reach_m=reach) == \
+        path_walk.segments_from_ground(PATH, staircase(), FLAT, reach_m=reach)
+    # Without a reach the highest surface counts: the ceiling.
+    assert path_walk.segments_from_ground(PATH, room, FLAT)[0]["rise_m"] == pytest.approx(2.4)
+
+
 def test_walk_cli_walks_on_the_ground_of_the_path_document(native, tmp_path):
     path = tmp_path / "PATH.json"
     path.write_text(json.dumps({"points": PATH, "segments": FLAT, "ground": staircase()}))

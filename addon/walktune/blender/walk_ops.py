@@ -375,9 +375,10 @@ class WALKTUNE_OT_walk_segment_remove(bpy.types.Operator):
         return {'FINISHED'}
 
 
-def _clearance_margin(rig):
-    """The walk's clearance over a ground from the scene for `rig`, world metres; None without a rig
-    that walks (the segments then keep their step heights)."""
+def _rig_length(rig, what):
+    """The walk's clearance over a ground from the scene ("CLEARANCE") or how far above where it stands
+    it looks for it ("REACH") for `rig`, in world metres; None without a rig that walks (the segments then
+    keep their step heights, and the highest surface counts)."""
     from ..native import _native
     from . import rig_skeleton
 
@@ -385,7 +386,8 @@ def _clearance_margin(rig):
         return None
     try:
         clip = rig_skeleton.rig_clip(rig).clip
-        return _native.GROUND_CLEARANCE_LEGS * float(_native.leg_length(clip)) * curve_path.rig_scale(rig)
+        legs = _native.GROUND_CLEARANCE_LEGS if what == "CLEARANCE" else _native.GROUND_REACH_LEGS
+        return legs * float(_native.leg_length(clip)) * curve_path.rig_scale(rig)
     except _input_errors():
         return None
 
@@ -415,7 +417,8 @@ class WALKTUNE_OT_walk_segments_from_ground(bpy.types.Operator):
             ground = ground_collection.world_ground(collection, context.evaluated_depsgraph_get(), settings.rig)
             points = curve_path.world_points(path)
             segments = path_walk.segments_from_ground(points, ground, template=walk_props.segments_of(path),
-                                                      margin_m=_clearance_margin(settings.rig),
+                                                      margin_m=_rig_length(settings.rig, "CLEARANCE"),
+                                                      reach_m=_rig_length(settings.rig, "REACH"),
                                                       source="ground collection %r" % collection.name)
         except (curve_path.PathError, ground_collection.GroundError, path_walk.PathWalkError) as exc:
             self.report({'ERROR'}, str(exc))

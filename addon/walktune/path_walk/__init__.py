@@ -13,7 +13,7 @@ a height field): footprints are cast onto it and swings clear it by the margin.
 """
 
 from .errors import PathWalkError
-from .ground import ground_height
+from .ground import ground_height, reach
 from .ground_json import ground_from_json, ground_surface
 from .ground_segments import segments_from_ground
 from .segments import ground_of_path_json, path_from_json, segments_from_json, segments_to_json
@@ -27,6 +27,7 @@ __all__ = [
     "ground_surface",
     "path_from_json",
     "plan",
+    "reach",
     "resolve_library",
     "segments_from_ground",
     "segments_from_json",

@@ -26,9 +26,18 @@ def _project(points, xy):
     return arc[i] + u[i] * lengths[i], i, u[i]
 
 
+def reach(result):
+    """How far above a point a ground from the scene is looked for, for the walk `result`: geometry
+    higher than this (GROUND_REACH_LEGS leg lengths) is overhead, as the native walk sees it."""
+    from ..native import _native
+
+    return _native.GROUND_REACH_LEGS * float(result["leg_length_m"])
+
+
 def ground_height(result, xyz, surface=None):
     """Ground height under the point ``xyz`` for a plan() or walk() result (which carries its path).
-    surface: the native GroundSurface the walk was made on (None: the path and its segments' rise)."""
+    surface: the native GroundSurface the walk was made on (None: the path and its segments' rise);
+    its highest point at most reach(result) above ``xyz``."""
     points = np.asarray(result["points"], dtype=float)
     keep = np.r_[True, np.linalg.norm(np.diff(points[:, :2], axis=0), axis=1) > 1e-6]
     points = points[keep]
@@ -38,7 +47,7 @@ def ground_height(result, xyz, surface=None):
         raise PathWalkError("ground_height: the walk stood on a ground from the scene; pass its surface "
                             "(walktune.path_walk.ground_surface of the walk's ground)")
     if surface is not None:
-        hit = surface.cast(float(xy[0]), float(xy[1]))
+        hit = surface.cast(float(xy[0]), float(xy[1]), float(xyz[2]) + reach(result))
         if hit is not None:
             return float(hit[0])
     s, i, u = _project(points, xy)

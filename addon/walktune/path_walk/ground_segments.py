@@ -35,13 +35,30 @@ def _template_at(template, s):
     return current
 
 
-def segments_from_ground(points, ground, template=None, margin_m=None, source="ground"):
+def _march(surface, xy, path_z, reach_m):
+    """The ground under each sample along the path, looked for up to `reach_m` above the ground of the
+    sample before (the first: the path's own height), as the walk looks for it; the path's own height
+    where there is none."""
+    if reach_m is None:
+        z = np.asarray(surface.heights(np.ascontiguousarray(xy)), dtype=float)
+        return np.where(np.isfinite(z), z, path_z)
+    out = np.empty(len(xy))
+    below = path_z[0]
+    for i, (x, y) in enumerate(xy):
+        hit = surface.cast(float(x), float(y), float(below + reach_m))
+        out[i] = below = hit[0] if hit is not None else path_z[i]
+    return out
+
+
+def segments_from_ground(points, ground, template=None, margin_m=None, reach_m=None, source="ground"):
     """Segments (dicts of start_m, step_length_m, step_height_m, rise_m) along the path `points` ((N, 3),
     the same space as `ground`): one per stretch of even ground under the path, its rise the ground's
     height there above the path's. Each takes its step length from the `template` segment under its
     start (the path's segments before; default 0.7 m), one step per stretch when the stretch is shorter
     (a stair tread), and its step height from there too, at least `margin_m` when given (the walk's
-    clearance over a ground from the scene: GROUND_CLEARANCE_LEGS leg lengths)."""
+    clearance over a ground from the scene: GROUND_CLEARANCE_LEGS leg lengths). reach_m: geometry more
+    than this above the ground just before is overhead and left out (the walk's GROUND_REACH_LEGS leg
+    lengths; None: the highest surface counts)."""
     p, arc = _path(points, source)
     surface = ground_surface(ground, source)
     template = [dict(DEFAULT_SEGMENT, **t) for t in (template or [])] or [dict(DEFAULT_SEGMENT)]
@@ -50,9 +67,7 @@ def segments_from_ground(points, ground, template=None, margin_m=None, source="g
     s = np.linspace(0.0, total, max(2, int(np.ceil(total / SAMPLE_M)) + 1))
     xy = np.stack([np.interp(s, arc, p[:, 0]), np.interp(s, arc, p[:, 1])], axis=1)
     path_z = np.interp(s, arc, p[:, 2])
-    z = np.asarray(surface.heights(np.ascontiguousarray(xy)), dtype=float)
-    z = np.where(np.isfinite(z), z, path_z)  # No geometry: the path's own height, as the walk does.
-    rise = z - path_z
+    rise = _march(surface, xy, path_z, reach_m) - path_z
 
     # Runs of even ground: [first sample, last sample, rise].
     runs = []

@@ -40,13 +40,15 @@ double Limit(const FootstepRequest& r, size_t k, const char* field, double value
 
 // Puts a footprint's sole on the ground: pitched to the slope under the middle of the sole (up to
 // kMaxGroundPitchDeg), then raised until no point along the sole, heel to toe, is under the ground (a
-// sole over a stair nosing rests on the nosing). Its position stays where the planner put it.
-void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, FootstepPlan* plan,
+// sole over a stair nosing rests on the nosing). Its position stays where the planner put it. The
+// ground is looked for up to kGroundReachLegs above `below_z`, where the walk last stood.
+void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, double below_z, FootstepPlan* plan,
                    Footprint* f) {
   const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
   const Eigen::Vector2d centre = f->position.head<2>() + r.sole_center_offset_m * dir;
+  const double top = below_z + kGroundReachLegs * r.leg_length_m;
   Eigen::Vector3d normal;
-  double zc = GroundHeightAt(path, plan->segments, r.ground, centre, &normal);
+  double zc = GroundHeightAt(path, plan->segments, r.ground, centre, top, &normal);
   double slope = -(normal.x() * dir.x() + normal.y() * dir.y()) / normal.z();
   const double limit = std::tan(kMaxGroundPitchDeg * M_PI / 180.0);
   if (std::abs(slope) > limit + 1e-12) {
@@ -63,7 +65,7 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
   double lift = 0.0;
   for (int k = 0; k < kSoleSamples && r.sole_length_m > 0.0; ++k) {
     const double t = r.sole_length_m * (double(k) / (kSoleSamples - 1) - 0.5);
-    lift = std::max(lift, GroundHeightAt(path, plan->segments, r.ground, centre + t * dir) - (zc + slope * t));
+    lift = std::max(lift, GroundHeightAt(path, plan->segments, r.ground, centre + t * dir, top) - (zc + slope * t));
   }
   zc += lift;
   f->pitch_rad = std::atan(slope);
@@ -86,10 +88,10 @@ double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& se
 }
 
 double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
-                      const Eigen::Vector2d& xy, Eigen::Vector3d* normal) {
+                      const Eigen::Vector2d& xy, double top, Eigen::Vector3d* normal) {
   if (normal != nullptr) *normal = Eigen::Vector3d::UnitZ();
   if (ground == nullptr) return GroundHeight(path, segments, path.Project(xy));
-  const GroundHit hit = ground->Cast(xy);
+  const GroundHit hit = ground->Cast(xy, top);
   if (!hit.hit) return path.At(path.Project(xy)).position.z();
   if (normal != nullptr) *normal = hit.normal;
   return hit.z;
@@ -179,7 +181,11 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
     const Eigen::Vector2d side = LeftOf(f.heading_rad) * (foot == 0 ? 0.5 : -0.5) * seg.step_width_m;
     f.ground_z = path.At(s).position.z() + seg.rise_m;
     f.position = Eigen::Vector3d(centre.x() + side.x(), centre.y() + side.y(), f.ground_z);
-    if (r.ground != nullptr) PlaceOnGround(path, r, plan.footprints.size(), &plan, &f);
+    if (r.ground != nullptr) {
+      // Where the walk last stood: the previous footprint, or the path itself for the first.
+      const double below_z = plan.footprints.empty() ? path.At(s).position.z() : plan.footprints.back().ground_z;
+      PlaceOnGround(path, r, plan.footprints.size(), below_z, &plan, &f);
+    }
     plan.footprints.push_back(f);
   };
   // The trailing foot stands one step behind the first footprint, on the path's extension.

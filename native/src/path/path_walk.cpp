@@ -87,8 +87,8 @@ struct SwingEnvelope {
 };
 
 SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const GroundSurface* surface,
-                            double margin, const Footprint& from, const Footprint& to, int side, double height,
-                            const FootGeometry& foot) {
+                            double margin, double reach, const Footprint& from, const Footprint& to, int side,
+                            double height, const FootGeometry& foot) {
   SwingEnvelope e;
   e.a = from.position.head<2>();
   e.b = to.position.head<2>();
@@ -106,6 +106,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
 
   std::array<double, kEnvelopeSamples + 1> ground{};
   e.top = std::max(e.za, e.zb);
+  const double reach_top = e.top + reach;  // Higher geometry is overhead.
   for (int i = 0; i <= kEnvelopeSamples; ++i) {
     const double p = double(i) / kEnvelopeSamples;
     const Eigen::Vector2d centre = e.a + p * chord;
@@ -114,7 +115,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     constexpr int kSpanSamples = 7;
     for (int k = 0; k < kSpanSamples; ++k) {
       const double d = -foot.heel_length + (foot.heel_length + foot.toe_length + kGroundMargin) * k / (kSpanSamples - 1);
-      g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir));
+      g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top));
     }
     ground[size_t(i)] = g;
     e.top = std::max(e.top, g);
@@ -264,8 +265,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   for (int k = 2; k < M; ++k) {
     const int s = F[size_t(k)].foot;
     SwingEnvelope& e = envelopes[k - 2];
-    e = BuildEnvelope(path, walk.plan, options.ground, kGroundClearanceLegs * leg, F[size_t(k - 2)], F[size_t(k)], s,
-                      walk.plan.landing_step_height_m[size_t(k)], foot[s]);
+    e = BuildEnvelope(path, walk.plan, options.ground, kGroundClearanceLegs * leg, kGroundReachLegs * leg,
+                      F[size_t(k - 2)], F[size_t(k)], s, walk.plan.landing_step_height_m[size_t(k)], foot[s]);
     if (options.ground != nullptr)
       walk.plan.landing_step_height_m[size_t(k)] = e.top - std::max(e.za, e.zb) + e.height;
   }
@@ -363,6 +364,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       Eigen::Vector3d ankle;
       double heading = base.heading_rad;
       double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
+      double stands_z = base.ground_z;       // Where the foot stands, or the higher end of its swing.
       if (!swinging) {
         ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
       } else {
@@ -378,6 +380,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
                                lift * (e.top + e.height);
         ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
         heading = e.ha + progress * e.dh;
+        stands_z = std::max(e.za, e.zb);
         std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
         sf[0] = std::min(sf[0], frame);
         sf[1] = std::max(sf[1], frame);
@@ -395,7 +398,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
           ankle += (1.0 - lift) * shift;
         }
         const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
-        const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>()) +
+        const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>(),
+                                            stands_z + kGroundReachLegs * leg) +
                              OverPitched(g.toe_height, ground_pitch);
         if (ball.z() < floor) ankle.z() += floor - ball.z();
       }

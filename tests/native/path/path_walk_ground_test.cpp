@@ -95,7 +95,7 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
     const int ankle[2] = {w.loaded.roles.side[0].ankle, w.loaded.roles.side[1].ankle};
     const int toe[2] = {w.loaded.roles.side[0].toe, w.loaded.roles.side[1].toe};
     auto ground = [&](const Eigen::Vector3d& p) {
-      return GroundHeightAt(path, walk.plan.segments, &stairs, p.head<2>());
+      return GroundHeightAt(path, walk.plan.segments, &stairs, p.head<2>(), p.z() + 0.5);
     };
 
     // Footprints on the treads: the last ones on the landing, every planted joint exactly there and
@@ -143,6 +143,23 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
       EXPECT_GE(sw.clearance_m, 0.04 - 1e-12);
     }
   }
+}
+
+TEST(PathWalkGround, ACeilingOverTheStairsIsOverheadNotGround) {
+  MeshBuilder m;
+  m.Quad({-2, -2, 0}, {2, -2, 0}, {2, 7, 0}, {-2, 7, 0});
+  for (int i = 0; i < 4; ++i) m.Box(-1, 1, 2.0 + 0.35 * i, 7.0, 0.12 * (i + 1));
+  m.Quad({-3, -3, 2.3}, {3, -3, 2.3}, {3, 8, 2.3}, {-3, 8, 2.3});  // A room's ceiling.
+  m.Box(-0.3, 0.3, 1.0, 1.1, 1.2);  // A lintel over the path: a cast from above sees its top, 1.2 m up.
+  const GroundSurface room = GroundSurface::FromMesh(m.v, m.t);
+  const GroundSurface stairs = Staircase();
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 5.5, 0}});
+  const Walked a = WalkOn("cmu_like.bvh", path, {{0, 0.6, 0.04, 0}}, &stairs);
+  const Walked b = WalkOn("cmu_like.bvh", path, {{0, 0.6, 0.04, 0}}, &room);
+  ASSERT_EQ(a.P.size(), b.P.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < a.P.size(); ++k) worst = std::max(worst, (a.P[k] - b.P[k]).norm());
+  EXPECT_EQ(worst, 0.0);
 }
 
 TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {

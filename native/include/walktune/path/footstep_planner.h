@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -88,12 +89,17 @@ struct FootstepPlan {
 // Ground height under arc length s: the path's height there plus the rise of the segment holding s
 // (segment 0 before the start, the last one after the end).
 double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& segments, double s);
+// A ground from the scene is looked for at most this many leg lengths above where the foot stands (or
+// last stood): what is higher is overhead (a ceiling, a lintel, a bridge over the path) and ignored.
+constexpr double kGroundReachLegs = 1.0;
+
 // The one ground height of the path module under a point of the ground plane. Without a surface it is
-// GroundHeight at the point's projection on the path; with one, the surface's highest point there (the
-// path's own height where the surface has none). `normal` (optional) gets the surface's normal (+Z
-// without a surface).
+// GroundHeight at the point's projection on the path; with one, the surface's highest point there at or
+// below `top` (the path's own height where the surface has none). `normal` (optional) gets the
+// surface's normal (+Z without a surface).
 double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
-                      const Eigen::Vector2d& xy, Eigen::Vector3d* normal = nullptr);
+                      const Eigen::Vector2d& xy, double top = std::numeric_limits<double>::infinity(),
+                      Eigen::Vector3d* normal = nullptr);
 // Index of the segment holding arc length s.
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s);
 
