@@ -27,6 +27,7 @@ namespace walktune::python {
 namespace {
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using IndexArray = py::array_t<long long, py::array::c_style | py::array::forcecast>;
 
 std::vector<Eigen::Vector3d> Points(const DoubleArray& a, const std::string& source) {
   if (a.ndim() != 2 || a.shape(1) != 3)
@@ -202,8 +203,7 @@ void BindPath(py::module_& m) {
 
   m.def(
       "ground_from_mesh",
-      [](const DoubleArray& vertices, const py::array_t<long long, py::array::c_style | py::array::forcecast>& triangles,
-         const std::string& source) {
+      [](const DoubleArray& vertices, const IndexArray& triangles, const std::string& source) {
         if (vertices.ndim() != 2 || vertices.shape(1) != 3)
           throw Error(source + ": vertices must be an (N, 3) array of [x, y, z] in metres");
         if (triangles.ndim() != 2 || triangles.shape(1) != 3)

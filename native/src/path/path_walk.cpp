@@ -317,7 +317,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     out.footprint = F[size_t(j)];
     const FootGeometry& g = foot[F[size_t(j)].foot];
     out.toe_position = toe_positions[size_t(j)];
-    planted_toe[size_t(j)] = out.toe_position + Eigen::Vector3d(0, 0, OverPitched(g.toe_height, F[size_t(j)].pitch_rad));
+    planted_toe[size_t(j)] =
+        out.toe_position + Eigen::Vector3d(0, 0, OverPitched(g.toe_height, F[size_t(j)].pitch_rad));
     out.contact_seconds = contact_time[size_t(j)];
     out.contact_frame = std::clamp(int(std::ceil(contact_time[size_t(j)] * options.fps - 1e-9)), 0, frame_count - 1);
   }
@@ -374,7 +375,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         double end_height = g.ankle_height;
         if (e.pa != 0.0 || e.pb != 0.0) {
           ground_pitch = e.pa + progress * (e.pb - e.pa);
-          end_height = (1.0 - progress) * OverPitched(g.ankle_height, e.pa) + progress * OverPitched(g.ankle_height, e.pb);
+          end_height = (1.0 - progress) * OverPitched(g.ankle_height, e.pa) +
+                       progress * OverPitched(g.ankle_height, e.pb);
         }
         const double nominal = end_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
                                lift * (e.top + e.height);

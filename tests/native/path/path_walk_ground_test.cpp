@@ -133,8 +133,8 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
       double highest = std::max(a.ground_z, b.ground_z);
       for (int i = 0; i <= 50; ++i) {
         const Eigen::Vector3d p = a.position + (b.position - a.position) * (i / 50.0);
-        for (double d : {-0.05, 0.0, 0.1, 0.2})
-          highest = std::max(highest, ground(p + Eigen::Vector3d(-std::sin(a.heading_rad), std::cos(a.heading_rad), 0) * d));
+        const Eigen::Vector3d forward(-std::sin(a.heading_rad), std::cos(a.heading_rad), 0.0);
+        for (double d : {-0.05, 0.0, 0.1, 0.2}) highest = std::max(highest, ground(p + forward * d));
       }
       double apex = -1e9;
       for (int f = sw.start_frame; f <= sw.end_frame; ++f) apex = std::max(apex, w.at(f, ankle[s]).z());
