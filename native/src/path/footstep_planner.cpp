@@ -47,6 +47,13 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
   const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
   const Eigen::Vector2d centre = f->position.head<2>() + r.sole_center_offset_m * dir;
   const double top = below_z + kGroundReachLegs * r.leg_length_m;
+  if (!r.ground->Cast(centre, top).hit) {
+    std::ostringstream msg;
+    msg.precision(2);
+    msg << std::fixed << r.source << ": ground: footprint " << index << " at (" << centre.x() << ", " << centre.y()
+        << ") has no ground under it; it stands at the path's height";
+    plan->warnings.push_back(msg.str());
+  }
   Eigen::Vector3d normal;
   double zc = GroundHeightAt(path, plan->segments, r.ground, centre, top, &normal);
   double slope = -(normal.x() * dir.x() + normal.y() * dir.y()) / normal.z();

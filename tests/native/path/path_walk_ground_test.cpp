@@ -180,6 +180,7 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
   r.sole_length_m = 0.2;
   r.ground = &low;
   const FootstepPlan plan = PlanFootsteps(path, r);
+  EXPECT_TRUE(plan.warnings.empty()) << plan.warnings.front();
   int straddling = 0;
   for (const Footprint& f : plan.footprints) {
     EXPECT_EQ(f.ground_z, f.position.y() + 0.15 >= 0.8 ? 0.1 : 0.0) << "footprint at y " << f.position.y();
@@ -196,6 +197,14 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
   }
   r.clamp = true;
   EXPECT_FALSE(PlanFootsteps(path, r).warnings.empty());
+
+  // Past the mesh's end the path's own height is the ground, and the planner says so.
+  r.clamp = false;
+  r.ground = &low;
+  const FootstepPlan beyond = PlanFootsteps(PathPolyline::Build({{0, 0, 0}, {0, 6, 0}}), r);
+  EXPECT_EQ(beyond.footprints.back().ground_z, 0.0);
+  ASSERT_FALSE(beyond.warnings.empty());
+  EXPECT_NE(beyond.warnings.back().find("has no ground under it"), std::string::npos) << beyond.warnings.back();
 }
 
 TEST(PathWalkGround, PitchesThePlantedFootToASlopeAndRefusesASteepOne) {
