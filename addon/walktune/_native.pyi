@@ -395,17 +395,41 @@ class GaitLibraryIndex:
 
 # --- Footsteps and the walk along a path -----------------------------------------------------------
 
+class GroundSurface:
+    """The ground from the scene: a triangle mesh cast into from above (uniform grid over x, y)."""
+
+    triangle_count: int
+    skipped_triangles: int
+    bounds: Tuple[float, float, float, float]
+    def cast(self, x: float, y: float, top: float = ...) -> Optional[Tuple[float, List[float], int]]:
+        """(z, normal, triangle index) of the highest surface point under (x, y) at or below top, or None."""
+    def heights(self, xy: FloatArray, tops: Optional[FloatArray] = None) -> FloatArray:
+        """Highest surface height under each (x, y) row of an (N, 2) array at or below tops (one per row);
+        NaN where there is none."""
+
+
+def ground_from_mesh(vertices: FloatArray, triangles: IntArray, source: str = "ground") -> GroundSurface: ...
+def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: FloatArray,
+                             source: str = "ground") -> GroundSurface:
+    """heights[i][j] is the ground at (x0 + j * cell_m, y0 + i * cell_m)."""
+
+
+GROUND_MAX_PITCH_DEG: float
+GROUND_CLEARANCE_LEGS: float  # The swing's clearance over the ground from the scene, in leg lengths.
+GROUND_REACH_LEGS: float  # Geometry higher than this above where the foot stands is overhead, leg lengths.
+
+
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,
                    library: Optional[GaitLibraryIndex] = None, clamp: bool = False, preset: str = "auto",
                    max_turn_deg: float = 40.0, source: str = "path", start: str = "standing",
-                   end: str = "standing") -> Dict[str, Any]:
+                   end: str = "standing", ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
     """Footprints along a path; segments rows are start_m, step_length_m, step_height_m, rise_m;
     max_turn_deg: largest heading change from one footprint to the next (10-90); start and end are
-    "standing" or "mid-stride"."""
+    "standing" or "mid-stride"; ground: the surface the footprints are cast onto."""
 def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Optional[GaitLibraryIndex] = None,
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
               max_turn_deg: float = 40.0, source: str = "path", start: str = "standing", end: str = "standing",
-              hold_start: int = 0, hold_end: int = 0) -> Dict[str, Any]:
+              hold_start: int = 0, hold_end: int = 0, ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
     """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ...; hold_start and
     hold_end frames of the standing pose before and after the walk."""
 

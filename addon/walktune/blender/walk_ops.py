@@ -13,7 +13,7 @@ import traceback
 import bpy
 from bpy.props import BoolProperty, StringProperty
 
-from . import curve_path, library_store, scene_range, walk_props
+from . import curve_path, ground_collection, library_store, scene_range, walk_props
 
 
 class WalkInputError(Exception):
@@ -36,7 +36,7 @@ def _input_errors():
     from .rig_skeleton import RigError
 
     return (WalkInputError, path_walk.PathWalkError, curve_path.PathError, RigError, FormatError, _native.Error,
-            OSError)
+            OSError, ground_collection.GroundError)
 
 
 def _object(name, kind, fallback):
@@ -98,6 +98,12 @@ class WalkInputs:
         self.clamp = settings.clamp
         self.start, self.end, self.hold_start, self.hold_end = walk_props.walk_ends(settings)
         self.max_turn_deg = settings.max_turn_deg
+        # The ground from the scene, in the rig's armature space, where the walk is made.
+        self.ground_collection = settings.ground_collection
+        self.ground = None
+        if self.ground_collection is not None:
+            self.ground = ground_collection.armature_ground(self.ground_collection, context.evaluated_depsgraph_get(),
+                                                            self.rig)
         render = context.scene.render
         self.fps = render.fps / render.fps_base
 
@@ -162,6 +168,12 @@ def _run(operator, context, operation, work):
     return {'CANCELLED'}
 
 
+def _note_ground(result, inputs):
+    # Which collection the stored plan stood on (the acceptance test rebuilds the ground from it).
+    if inputs.ground_collection is not None:
+        result["ground_collection"] = inputs.ground_collection.name
+
+
 def _segment_lines(result):
     from ..cli.cmd_walk import turning_line
 
@@ -194,7 +206,9 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
         inputs = WalkInputs(context, self.rig, self.path)
         result = path_walk.plan(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
                                 library=inputs.library, clamp=inputs.clamp, preset=inputs.skeleton.preset,
-                                start=inputs.start, end=inputs.end, max_turn_deg=inputs.max_turn_deg)
+                                start=inputs.start, end=inputs.end, max_turn_deg=inputs.max_turn_deg,
+                                ground=inputs.ground)
+        _note_ground(result, inputs)
         walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
@@ -240,7 +254,8 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                                     library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
                                     preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
                                     hold_start=inputs.hold_start, hold_end=inputs.hold_end,
-                                    max_turn_deg=inputs.max_turn_deg)
+                                    max_turn_deg=inputs.max_turn_deg, ground=inputs.ground)
+            _note_ground(result, inputs)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
             report = walk_bake.bake_walk(
@@ -369,5 +384,62 @@ class WALKTUNE_OT_walk_segment_remove(bpy.types.Operator):
         return {'FINISHED'}
 
 
+def _rig_length(rig, what):
+    """The walk's clearance over a ground from the scene ("CLEARANCE") or how far above where it stands
+    it looks for it ("REACH") for `rig`, in world metres; None without a rig that walks (the segments then
+    keep their step heights, and the highest surface counts)."""
+    from ..native import _native
+    from . import rig_skeleton
+
+    if rig is None:
+        return None
+    try:
+        clip = rig_skeleton.rig_clip(rig).clip
+        legs = _native.GROUND_CLEARANCE_LEGS if what == "CLEARANCE" else _native.GROUND_REACH_LEGS
+        return legs * float(_native.leg_length(clip)) * curve_path.rig_scale(rig)
+    except _input_errors():
+        return None
+
+
+class WALKTUNE_OT_walk_segments_from_ground(bpy.types.Operator):
+    """Fill the path's segments from the Ground collection: a segment wherever the ground's height along
+    the path changes, with its rise and a step height that clears it"""
+
+    bl_idname = "walktune.walk_segments_from_ground"
+    bl_label = "Segments from Ground"
+    bl_description = ("Replace the path's segments with one per stretch of even ground under the path (from the "
+                      "Ground collection): its rise, the step length of the segment that was there (one step on a "
+                      "short tread) and a step height that clears it")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _path_curve(context) is not None and context.scene.walktune_path_walk.ground_collection is not None
+
+    def execute(self, context):
+        from .. import path_walk
+
+        settings = context.scene.walktune_path_walk
+        path, collection = _path_curve(context), settings.ground_collection
+        try:
+            context.view_layer.update()
+            ground = ground_collection.world_ground(collection, context.evaluated_depsgraph_get(), settings.rig)
+            points = curve_path.world_points(path)
+            segments = path_walk.segments_from_ground(points, ground, template=walk_props.segments_of(path),
+                                                      margin_m=_rig_length(settings.rig, "CLEARANCE"),
+                                                      reach_m=_rig_length(settings.rig, "REACH"),
+                                                      source="ground collection %r" % collection.name)
+        except (curve_path.PathError, ground_collection.GroundError, path_walk.PathWalkError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        walk_props.set_segments(path, segments)
+        path.walktune_segment_index = 0
+        walk_props.redraw_viewports()
+        rises = [s["rise_m"] for s in segments]
+        self.report({'INFO'}, "%d segments along %s from ground %s (rise %.3f to %.3f m)" % (
+            len(segments), path.name, collection.name, min(rises), max(rises)))
+        return {'FINISHED'}
+
+
 CLASSES = (WALKTUNE_OT_walk_plan, WALKTUNE_OT_walk_bake, WALKTUNE_OT_walk_remove_bake,
-           WALKTUNE_OT_walk_segment_add, WALKTUNE_OT_walk_segment_remove)
+           WALKTUNE_OT_walk_segment_add, WALKTUNE_OT_walk_segment_remove, WALKTUNE_OT_walk_segments_from_ground)

@@ -156,6 +156,11 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         name="Hold End", default=0, min=0, max=100000,
         description="Frames of the standing pose after the walk (with a standing end)",
     )
+    ground_collection: PointerProperty(
+        type=bpy.types.Collection, name="Ground", update=redraw_viewports,
+        description=("Collection of the objects the walk steps on (evaluated meshes, modifiers applied): each "
+                     "footprint is cast onto them and each swing clears them; the segments' rise is then not used"),
+    )
 
 
 CLASSES = (WalktuneWalkSegment, WalktunePathWalkSettings)

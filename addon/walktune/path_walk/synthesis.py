@@ -6,6 +6,7 @@ import os
 import numpy as np
 
 from .errors import PathWalkError
+from .ground_json import ground_surface
 from .segments import FIELDS, segments_from_json
 
 
@@ -101,29 +102,48 @@ def _hold(value, field, end, source):
     return int(value)
 
 
+def _with_ground(out, surface):
+    # What the result says about the ground from the scene (plain values: results are stored as JSON).
+    if surface is not None:
+        out["ground_surface"] = {"triangles": surface.triangle_count, "skipped_triangles": surface.skipped_triangles,
+                                 "bounds": list(surface.bounds),
+                                 "clearance_margin_m": _native().GROUND_CLEARANCE_LEGS * out["leg_length_m"],
+                                 "max_pitch_deg": _native().GROUND_MAX_PITCH_DEG}
+        if surface.skipped_triangles:
+            out["warnings"].append("ground: %d triangles with no area were left out" % surface.skipped_triangles)
+    return out
+
+
 def plan(clip, points, segments, library=None, clamp=False, preset="auto", source="path", start="standing",
-         end="standing", max_turn_deg=40.0):
+         end="standing", max_turn_deg=40.0, ground=None):
     """Footprints for the clip's skeleton along the path (cheap: for drawing before a bake). start, end:
     "standing" (both feet side by side at that end of the path) or "mid-stride" (cut out of a steady gait).
 
     max_turn_deg: the largest change of foot heading from one footprint to the next (10-90 degrees);
-    corners are rounded for it, and sharper ones get turning steps (result["turning_steps"])."""
+    corners are rounded for it, and sharper ones get turning steps (result["turning_steps"]).
+
+    ground: a ground document ({"mesh": ...} or {"height_field": ...}, see ground_json) or a native
+    GroundSurface; the footprints are then cast onto it and the segments' rise is not used."""
     turn = _max_turn(max_turn_deg, source)
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
     start, end = _walk_end(start, "start", source), _walk_end(end, "end", source)
-    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, turn, source, start, end),
-               source)
+    surface = ground_surface(ground, source)
+    out = _run(lambda: _native().plan_footsteps(clip, p, s, index, bool(clamp), preset, turn, source, start, end,
+                                                surface), source)
     out["points"] = p.tolist()
-    return out
+    return _with_ground(out, surface)
 
 
 def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="auto", step_seconds=0.0,
-         source="path", start="standing", end="standing", hold_start=0, hold_end=0, max_turn_deg=40.0):
+         source="path", start="standing", end="standing", hold_start=0, hold_end=0, max_turn_deg=40.0,
+         ground=None):
     """The walk along the path on the clip's skeleton: a dict with clip (the walk), footsteps, swings,
     steps, segments, ground, warnings, frame_count, fps, leg_length_m, ankle_height_m and toe_height_m
     (planted joint heights above the ground, per side L, R), max_turn_deg, turning_steps, sole_m and
     points (the path). start, end, max_turn_deg as for plan(); hold_start, hold_end: frames of the
-    standing pose before and after the walk."""
+    standing pose before and after the walk. With a ground (see plan), each swing's step height is the
+    geometry under it plus the clearance margin, the segment's step height being a minimum, and
+    ground_surface describes it."""
     turn = _max_turn(max_turn_deg, source)
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and 0 < fps <= 1000):
@@ -131,7 +151,9 @@ def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="au
     start, end = _walk_end(start, "start", source), _walk_end(end, "end", source)
     hold_start = _hold(hold_start, "hold_start", start, source)
     hold_end = _hold(hold_end, "hold_end", end, source)
+    surface = ground_surface(ground, source)
     out = _run(lambda: _native().walk_path(clip, p, s, index, float(fps), float(step_seconds), bool(clamp),
-                                          preset, turn, source, start, end, hold_start, hold_end), source)
+                                          preset, turn, source, start, end, hold_start, hold_end, surface),
+               source)
     out["points"] = p.tolist()
-    return out
+    return _with_ground(out, surface)

@@ -123,6 +123,48 @@ void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
   }
 }
 
+// Puts a footprint's sole on the ground: pitched to the slope under the middle of the sole (up to
+// kMaxGroundPitchDeg), then raised until no point along the sole, heel to toe, is under the ground (a
+// sole over a stair nosing rests on the nosing). Its position stays where the planner put it. The
+// ground is looked for up to kGroundReachLegs above `below_z`, where the walk last stood.
+void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, double below_z, FootstepPlan* plan,
+                   Footprint* f) {
+  const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
+  const Eigen::Vector2d centre = f->position.head<2>() + r.sole_center_offset_m * dir;
+  const double top = below_z + kGroundReachLegs * r.leg_length_m;
+  if (!r.ground->Cast(centre, top).hit) {
+    std::ostringstream msg;
+    msg.precision(2);
+    msg << std::fixed << r.source << ": ground: footprint " << index << " at (" << centre.x() << ", " << centre.y()
+        << ") has no ground under it; it stands at the path's height";
+    plan->warnings.push_back(msg.str());
+  }
+  Eigen::Vector3d normal;
+  double zc = GroundHeightAt(path, plan->segments, r.ground, centre, top, &normal);
+  double slope = -(normal.x() * dir.x() + normal.y() * dir.y()) / normal.z();
+  const double limit = std::tan(kMaxGroundPitchDeg * M_PI / 180.0);
+  if (std::abs(slope) > limit + 1e-12) {
+    std::ostringstream msg;
+    msg.precision(1);
+    msg << std::fixed << r.source << ": ground: footprint " << index << " at (" << centre.x() << ", " << centre.y()
+        << ") stands on a slope of " << std::atan(std::abs(slope)) * 180.0 / M_PI
+        << " degrees along its heading, steeper than the " << kMaxGroundPitchDeg << " degrees a foot is pitched to";
+    if (!r.clamp) throw Error(msg.str() + "; change the path or allow clamping");
+    plan->warnings.push_back(msg.str() + "; pitched to " + std::to_string(int(kMaxGroundPitchDeg)) + " degrees");
+    slope = std::copysign(limit, slope);
+  }
+  constexpr int kSoleSamples = 9;
+  double lift = 0.0;
+  for (int k = 0; k < kSoleSamples && r.sole_length_m > 0.0; ++k) {
+    const double t = r.sole_length_m * (double(k) / (kSoleSamples - 1) - 0.5);
+    lift = std::max(lift, GroundHeightAt(path, plan->segments, r.ground, centre + t * dir, top) - (zc + slope * t));
+  }
+  zc += lift;
+  f->pitch_rad = std::atan(slope);
+  f->ground_z = zc - slope * r.sole_center_offset_m;
+  f->position.z() = f->ground_z;
+}
+
 }  // namespace
 
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
@@ -135,6 +177,16 @@ int SegmentAt(const std::vector<SegmentPlan>& segments, double s) {
 double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& segments, double s) {
   const double rise = segments.empty() ? 0.0 : segments[size_t(SegmentAt(segments, s))].rise_m;
   return path.At(s).position.z() + rise;
+}
+
+double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
+                      const Eigen::Vector2d& xy, double top, Eigen::Vector3d* normal) {
+  if (normal != nullptr) *normal = Eigen::Vector3d::UnitZ();
+  if (ground == nullptr) return GroundHeight(path, segments, path.Project(xy));
+  const GroundHit hit = ground->Cast(xy, top);
+  if (!hit.hit) return path.At(path.Project(xy)).position.z();
+  if (normal != nullptr) *normal = hit.normal;
+  return hit.z;
 }
 
 FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
@@ -275,10 +327,18 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
       ++seg.turning_steps;
       ++plan.turning_steps;
     }
+    if (r.ground != nullptr) {
+      // Where the walk last stood: the previous footprint, or the path itself for the first.
+      const double below_z = plan.footprints.empty() ? at.position.z() : plan.footprints.back().ground_z;
+      PlaceOnGround(path, r, plan.footprints.size(), below_z, &plan, &f);
+    }
     plan.footprints.push_back(f);
   };
+  // Laying out again (more steps for a corner) must not repeat the ground's warnings.
+  const size_t warnings_before_lay = plan.warnings.size();
   auto lay = [&]() {
     plan.footprints.clear();
+    plan.warnings.resize(warnings_before_lay);
     plan.turning_steps = 0;
     for (SegmentPlan& seg : plan.segments) {
       const RampLayout& ramp = ramps[size_t(seg.index)];
@@ -361,6 +421,24 @@ FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {
                               " whole steps in " + Metres(len));
   }
   KeepSolesApart(r, &plan);
+  // A footprint moved outward stands on other ground.
+  for (size_t k = 0; r.ground != nullptr && k < plan.footprints.size(); ++k) {
+    Footprint& f = plan.footprints[k];
+    if (f.widened_m <= 0.0) continue;
+    const double below_z = k == 0 ? f.ground_z : plan.footprints[k - 1].ground_z;
+    PlaceOnGround(path, r, k, below_z, &plan, &f);
+  }
+  // The segments' rise is checked per segment; a ground from the scene is checked per footprint.
+  for (size_t k = 1; r.ground != nullptr && k < plan.footprints.size(); ++k) {
+    const double dz = plan.footprints[k].ground_z - plan.footprints[k - 1].ground_z;
+    if (std::abs(dz) > r.limits.max_rise_per_step * leg + 1e-9) {
+      const std::string msg = r.source + ": ground: footprint " + std::to_string(k) + " is " + Metres(dz) +
+                              " above footprint " + std::to_string(k - 1) + ", more than a step can climb (" +
+                              Metres(r.limits.max_rise_per_step * leg) + ", 0.3 leg lengths)";
+      if (!r.clamp) throw Error(msg + "; change the path or the ground");
+      plan.warnings.push_back(msg + "; the walk steps it anyway");
+    }
+  }
   plan.landing_step_height_m.assign(plan.footprints.size(), 0.0);
   for (size_t k = 0; k < plan.footprints.size(); ++k) {
     const double here = plan.segments[size_t(plan.footprints[k].segment)].step_height_m;
