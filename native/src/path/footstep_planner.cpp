@@ -123,14 +123,17 @@ void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
   }
 }
 
-// Puts a footprint's sole on the ground: pitched to the slope under the middle of the sole (up to
-// kMaxGroundPitchDeg), then raised until no point along the sole, heel to toe, is under the ground (a
-// sole over a stair nosing rests on the nosing). Its position stays where the planner put it. The
+// Puts a footprint's sole (the request's sole rectangle of that foot, the one the soles-apart check
+// uses) on the ground: pitched to the slope under the middle of the sole (up to kMaxGroundPitchDeg),
+// then raised until no point along the sole, heel to tip, is under the ground (a sole over a stair
+// nosing rests on the nosing). Its position stays where the planner put it. The
 // ground is looked for up to kGroundReachLegs above `below_z`, where the walk last stood.
 void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, double below_z, FootstepPlan* plan,
                    Footprint* f) {
   const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
-  const Eigen::Vector2d centre = f->position.head<2>() + r.sole_center_offset_m * dir;
+  const SoleRectangle& sole = r.sole[f->foot];
+  const double mid = 0.5 * (sole.front_m - sole.heel_m), length = sole.front_m + sole.heel_m;
+  const Eigen::Vector2d centre = f->position.head<2>() + mid * dir;
   const double top = below_z + kGroundReachLegs * r.leg_length_m;
   if (!r.ground->Cast(centre, top).hit) {
     std::ostringstream msg;
@@ -155,13 +158,13 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
   }
   constexpr int kSoleSamples = 9;
   double lift = 0.0;
-  for (int k = 0; k < kSoleSamples && r.sole_length_m > 0.0; ++k) {
-    const double t = r.sole_length_m * (double(k) / (kSoleSamples - 1) - 0.5);
+  for (int k = 0; k < kSoleSamples && length > 0.0; ++k) {
+    const double t = length * (double(k) / (kSoleSamples - 1) - 0.5);
     lift = std::max(lift, GroundHeightAt(path, plan->segments, r.ground, centre + t * dir, top) - (zc + slope * t));
   }
   zc += lift;
   f->pitch_rad = std::atan(slope);
-  f->ground_z = zc - slope * r.sole_center_offset_m;
+  f->ground_z = zc - slope * mid;
   f->position.z() = f->ground_z;
 }
 

@@ -232,6 +232,7 @@ Eigen::Vector2d SwingGround(const BodyTrajectory& t, const Footprint& a, const F
 SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, const GroundSurface* surface,
                             double margin, double reach, const Footprint& from, const Footprint& to, int side,
                             double height, const FootGeometry& foot, double leg) {
+  const SoleRectangle sole = SoleOf(foot);
   SwingEnvelope e;
   e.a = from.position.head<2>();
   e.b = to.position.head<2>();
@@ -258,7 +259,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     double g = -1e300;
     constexpr int kSpanSamples = 7;
     for (int k = 0; k < kSpanSamples; ++k) {
-      const double d = -foot.heel_length + (foot.heel_length + foot.toe_length + kGroundMargin) * k / (kSpanSamples - 1);
+      const double d = -sole.heel_m + (sole.heel_m + sole.front_m + kGroundMargin) * k / (kSpanSamples - 1);
       g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top));
     }
     ground[size_t(i)] = g;
@@ -360,7 +361,6 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
       0.25 * ((left.toe_length - left.heel_length) + (right.toe_length - right.heel_length));
   request.sole[0] = SoleOf(left);
   request.sole[1] = SoleOf(right);
-  request.sole_length_m = 0.5 * (left.toe_length + left.heel_length + right.toe_length + right.heel_length);
   for (const StepSegment& s : segments) {
     bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.

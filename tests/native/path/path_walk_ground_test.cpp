@@ -177,8 +177,9 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
   r.leg_length_m = 0.85;
   r.step_width_m = 0.2;
   r.sole_center_offset_m = 0.05;
-  r.sole_length_m = 0.2;
+  r.sole[0] = r.sole[1] = SoleRectangle{0.05, 0.15, 0.03};
   r.ground = &low;
+  r.start = r.end = WalkEnd::kMidStride;  // Footprints every 0.5 m from the start, none at the ends.
   const FootstepPlan plan = PlanFootsteps(path, r);
   EXPECT_TRUE(plan.warnings.empty()) << plan.warnings.front();
   int straddling = 0;

@@ -64,7 +64,8 @@ struct FootstepRequest {
   // not the ankle, is centred where the steps fall (a stair tread holds the whole foot).
   double sole_center_offset_m = 0.0;
   // Soles of the left and right foot: a footprint whose sole would overlap the previous one's, or
-  // reach past its line on the inside of a turn, is moved outward until it does not.
+  // reach past its line on the inside of a turn, is moved outward until it does not; on a ground
+  // from the scene, the whole sole rests on the surface.
   SoleRectangle sole[2];
   // false: an infeasible segment is an error naming it. true: its values are clamped into the limits
   // and a warning says so.
@@ -73,7 +74,6 @@ struct FootstepRequest {
   // The ground from the scene (not owned; null: the path's height plus the segment's rise). With it,
   // every footprint is cast onto the surface under its sole and the segments' rise is not used.
   const GroundSurface* ground = nullptr;
-  double sole_length_m = 0.0;  // Heel to toe, for the cast under the sole.
 };
 
 struct Footprint {
