@@ -631,6 +631,9 @@ def smoothness_failures(metrics, limits=None):
             out.append("%s (frames %d-%d): velocity jump %.2f m/s at frame %d (%s; limit %g)"
                        % (window["event"], window["frames"][0], window["frames"][1], window["value"],
                           window["frame"], window["joint"], limits["velocity_jump_mps"]))
+    return out
+
+
 # --- Start and stop -------------------------------------------------------------------------------
 #
 # A walk that starts from standing and stops standing (walktune.path_walk.walk(start="standing",

@@ -97,6 +97,7 @@ py::dict FootprintDict(const Footprint& f) {
   d["turning"] = f.turning;
   d["widened_m"] = f.widened_m;
   d["pitch_rad"] = f.pitch_rad;
+  d["slid_m"] = f.slid_m;
   return d;
 }
 

@@ -128,13 +128,59 @@ void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
 // then raised until no point along the sole, heel to tip, is under the ground (a sole over a stair
 // nosing rests on the nosing). Its position stays where the planner put it. The
 // ground is looked for up to kGroundReachLegs above `below_z`, where the walk last stood.
+constexpr int kSoleSamples = 9;
+// How far a footprint may slide along its heading to get its whole sole onto one level, leg lengths.
+constexpr double kEdgeSlideLegs = 0.15;
+// A sole is on one level when the ground under it departs from a plane by at most this, metres.
+constexpr double kSoleFlatness = 0.005;
+
+// How far the ground under a sole, heel to tip, departs from the line that fits it best: a few
+// millimetres on a floor or a ramp, a riser's height across an edge.
+double SoleUnevenness(const PathPolyline& path, const FootstepRequest& r, const FootstepPlan& plan,
+                      const Eigen::Vector2d& centre, const Eigen::Vector2d& dir, double length, double top) {
+  double t[kSoleSamples], h[kSoleSamples], mt = 0.0, mh = 0.0;
+  for (int k = 0; k < kSoleSamples; ++k) {
+    t[k] = length * (double(k) / (kSoleSamples - 1) - 0.5);
+    h[k] = GroundHeightAt(path, plan.segments, r.ground, centre + t[k] * dir, top);
+    mt += t[k] / kSoleSamples;
+    mh += h[k] / kSoleSamples;
+  }
+  double stt = 0.0, sth = 0.0;
+  for (int k = 0; k < kSoleSamples; ++k) stt += (t[k] - mt) * (t[k] - mt), sth += (t[k] - mt) * (h[k] - mh);
+  const double slope = stt > 0.0 ? sth / stt : 0.0;
+  double worst = 0.0;
+  for (int k = 0; k < kSoleSamples; ++k) worst = std::max(worst, std::abs(h[k] - (mh + slope * (t[k] - mt))));
+  return worst;
+}
+
 void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t index, double below_z, FootstepPlan* plan,
                    Footprint* f) {
   const Eigen::Vector2d dir = DirectionOf(f->heading_rad);
   const SoleRectangle& sole = r.sole[f->foot];
   const double mid = 0.5 * (sole.front_m - sole.heel_m), length = sole.front_m + sole.heel_m;
-  const Eigen::Vector2d centre = f->position.head<2>() + mid * dir;
   const double top = below_z + kGroundReachLegs * r.leg_length_m;
+  // A sole across an edge would stand on the nosing with its heel in the air (or its toes in the
+  // riser): the footprint slides along its heading, as little as it can, until the whole sole is on
+  // one level. Beyond the slide it rests on the nosing.
+  if (length > 0.0 && SoleUnevenness(path, r, *plan, f->position.head<2>() + mid * dir, dir, length, top) > kSoleFlatness) {
+    const double step = 0.005 * r.leg_length_m, most = kEdgeSlideLegs * r.leg_length_m;
+    for (double d = step; d <= most + 1e-12; d += step) {
+      double found = 0.0;
+      for (double signed_d : {-d, d})
+        if (found == 0.0 &&
+            SoleUnevenness(path, r, *plan, f->position.head<2>() + (mid + signed_d) * dir, dir, length, top) <=
+                kSoleFlatness)
+          found = signed_d;
+      if (found != 0.0) {
+        f->position.head<2>() += found * dir;
+        f->trajectory_m += found;
+        f->arc_m += found;
+        f->slid_m = found;
+        break;
+      }
+    }
+  }
+  const Eigen::Vector2d centre = f->position.head<2>() + mid * dir;
   if (!r.ground->Cast(centre, top).hit) {
     std::ostringstream msg;
     msg.precision(2);
@@ -156,7 +202,6 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
     plan->warnings.push_back(msg.str() + "; pitched to " + std::to_string(int(kMaxGroundPitchDeg)) + " degrees");
     slope = std::copysign(limit, slope);
   }
-  constexpr int kSoleSamples = 9;
   double lift = 0.0;
   for (int k = 0; k < kSoleSamples && length > 0.0; ++k) {
     const double t = length * (double(k) / (kSoleSamples - 1) - 0.5);

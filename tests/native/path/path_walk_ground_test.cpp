@@ -112,7 +112,15 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
       for (int f = fp.ankle_planted.first; f <= fp.ankle_planted.last; ++f)
         ASSERT_LT((w.at(f, ankle[s]) - planted).norm(), 1e-6);
     }
-    EXPECT_GE(on_steps, 2);
+    EXPECT_GE(on_steps, 1);
+    // No planted sole across a tread's edge: heel and tip on the same level.
+    for (const PathWalkFootprint& fp : walk.footprints) {
+      const Footprint& f = fp.footprint;
+      const SoleRectangle& sole = walk.plan.sole[f.foot];
+      const Eigen::Vector3d forward(-std::sin(f.heading_rad), std::cos(f.heading_rad), 0.0);
+      EXPECT_NEAR(ground(f.position - sole.heel_m * forward), ground(f.position + sole.front_m * forward), 0.005)
+          << "footprint at y " << f.position.y();
+    }
 
     // Nothing through the ground on any frame: ankle and toe over the mesh under them.
     double worst = 0.0;
@@ -162,7 +170,7 @@ TEST(PathWalkGround, ACeilingOverTheStairsIsOverheadNotGround) {
   EXPECT_EQ(worst, 0.0);
 }
 
-TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
+TEST(PathWalkGround, APlannedSoleOverAnEdgeSlidesOffItAndTooHighAClimbIsRefused) {
   // A 10 cm step from y = 0.8, then a 40 cm one from y = 2.0. Footprints every 0.5 m; the sole runs
   // from 5 cm behind the ankle to 15 cm ahead, so the one at y = 0.7 straddles the first edge.
   MeshBuilder m;
@@ -182,12 +190,21 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeRestsOnItAndTooHighAClimbIsRefused) {
   r.start = r.end = WalkEnd::kMidStride;  // Footprints every 0.5 m from the start, none at the ends.
   const FootstepPlan plan = PlanFootsteps(path, r);
   EXPECT_TRUE(plan.warnings.empty()) << plan.warnings.front();
-  int straddling = 0;
+  // The footprint at y = 0.7 (sole 0.65-0.85) slides back along its heading, as little as it can, until
+  // its sole is off the edge; no sole straddles it and every one stands on its level.
+  int straddling = 0, slid = 0;
   for (const Footprint& f : plan.footprints) {
-    EXPECT_EQ(f.ground_z, f.position.y() + 0.15 >= 0.8 ? 0.1 : 0.0) << "footprint at y " << f.position.y();
-    if (f.position.y() < 0.8 && f.position.y() + 0.15 >= 0.8) ++straddling;
+    const double heel = f.position.y() - 0.05, tip = f.position.y() + 0.15;
+    EXPECT_EQ(f.ground_z, heel >= 0.8 - 1e-9 ? 0.1 : 0.0) << "footprint at y " << f.position.y();
+    if (heel < 0.8 - 1e-9 && tip > 0.8 + 1e-9) ++straddling;
+    if (f.slid_m != 0.0) {
+      ++slid;
+      EXPECT_LT(f.slid_m, 0.0);
+      EXPECT_NEAR(tip, 0.8, 0.005) << "slid by " << f.slid_m;
+    }
   }
-  EXPECT_EQ(straddling, 1);
+  EXPECT_EQ(straddling, 0);
+  EXPECT_EQ(slid, 1);
   r.ground = &high;
   try {
     PlanFootsteps(path, r);

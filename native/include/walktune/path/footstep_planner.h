@@ -87,6 +87,7 @@ struct Footprint {
   double trajectory_m = 0.0;  // Walking distance along the body's trajectory (arc_m on straight paths).
   bool turning = false;       // A turning step: in a corner too tight for the step length, shortened.
   double widened_m = 0.0;     // How far it was moved outward to keep the soles apart.
+  double slid_m = 0.0;        // How far it slid along its heading to keep its sole off an edge (ground).
 };
 
 struct SegmentPlan {
