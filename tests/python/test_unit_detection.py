@@ -3,19 +3,20 @@ metres, millimetres and inches, with the rest pose folded (every bone along +X) 
 
 import json
 import os
+import sys
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
-from conftest import SHARED_MOCAP_DIR, run_cli, shared_clip_path
-from relayout import folded, scaled, turned
+from conftest import REPO_ROOT, SHARED_MOCAP_DIR, run_cli, shared_clip_path
+
+sys.path.insert(0, os.path.join(REPO_ROOT, "tests", "support"))
+from bvh_layouts import Y_UP_TO_Z_UP, folded, scaled, turned  # noqa: E402
 
 CMU = 0.056444
 UNITS = {"cmu": CMU, "cm": 0.01, "m": 1.0, "mm": 0.001, "inch": 0.0254}
 CLIPS = sorted(name for name in os.listdir(SHARED_MOCAP_DIR) if name.endswith(".bvh")) \
     if os.path.isdir(SHARED_MOCAP_DIR) else []
-Y_TO_Z = Rotation.from_euler("x", 90, degrees=True)
 
 
 def _reread(native, raw, path):
@@ -51,7 +52,7 @@ def test_every_unit_and_rest_pose_is_detected(native, name, tmp_path):
 def test_z_up_copies_import_as_the_original(native, name, tmp_path):
     raw = native.read_bvh(shared_clip_path(name))
     original = native.import_clip(raw)
-    z_up = _reread(native, folded(turned(scaled(raw, CMU / 0.01), Y_TO_Z)), tmp_path / "z_up.bvh")
+    z_up = _reread(native, folded(turned(scaled(raw, CMU / 0.01), Y_UP_TO_Z_UP)), tmp_path / "z_up.bvh")
     clip = native.import_clip(z_up)
     assert (clip.axis_up, clip.axis_forward, clip.unit_scale) == ("Z", "Y", 0.01)
     assert clip.up_evidence["rule"] == "motion" and clip.warnings == []

@@ -15,6 +15,16 @@ checks it by FK). Layouts (LAYOUTS):
 - ``zup``: a game engine's axes, X forward and Z up, metres; rest as in the source.
 - ``apose``: centimetres, Y up, arms 45 degrees down at rest.
 
+The same joint-frame turn on a RawClip that keeps the file's own joints, channels and orders
+(vectorised, for every shared clip in every unit): ``scaled`` multiplies every length (OFFSETs, end
+sites, position channels); ``turned`` turns the whole clip (Y up to Z up: ``Y_UP_TO_Z_UP``);
+``folded`` turns each joint's rest frame R_j so that its first bone lies along +X in it, storing the
+same world motion as q''_j = R_p^-1 q_j R_j and t''_j = R_p^-1 t_j (end sites R_j^-1 e_j). They
+return a RawClip (RawClip.replaced) for walktune's BVH writer. Run as a script, the module writes
+such a copy of a file (the fixtures in tests/data/bvh/layouts/ are made so):
+
+    PYTHONPATH=addon python3 tests/support/bvh_layouts.py SOURCE.bvh OUT.bvh --scale 5.6444 --z-up --fold
+
 Only numpy and walktune are needed, so the bpy-free tests and the Blender tests share it.
 """
 
@@ -23,7 +33,7 @@ import math
 import numpy as np
 
 from walktune.native import _native
-from walktune.rotations import quaternions_to_matrices
+from walktune.rotations import matrices_to_eulers, quaternions_to_matrices
 
 LAYOUTS = ("studio", "mixamo", "zup", "apose")
 
@@ -72,17 +82,34 @@ def _from_two_vectors(a, b):
     return np.eye(3) + vx + vx @ vx / (1.0 + c)
 
 
-def _euler_zxy_deg(m):
-    """Angles (z, x, y) in degrees with m = Rz(z) Rx(x) Ry(y), BVH 'Zrotation Xrotation Yrotation'."""
-    sx = max(-1.0, min(1.0, m[2, 1]))
-    x = math.asin(sx)
-    if math.cos(x) > 1e-9:
-        z = math.atan2(-m[0, 1], m[1, 1])
-        y = math.atan2(-m[2, 0], m[2, 2])
-    else:  # Gimbal lock: z and y turn about the same axis; put it all in z.
-        z = math.atan2(m[1, 0], m[0, 0])
-        y = 0.0
-    return math.degrees(z), math.degrees(x), math.degrees(y)
+def _axis_rotations(axis, radians):
+    """(F, 3, 3) rotations by `radians` (F,) about the axis named 'X', 'Y' or 'Z'."""
+    i = "XYZ".index(axis)
+    j, k = (i + 1) % 3, (i + 2) % 3
+    c, s = np.cos(radians), np.sin(radians)
+    out = np.zeros(radians.shape + (3, 3))
+    out[..., i, i] = 1.0
+    out[..., j, j] = c
+    out[..., k, k] = c
+    out[..., k, j] = s
+    out[..., j, k] = -s
+    return out
+
+
+def _eulers_to_matrices(degrees, order):
+    """(F, 3) BVH angles in channel order `order` (e.g. 'ZYX') -> (F, 3, 3): R = R_1 R_2 R_3."""
+    radians = np.radians(np.asarray(degrees, dtype=float))
+    out = _axis_rotations(order[0], radians[:, 0])
+    for k in (1, 2):
+        out = out @ _axis_rotations(order[k], radians[:, k])
+    return out
+
+
+def _matrices_to_eulers(m, order):
+    """(F, ..., 3, 3) -> (F, ..., 3) BVH angles in degrees in channel order `order`, continuous over
+    frames. Blender names the same composition by the axis applied first, so its mode is reversed."""
+    xyz = matrices_to_eulers(m, order[::-1])
+    return np.degrees(np.stack([xyz[..., "XYZ".index(a)] for a in order], axis=-1))
 
 
 def _role_names(roles, names, table, spine_names, prefix):
@@ -218,22 +245,19 @@ def reexpress(path, layout, out_path, unit_scale=0.0, axis_forward="-Z", axis_up
                         else to_file @ src.offsets[j] * scale for j in range(n)])
     end_sites = np.array([R[j].T @ (to_file @ src.end_sites[j]) * scale for j in range(n)])
 
+    parent_frames = np.stack([Wf[:, p] if p >= 0 else np.repeat(np.eye(3)[None], frames, axis=0)
+                              for p in src.parents], axis=1)
+    local = np.einsum("fjba,fjbc->fjac", parent_frames, Wf)        # W''_p^T W''_j
+    angles = _matrices_to_eulers(local, "ZXY")                     # (F, J, 3): z, x, y
     rows = []
     for f in range(frames):
         row = [0.0] * 6 if placeholder else []
         for j in range(n):
-            p = src.parents[j]
-            local = Wf[f, j] if p < 0 else Wf[f, p].T @ Wf[f, j]
-            z, x, y = _euler_zxy_deg(local)
-            if p < 0:
-                position = Pf[f, j]
+            if src.parents[j] < 0:
+                row += list(Pf[f, j])
             elif placeholder:
-                position = offsets[j]
-            else:
-                position = None
-            if position is not None:
-                row += [position[0], position[1], position[2]]
-            row += [z, x, y]
+                row += list(offsets[j])
+            row += list(angles[f, j])
         rows.append(row)
 
     lines = ["HIERARCHY"]
@@ -303,3 +327,125 @@ def max_position_difference(original_path, original_options, layout_path, layout
     pa, pb = a.model_positions(), b.model_positions()
     shift = pb.shape[1] - pa.shape[1]
     return float(np.max(np.linalg.norm(pa - pb[:, shift:], axis=2)))
+
+
+# RawClip transforms: the file's own joints, channels and channel orders, other lengths and frames.
+
+_POSITION_AXIS = {"Xposition": 0, "Yposition": 1, "Zposition": 2}
+
+# Turns a Y-up file into a Z-up one (a quarter turn about X): its -Z forward becomes +Y.
+Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+def _columns(raw, j):
+    """(position columns by axis, rotation columns, rotation channel order such as 'ZYX') of joint j."""
+    first = raw.first_channels[j]
+    position = {}
+    rotation, order = [], ""
+    for k, name in enumerate(raw.channels[j]):
+        if name in _POSITION_AXIS:
+            position[_POSITION_AXIS[name]] = first + k
+        else:
+            rotation.append(first + k)
+            order += name[0]
+    return position, rotation, order
+
+
+def scaled(raw, factor):
+    """Every length (OFFSETs, end sites, position channels) multiplied by `factor`."""
+    values = np.array(raw.values, dtype=float)
+    for j in range(raw.joint_count):
+        for column in _columns(raw, j)[0].values():
+            values[:, column] *= factor
+    return raw.replaced(offsets=np.asarray(raw.offsets) * factor, end_sites=np.asarray(raw.end_sites) * factor,
+                        values=values)
+
+
+def turned(raw, rotation):
+    """The whole clip turned by the 3x3 `rotation` C (e.g. Y_UP_TO_Z_UP): every offset, end site and
+    position by it, every local rotation conjugated by it (q' = C q C^-1)."""
+    c = np.asarray(rotation, dtype=float)
+    values = np.array(raw.values, dtype=float)
+    for j in range(raw.joint_count):
+        position, rotation_columns, order = _columns(raw, j)
+        if len(position) == 3:
+            cols = [position[a] for a in range(3)]
+            values[:, cols] = values[:, cols] @ c.T
+        if len(rotation_columns) == 3:
+            q = _eulers_to_matrices(values[:, rotation_columns], order)
+            values[:, rotation_columns] = _matrices_to_eulers(c @ q @ c.T, order)
+    return raw.replaced(offsets=np.asarray(raw.offsets, dtype=float) @ c.T,
+                        end_sites=np.asarray(raw.end_sites, dtype=float) @ c.T, values=values)
+
+
+def folded(raw):
+    """Every joint's rest frame turned so that its first non-zero bone (or end site) lies along +X."""
+    offsets = np.asarray(raw.offsets, dtype=float)
+    ends = np.asarray(raw.end_sites, dtype=float)
+    parents = raw.parents
+    count = raw.joint_count
+    rest = []
+    for j in range(count):
+        bone = next((offsets[c] for c in range(j + 1, count) if parents[c] == j and np.linalg.norm(offsets[c]) > 0),
+                    None)
+        if bone is None and raw.has_end_site[j] and np.linalg.norm(ends[j]) > 0:
+            bone = ends[j]
+        if bone is None or len(_columns(raw, j)[1]) != 3:
+            rest.append(np.eye(3))
+            continue
+        rest.append(_from_two_vectors(np.array([1.0, 0.0, 0.0]), bone))
+    values = np.array(raw.values, dtype=float)
+    new_offsets = offsets.copy()
+    new_ends = ends.copy()
+    for j in range(count):
+        parent_rest = rest[parents[j]] if parents[j] >= 0 else np.eye(3)
+        new_offsets[j] = parent_rest.T @ offsets[j]
+        new_ends[j] = rest[j].T @ ends[j]
+        position, rotation, order = _columns(raw, j)
+        if len(position) == 3:
+            cols = [position[a] for a in range(3)]
+            values[:, cols] = values[:, cols] @ parent_rest
+        if len(rotation) == 3:
+            q = _eulers_to_matrices(values[:, rotation], order)
+            values[:, rotation] = _matrices_to_eulers(parent_rest.T @ q @ rest[j], order)
+        elif rotation:
+            raise ValueError("joint %s has %d rotation channels; folding needs 3" % (raw.joint_names[j], len(rotation)))
+    return raw.replaced(offsets=new_offsets, end_sites=new_ends, values=values)
+
+
+def main(argv=None):
+    """Writes a scaled, turned or folded copy of a BVH file (the fixtures are made with this)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description="Write a BVH file's motion scaled, turned to Z up or with "
+                                                 "its rest pose folded, in the file's own joints and channels.")
+    parser.add_argument("source")
+    parser.add_argument("output")
+    parser.add_argument("--scale", type=float, default=1.0, help="multiply every length by this")
+    parser.add_argument("--z-up", action="store_true", help="turn the clip from Y up to Z up")
+    parser.add_argument("--fold", action="store_true", help="fold the rest pose (bones along +X)")
+    parser.add_argument("--every", type=int, default=1, help="keep every n-th frame")
+    parser.add_argument("--frames", type=int, default=0, help="keep at most this many frames (0: all)")
+    parser.add_argument("--decimals", type=int, default=-1, help="round the motion values (-1: exact)")
+    args = parser.parse_args(argv)
+
+    raw = _native.read_bvh(args.source)
+    raw = scaled(raw, args.scale)
+    if args.z_up:
+        raw = turned(raw, Y_UP_TO_Z_UP)
+    if args.fold:
+        raw = folded(raw)
+    values = np.array(raw.values)[::args.every]
+    if args.frames:
+        values = values[:args.frames]
+    if args.decimals >= 0:
+        values = np.round(values, args.decimals)
+    offsets, ends = np.asarray(raw.offsets), np.asarray(raw.end_sites)
+    if args.decimals >= 0:
+        offsets, ends = np.round(offsets, args.decimals), np.round(ends, args.decimals)
+    raw = raw.replaced(offsets=offsets, end_sites=ends, values=values, frame_time=raw.frame_time * args.every)
+    _native.write_bvh(raw, args.output)
+
+
+if __name__ == "__main__":
+    main()
