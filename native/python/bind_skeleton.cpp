@@ -419,6 +419,38 @@ void BindSkeleton(py::module_& m) {
       "pose; without them it is computed from the rest pose and the joint roles.");
 
   m.def(
+      "standing_positions",
+      [](const py::object& clip, const std::string& preset) {
+        const ImportedClip& c = ClipOf(clip, "standing_positions");
+        const size_t n = static_cast<size_t>(c.skeleton.joint_count());
+        std::vector<Eigen::Vector3d> joints(n), ends(n);
+        {
+          py::gil_scoped_release release;
+          const RoleMap roles = MapRoles(c.skeleton.names, c.skeleton.parents, preset);
+          const Skeleton standing = StandingSkeleton(c.skeleton, StandingRotationsOf(c, roles));
+          // The standing skeleton's rest pose is the standing figure: FK of its rest offsets.
+          const std::vector<Eigen::Quaterniond> identity(n, Eigen::Quaterniond::Identity());
+          std::vector<Eigen::Quaterniond> world(n);
+          LocalToModelJob job;
+          job.skeleton = &standing;
+          job.translations = standing.rest_translations.data();
+          job.rotations = identity.data();
+          job.out_positions = joints.data();
+          job.out_rotations = world.data();
+          if (n > 0 && !job.Run())
+            throw walktune::Error(c.source, 0, "forward kinematics rejected the clip's standing skeleton");
+          for (size_t j = 0; j < n; ++j)
+            ends[j] = standing.has_end_site[j] ? Eigen::Vector3d(joints[j] + world[j] * standing.end_sites[j])
+                                               : joints[j];
+        }
+        return py::make_tuple(Vectors(joints), Vectors(ends));
+      },
+      py::arg("clip"), py::arg("preset") = "auto",
+      "World positions of the joints (J,3) and of their end sites (J,3; a joint without one repeats its "
+      "own position) in the clip's standing pose, metres, Z up, the root at its rest offset: the figure "
+      "standing whatever the file's rest pose (walktune/skeleton/standing_pose.h).");
+
+  m.def(
       "standing_offsets",
       [](const py::object& clip, const std::string& preset) {
         const ImportedClip& c = ClipOf(clip, "standing_offsets");

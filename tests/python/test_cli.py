@@ -3,8 +3,10 @@
 import importlib.abc
 import importlib.machinery
 import json
+import math
 import sys
 
+import numpy as np
 import pytest
 
 from conftest import fixture_path, run_cli
@@ -78,7 +80,19 @@ def test_inspect_without_legs_reports_the_missing_roles():
     report = json.loads(result.stdout)
     assert report["joints"] == {"count": 2, "names": ["Hips", "Chest"]}
     assert report["frames"] == 3
-    assert report["height_m"] == pytest.approx(50.0)
+    # Without legs the standing pose is the trunk's mean posture over the frames (docs/foundation.md):
+    # Hips upright, then turned 90 degrees about file Z, then upright with the Chest 30 degrees about X.
+    # The mean rotations put the 40 m Chest and its 10 m end site at these heights along Y (up).
+    from walktune.rotations import quaternion_rotate
+
+    c45, s45 = math.cos(math.pi / 4), math.sin(math.pi / 4)
+    c15, s15 = math.cos(math.pi / 12), math.sin(math.pi / 12)
+    hips = np.array([2.0 + c45, 0.0, 0.0, s45])
+    chest = np.array([1.0 + c45 + c15, s15, 0.0, s45])
+    chest_y = quaternion_rotate(hips / np.linalg.norm(hips), np.array([0.0, 40.0, 0.0]))[1]
+    end_y = chest_y + quaternion_rotate(chest / np.linalg.norm(chest), np.array([0.0, 10.0, 0.0]))[1]
+    assert report["axis_up"] == "Y"
+    assert report["height_m"] == pytest.approx(max(0.0, chest_y, end_y) - min(0.0, chest_y, end_y), rel=1e-9)
     assert report["roles"]["complete"] is False and report["roles"]["missing"]
     assert report["gait_error"] and report["steps"] == [] and report["cycles"] == []
     plain = run_cli("inspect", fixture_path("two_joints.bvh"), "--unit-scale", "cm")

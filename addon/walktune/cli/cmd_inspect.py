@@ -1,8 +1,9 @@
 """``walktune inspect CLIP.bvh``: what is in a clip, and what the gait analysis finds in it.
 
 Prints the skeleton (joints), the timing (frames, fps), the units (scale, the rule that chose it and
-the lengths it measured), the axes (up detected or given), the subject's height, the joint-role mapping, the steps and gait cycles, and the walking direction and
-speed; with --json the same as one JSON object.
+the lengths it measured), the axes (up detected or given), the subject's height in the standing pose,
+the joint-role mapping, the steps and gait cycles, and the walking direction and speed; with --json
+the same as one JSON object.
 """
 
 from .common import CliError, add_clip_options, format_table, load_clip, print_json
@@ -27,21 +28,20 @@ def register(subparsers):
     return parser
 
 
-def rest_height_m(clip):
-    """Height of the rest pose along Z (metres): top to bottom of every joint and end site.
+def standing_height_m(clip, preset="auto"):
+    """The figure's height in its standing pose (metres): top to bottom of every joint and end site.
 
-    Composes the rest rotations too, so rigs whose bones carry a rest orientation measure correctly.
+    The file's rest pose may be folded, lying or any studio's T- or A-pose, so its height says nothing
+    of the figure; the standing pose is computed from the clip's frames (docs/foundation.md).
     """
     import numpy as np
 
-    from ..rotations import rest_world
+    from ..native import _native
 
-    if len(clip.parents) == 0:
+    if clip.joint_count == 0:
         return 0.0
-    heads, rots = rest_world(clip.parents, clip.rest_translations, clip.rest_rotations)
-    has_end = np.asarray(clip.has_end_site, dtype=bool)
-    tips = heads[has_end] + np.einsum("jab,jb->ja", rots[has_end], np.asarray(clip.end_sites)[has_end])
-    z = np.concatenate([heads, tips])[:, 2]
+    joints, end_sites = _native.standing_positions(clip, preset)
+    z = np.concatenate([joints, end_sites])[:, 2]
     return float(z.max() - z.min())
 
 
@@ -96,7 +96,7 @@ def inspect_clip(clip, preset="auto"):
         "axis_forward": clip.axis_forward,
         "up": {key: clip.up_evidence[key] for key in ("rule", "agreement")},
         "warnings": list(clip.warnings),
-        "height_m": rest_height_m(clip),
+        "height_m": standing_height_m(clip, preset),
         "roles": _role_names(roles, names),
         "gait_error": None,
         "first_frame": None,
@@ -154,7 +154,7 @@ def format_report(r):
     summary += [
         ("axes", "up %s (%s), forward %s" % (r["axis_up"], up_rules.get(r["up"]["rule"], r["up"]["rule"]),
                                              r["axis_forward"])),
-        ("height", "%.3f m (rest pose)" % r["height_m"]),
+        ("height", "%.3f m (standing pose)" % r["height_m"]),
     ]
     if r["gait_error"] is None:
         d = r["direction"]
