@@ -3,9 +3,9 @@
     PYTHONPATH=addon /usr/bin/python3 tools/plot_standing_pose.py CLIP.bvh -o docs/standing_pose.png \
         [--unit-scale S] [--axis-forward AXIS] [--axis-up AXIS]
 
-The standing pose is the clip's skeleton with each joint turned by its standing rotation
-(`_native.standing_offsets`; docs/foundation.md, "The standing pose"): what the walk procedure, the
-objective and the gait analysis see, whatever rest the file stores.
+The standing pose is the clip's standing skeleton (`_native.standing_positions`; docs/foundation.md,
+"The standing pose"): what the walk procedure, the objective and the gait analysis see, whatever rest
+the file stores.
 """
 
 import argparse
@@ -14,25 +14,10 @@ import sys
 import numpy as np
 
 
-def _rotate(q, v):
-    w, x, y, z = q
-    u = np.array([x, y, z])
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
-
-
 def rest_positions(parents, offsets):
     pos = np.zeros((len(parents), 3))
     for j, p in enumerate(parents):
         pos[j] = offsets[j] + (pos[p] if p >= 0 else 0.0)
-    return pos
-
-
-def standing_positions(parents, offsets, standing):
-    """Joint positions of the standing skeleton: offsets t'_c = S_parent t_c (BVH rests are identity,
-    so the standing offsets of a BVH clip are its S)."""
-    pos = np.zeros((len(parents), 3))
-    for j, p in enumerate(parents):
-        pos[j] = offsets[j] if p < 0 else pos[p] + _rotate(standing[p], offsets[j])
     return pos
 
 
@@ -52,7 +37,7 @@ def main(argv=None):
     parents = list(clip.parents)
     offsets = np.array(clip.rest_translations)
     rest = rest_positions(parents, offsets)
-    standing = standing_positions(parents, offsets, np.array(_native.standing_offsets(clip)))
+    standing = _native.standing_positions(clip)[0]
 
     import matplotlib
     matplotlib.use("Agg")
