@@ -170,6 +170,8 @@ def test_a_folded_rest_walk_stands_as_tall_as_the_skeleton_it_was_made_on(native
     # The layouts that place bones by the roles' directions read the lateral axis off the rest pose,
     # which a folded rest does not have: the studio and game-engine layouts re-express it.
     heights = _layout_heights(native, FOLDED_FIXTURE, FOLDED_OPTIONS, tmp_path, layouts=("studio", "zup"))
+    with pytest.raises(ValueError, match="hips are not side by side in the rest pose"):
+        bvh_layouts.reexpress(FOLDED_FIXTURE, "mixamo", str(tmp_path / "mixamo.bvh"), *FOLDED_OPTIONS)
     for layout, h in heights.items():
         assert abs(h - height) < SAME_HEIGHT_M, (layout, h, height)
     text = run_cli("inspect", FOLDED_FIXTURE)

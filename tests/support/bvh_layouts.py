@@ -188,6 +188,10 @@ class _Source:
             pos[j] = self.offsets[j] + (pos[p] if p >= 0 else 0.0)
         left = pos[self.roles["left"]["hip"]] - pos[self.roles["right"]["hip"]]
         left[2] = 0.0
+        if np.linalg.norm(left) < 1e-6:
+            # A folded or lying rest: the layouts that point limbs sideways have no side to point to.
+            raise ValueError("%s: the hips are not side by side in the rest pose; re-express this file "
+                             "in the studio or zup layout" % self.clip.source)
         return left / np.linalg.norm(left)
 
 
