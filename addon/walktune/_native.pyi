@@ -193,6 +193,9 @@ def role_presets() -> List[str]: ...
 def map_roles(joint_names: List[str], parents: List[int], preset: str = "auto") -> RoleMap: ...
 def standing_offsets(clip: Clip, preset: str = "auto") -> FloatArray:
     """(J,4) world rotations from each joint's rest frame to its standing-pose frame, w, x, y, z."""
+def standing_positions(clip: Clip, preset: str = "auto") -> Tuple[FloatArray, FloatArray]:
+    """World positions (J,3) of the joints and (J,3) of their end sites (a joint's own where it has
+    none) in the clip's standing pose, metres, Z up."""
 def analyze_gait(clip: Clip, preset: str = "auto", first_frame: int = -1, contact_speed_mps: float = 0.25,
                  contact_height_m: float = 0.06, min_contact_seconds: float = 0.06) -> Gait: ...
 def leg_length(clip: Clip, preset: str = "auto") -> float:
