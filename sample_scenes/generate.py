@@ -213,7 +213,8 @@ def planned_footsteps(rig, path):
     inputs = walk_ops.WalkInputs(bpy.context, rig.name, path.name)
     result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments, library=inputs.library,
                             fps=inputs.fps, preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
-                            hold_start=inputs.hold_start, hold_end=inputs.hold_end, max_turn_deg=inputs.max_turn_deg)
+                            hold_start=inputs.hold_start, hold_end=inputs.hold_end, max_turn_deg=inputs.max_turn_deg,
+                            ground=inputs.ground)
     walk_props.store_plan(path, rig, inputs.segments, result)
     matrix = rig.matrix_world
     steps = []
@@ -433,7 +434,6 @@ def terrain():
     length = 9.0
     segments = [{"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.12, "rise_m": 0.0}]
     rig, path = _setup("bvh", [(0, 0, 0), (0, length, 0)], segments)
-    planned_footsteps(rig, path)
     box("floor", (-1.5, -1.5, -0.2), (1.5, length + 1.5, 0.0), "ground")
     ground = [{"name": "floor", "min": [-1.5, -1.5, -0.2], "max": [1.5, length + 1.5, 0.0]}]
     ground += _boxes(("block_1", (-0.5, 1.4, 0.0), (0.4, 2.0, 0.04), "block"),
@@ -451,6 +451,11 @@ def terrain():
         ground += _boxes(("stair_down_%d" % (k + 1), (-0.6, y, 0.0), (0.6, y + tread, height), "stair"))
         y += tread
     _collect(TERRAIN_COLLECTION, ground)
+    # The panel's Ground is the collection; the segments stay the one flat segment (Segments from
+    # Ground, or bake --segments-from-ground, fills them from the scene).
+    bpy.context.scene.walktune_path_walk.ground_collection = bpy.data.collections[TERRAIN_COLLECTION]
+    bpy.context.view_layer.update()
+    planned_footsteps(rig, path)
     return rig, path, {"obstacles": [], "terrain_collection": TERRAIN_COLLECTION, "terrain": ground}
 
 

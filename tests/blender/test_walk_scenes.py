@@ -25,8 +25,8 @@ import numpy as np
 import pytest
 
 import support
-from walktune import walk_checks
-from walktune.blender import rig_skeleton, walk_props
+from walktune import path_walk, walk_checks
+from walktune.blender import ground_collection, rig_skeleton, walk_props
 
 GENERATE = os.path.join(support.REPO_ROOT, "sample_scenes", "generate.py")
 SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path", "l_corridor", "u_turn", "start_stop", "terrain")
@@ -62,6 +62,18 @@ def test_sample_scenes_open_with_their_footprints_on_the_ground(scenes):
         assert plan is not None and plan["footsteps"], "%s: no stored footprints" % name
         matrix = np.array(rig.matrix_world)
         world_path = curve_path.world_points(path)
+        ground_of_scene = _baked_ground(rig)
+        if ground_of_scene is not None:
+            # On a ground from the scene: each footprint on the surface under it (armature space).
+            surface = path_walk.ground_surface(ground_of_scene)
+            scale = float(np.linalg.norm(matrix[:3, 0]))
+            for k, step in enumerate(plan["footsteps"]):
+                for key in ("position", "toe_position"):
+                    ground = path_walk.ground_height(plan, step[key], surface)
+                    assert abs(step[key][2] - ground) * scale < 0.01, (
+                        "%s: footprint %d's %s is %.3f m above the ground" % (
+                            name, k, key, (step[key][2] - ground) * scale))
+            continue
         for k, step in enumerate(plan["footsteps"]):
             rise = plan["requested_segments"][step["segment"]]["rise_m"]
             for key in ("position", "toe_position"):
@@ -114,11 +126,35 @@ def measure_baked_smoothness(blend, rig_name="walker", path_name="path"):
     for column, (foot, joint) in enumerate(keys):
         joints[foot][joint] = local[:, column]
         world_joints[foot][joint] = world[:, column]
-    metrics = walk_checks.measure(joints, result, scale=bake["scale"])
+    # A walk on a ground from the scene is measured on that ground (the path's height is not it).
+    ground = _baked_ground(rig)
+    if ground is None:
+        metrics = walk_checks.measure(joints, result, scale=bake["scale"])
+    else:
+        surface = path_walk.ground_surface(ground)
+        metrics = walk_checks.measure(joints, result, scale=bake["scale"],
+                                      ground_height=lambda r, p: path_walk.ground_height(r, p, surface))
+        metrics["terrain"] = walk_checks.measure_terrain(joints, result, ground, scale=bake["scale"])
     render = bpy.context.scene.render
     smoothness = walk_checks.measure_smoothness(world[:, len(keys):], render.fps / render.fps_base,
                                                 skeleton.roles, result, reference=_mocap_reference())
     return metrics, result, world_joints, bake, smoothness
+
+
+def _ground_options(entry):
+    # The terrain scene's one flat segment knows nothing of its blocks and stairs: its segments come
+    # from the ground, as the panel's Segments from Ground fills them.
+    if not entry.get("terrain_collection"):
+        return ()
+    return ("--ground", entry["terrain_collection"], "--segments-from-ground")
+
+
+def _baked_ground(rig):
+    """The Path Walk panel's Ground of the open scene in the rig's armature space, or None."""
+    collection = bpy.context.scene.walktune_path_walk.ground_collection
+    if collection is None:
+        return None
+    return ground_collection.armature_ground(collection, bpy.context.evaluated_depsgraph_get(), rig)
 
 
 _reference = {}
@@ -259,9 +295,19 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
     folder, manifest = scenes
     entry = manifest[name]
     baked = tmp_path / (name + "_baked.blend")
-    _bake(folder / entry["blend"], entry["rig"], entry["path"], baked)
+    ground = _ground_options(entry)
+    _bake(folder / entry["blend"], entry["rig"], entry["path"], baked, *ground)
     metrics, result, joints, bake, smoothness = measure_baked_smoothness(baked, entry["rig"], entry["path"])
     _assert_accepted(name, metrics, result)
+    if ground:
+        terrain = metrics["terrain"]
+        print("%s: sole gap %.2f mm, penetration %.2f mm, smallest swing margin %.1f mm (margin %.1f mm) over %d "
+              "swings, %d segments from the ground" % (
+                  name, 1000 * terrain["sole_gap_m"], 1000 * terrain["penetration_m"],
+                  1000 * min(sw["over_m"] for sw in terrain["swings"]), 1000 * terrain["margin_m"],
+                  len(terrain["swings"]), len(result["segments"])))
+        assert walk_checks.terrain_failures(terrain) == []
+        assert len(result["segments"]) > 1
     _assert_smoothness_consistent(name, smoothness, result, bake)
     _assert_over_obstacles(entry["obstacles"] + _fixed_geometry(entry), joints, metrics)
     _print_keep_out(name, entry, joints, metrics)
@@ -388,10 +434,12 @@ def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name,
     blend = tmp_path / ("%s_%s.blend" % (name, kind))
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     baked = tmp_path / ("%s_%s_baked.blend" % (name, kind))
-    _bake(blend, rig_name, manifest[name]["path"], baked)
+    _bake(blend, rig_name, manifest[name]["path"], baked, *_ground_options(manifest[name]))
     metrics, result, joints, bake, smoothness = measure_baked_smoothness(baked, rig_name, manifest[name]["path"])
     label = "%s on the %s" % (name, kind.replace("_", " "))
     _assert_accepted(label, metrics, result)
+    if "terrain" in metrics:
+        assert walk_checks.terrain_failures(metrics["terrain"]) == [], label
     _assert_smoothness_consistent(label, smoothness, result, bake)
     _assert_over_obstacles(_fixed_geometry(manifest[name]), joints, metrics)
     _print_keep_out(label, manifest[name], joints, metrics)

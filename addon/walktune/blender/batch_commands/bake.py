@@ -1,11 +1,12 @@
 """``bake --rig OBJECT --path CURVE [--segments SEG.json] [--library LIB.json] [--ground COLLECTION]
-[--max-turn-deg D] [--start/--end standing|mid-stride] [--hold-start N] [--hold-end N]``: walks the rig
+[--segments-from-ground] [--max-turn-deg D] [--start/--end standing|mid-stride] [--hold-start N] [--hold-end N]``: walks the rig
 along the path curve with walktune.walk_bake (the Path Walk panel's Bake), printing progress; may save.
 
 Without --segments the segments stored on the curve are used; with it, the file's segments replace
 the curve's, so the saved scene shows (and re-bakes) what was baked. Without --library the shipped
 default library is used. --ground sets the Path Walk panel's Ground collection (kept in the saved
-scene): the walk steps on its meshes.
+scene): the walk steps on its meshes. --segments-from-ground then fills the curve's segments from that
+ground, as the panel's Segments from Ground does.
 """
 
 import os
@@ -30,6 +31,9 @@ def add_arguments(parser):
                         help="clamp infeasible steps (with a warning) instead of failing on them")
     parser.add_argument("--ground", metavar="COLLECTION",
                         help="collection whose meshes the walk steps on (default: the Path Walk panel's Ground)")
+    parser.add_argument("--segments-from-ground", action="store_true",
+                        help="fill the curve's segments from the Ground collection before baking "
+                             "(the panel's Segments from Ground)")
     parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
                         help="largest change of foot heading from one footprint to the next, degrees "
                              "(10-90, default 40)")
@@ -57,6 +61,9 @@ def check_arguments(args):
                             % (lo, hi, args.max_turn_deg))
     if args.segments is not None:
         args.segments_list = _read_segments(args.segments, ArgumentError)
+    if args.segments is not None and args.segments_from_ground:
+        raise ArgumentError("walktune batch bake: --segments and --segments-from-ground both set the segments; "
+                            "give one")
     if args.library is not None:
         from ...io.json_util import FormatError
         from ...io.library_file import load_library
@@ -128,6 +135,19 @@ def run(args):
         print("walktune bake: %d segments from %s stored on %s" % (len(path.walktune_segments), args.segments,
                                                                    path.name), flush=True)
     settings.rig, settings.path = rig, path
+    if args.segments_from_ground:
+        if settings.ground_collection is None:
+            print("walktune bake: --segments-from-ground: no ground collection (give --ground COLLECTION or set "
+                  "the Path Walk panel's Ground)", file=sys.stderr, flush=True)
+            return 2
+        try:
+            bpy.ops.walktune.walk_segments_from_ground()
+        except RuntimeError as exc:
+            print("walktune bake: %s" % operator_message(exc, "segments from the ground failed"), file=sys.stderr,
+                  flush=True)
+            return 1
+        print("walktune bake: %d segments from the ground of collection %s stored on %s" % (
+            len(path.walktune_segments), settings.ground_collection.name, path.name), flush=True)
     settings.frame_start = args.frame_start
     settings.push_to_nla = args.push_to_nla
     settings.clamp = args.clamp
