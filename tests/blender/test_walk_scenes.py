@@ -264,15 +264,16 @@ def _assert_over_obstacles(obstacles, joints, metrics):
             foot, joint, depth, box)
 
 
-def _print_keep_out(name, entry, joints, metrics):
-    # The U-turn's post: today's planner turns in one or two steps and can swing a foot through it,
-    # so this is printed, not asserted.
+def _assert_keep_out(name, entry, joints, metrics):
+    # The U-turn's post: a walk that took the turn in one or two steps swung a foot through it; turning
+    # a step at a time keeps every foot out.
     if not entry.get("keep_out"):
         return
     into = [(box, foot, joint, depth) for box, foot, joint, depth in _depths_into(entry["keep_out"], joints, metrics)
             if depth > walk_checks.TOLERANCES["penetration_m"]]
     print("%s keep-out: %s" % (name, "; ".join("%s %s %.3f m into %s" % (foot, joint, depth, box)
                                                for box, foot, joint, depth in into) or "no foot goes in"))
+    assert into == [], name
 
 
 def _assert_standing_ends(rig_name, path_name):
@@ -310,7 +311,7 @@ def test_sample_scene_bakes_headless_within_the_acceptance_limits(scenes, name, 
         assert len(result["segments"]) > 1
     _assert_smoothness_consistent(name, smoothness, result, bake)
     _assert_over_obstacles(entry["obstacles"] + _fixed_geometry(entry), joints, metrics)
-    _print_keep_out(name, entry, joints, metrics)
+    _assert_keep_out(name, entry, joints, metrics)
     _assert_standing_ends(entry["rig"], entry["path"])
     # Each swing is held to at least its own segment's step height (the larger one where it crosses
     # into a segment that asks for more).
@@ -442,4 +443,6 @@ def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name,
         assert walk_checks.terrain_failures(metrics["terrain"]) == [], label
     _assert_smoothness_consistent(label, smoothness, result, bake)
     _assert_over_obstacles(_fixed_geometry(manifest[name]), joints, metrics)
-    _print_keep_out(label, manifest[name], joints, metrics)
+    _assert_keep_out(label, manifest[name], joints, metrics)
+    _assert_standing_ends(rig_name, manifest[name]["path"])
+    _assert_footprints_turn_within_the_limit(label, result)
