@@ -229,7 +229,11 @@ def draw_path_walk(layout, context):
             layout.label(text="Add a segment (+)", icon='INFO')
         _draw_active_segment(layout, path)
         col = layout.column(align=True)
-        col.prop(settings, "ground_collection", icon='OUTLINER_COLLECTION')
+        # Its own label: beside the field, as the rig's and the path's, "Ground" is cut at the
+        # sidebar's default width.
+        row = col.row(align=True)
+        row.label(text="Ground:")
+        row.prop(settings, "ground_collection", text="")
         row = col.row(align=True)
         row.enabled = settings.ground_collection is not None
         row.operator(walk_ops.WALKTUNE_OT_walk_segments_from_ground.bl_idname, icon='MESH_DATA')
