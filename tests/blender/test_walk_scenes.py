@@ -414,11 +414,14 @@ def test_a_cmu_subject_outside_the_library_walks_the_stones(scenes, tmp_path):
 # are their own, so the obstacle and the stones placed for the walker's are not checked against them.
 BVH_SCENES = tuple(name for name in SCENES if name != "curved_path")
 RIGIFY_KINDS = ("rigify_metarig", "rigify_generated")
+# Every scene on the three kinds of rig: the scenes' own walker (a BVH import, or the curved path's
+# metarig) walks them in test_sample_scene_bakes_headless_within_the_acceptance_limits; here the others.
+OTHER_RIGS = [(name, kind) for name in BVH_SCENES for kind in RIGIFY_KINDS] + [
+    ("curved_path", "bvh_import"), ("curved_path", "rigify_generated")]
 
 
-@pytest.mark.parametrize("kind", RIGIFY_KINDS)
-@pytest.mark.parametrize("name", BVH_SCENES)
-def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name, kind, tmp_path):
+@pytest.mark.parametrize("name,kind", OTHER_RIGS)
+def test_another_kind_of_rig_walks_the_scene_within_the_acceptance_limits(scenes, name, kind, tmp_path):
     import rigify_fixture
 
     folder, manifest = scenes
@@ -429,6 +432,11 @@ def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name,
         bpy.ops.preferences.addon_enable(module="rigify")
         bpy.ops.object.armature_human_metarig_add()
         rig = bpy.context.active_object
+    elif kind == "bvh_import":
+        scene = bpy.context.scene
+        rate = scene.render.fps, scene.render.fps_base
+        rig = support.walktune_import(os.path.join(FIXTURES, "cmu_like.bvh"))
+        scene.render.fps, scene.render.fps_base = rate  # The import sets the clip's rate; bake at 30 fps.
     else:
         rig, _metarig = rigify_fixture.generated_rig(tmp_path.parent)
     rig_name = rig.name
