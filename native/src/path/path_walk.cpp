@@ -248,7 +248,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
   const double chord_heading = length > 1e-9 ? HeadingOf(chord) : e.ha;
   e.outward = LeftOf(chord_heading) * (side == 0 ? 1.0 : -1.0);
 
-  std::array<double, kEnvelopeSamples + 1> ground{};
+  std::array<double, kEnvelopeSamples + 1> ground{}, under{};
   e.top = std::max(e.za, e.zb);
   const double reach_top = e.top + reach;  // Higher geometry is overhead.
   for (int i = 0; i <= kEnvelopeSamples; ++i) {
@@ -263,6 +263,7 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
       g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top));
     }
     ground[size_t(i)] = g;
+    under[size_t(i)] = GroundHeightAt(path, plan.segments, surface, centre, reach_top);
     e.top = std::max(e.top, g);
   }
   if (surface != nullptr) {
@@ -281,7 +282,18 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     // Near its ends the swing foot stands over its own footprint: on a ground from the scene, over
     // that footprint's height (a straight line from one to the other would dip into the landing tread).
     const double ends = surface == nullptr ? e.za + p * (e.zb - e.za) : (p < 0.5 ? e.za : e.zb);
-    e.ankle_min[size_t(i)] = foot.ankle_height + w * need + (1.0 - w) * ends;
+    double floor = w * need + (1.0 - w) * ends;
+    if (surface != nullptr) {
+      // That footprint's height is only the ground near it when the swing does not pass over a step
+      // there: a swing down two treads whose landing slid just past a nosing still has the higher tread
+      // under its ankle. The ground under the ankle itself is never given up; over each sample's
+      // neighbours, so the interpolation between samples cannot cut a nosing (the ends are the
+      // footprints' own points, on their level).
+      double below = under[size_t(i)];
+      if (i > 0 && i < kEnvelopeSamples) below = std::max({below, under[size_t(i - 1)], under[size_t(i + 1)]});
+      floor = std::max(floor, below);
+    }
+    e.ankle_min[size_t(i)] = foot.ankle_height + floor;
   }
   return e;
 }

@@ -153,6 +153,56 @@ TEST(PathWalkGround, ClimbsAStaircaseTheSegmentsDoNotKnow) {
   }
 }
 
+// Blocks, three steps up to a landing and two down, all on a floor, none known to the one flat
+// segment (the terrain sample scene's ground). Its 0.65 m steps take two treads in one swing, and a
+// landing slides just past a nosing: the swing must still keep its ankle over the tread above until
+// it has passed it (the end of the swing is over its footprint only where nothing higher lies there).
+TEST(PathWalkGround, ASwingDownTwoTreadsKeepsItsAnkleOutOfTheTreadAbove) {
+  MeshBuilder m;
+  m.Quad({-1.5, -1.5, 0}, {1.5, -1.5, 0}, {1.5, 10.5, 0}, {-1.5, 10.5, 0});
+  auto block = [&](double x0, double y0, double x1, double y1, double z) {
+    m.Quad({x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z});
+    m.Quad({x0, y0, 0}, {x1, y0, 0}, {x1, y0, z}, {x0, y0, z});
+    m.Quad({x0, y1, 0}, {x1, y1, 0}, {x1, y1, z}, {x0, y1, z});
+  };
+  block(-0.5, 1.4, 0.4, 2.0, 0.04);
+  block(-0.3, 2.0, 0.6, 2.5, 0.08);
+  block(-0.6, 2.5, 0.2, 3.3, 0.03);
+  block(-0.4, 3.3, 0.5, 3.8, 0.06);
+  double y = 5.2;
+  for (double z : {0.12, 0.24, 0.36}) block(-0.6, y, 0.6, y + 0.32, z), y += 0.32;
+  block(-0.6, y, 0.6, y + 1.0, 0.36), y += 1.0;
+  for (double z : {0.24, 0.12}) block(-0.6, y, 0.6, y + 0.32, z), y += 0.32;
+  const GroundSurface terrain = GroundSurface::FromMesh(m.v, m.t, "terrain");
+  const PathPolyline path = PathPolyline::Build({{0, 0, 0}, {0, 9, 0}});
+  for (const std::string& skeleton : FixtureSkeletonNames()) {
+    SCOPED_TRACE(skeleton);
+    const Walked w = WalkOn(skeleton, path, {{0, 0.65, 0.12, 0}}, &terrain);
+    const int joints[2][2] = {{w.loaded.roles.side[0].ankle, w.loaded.roles.side[1].ankle},
+                              {w.loaded.roles.side[0].toe, w.loaded.roles.side[1].toe}};
+    const double heights[2][2] = {{w.walk.ankle_height_m[0], w.walk.ankle_height_m[1]},
+                                  {w.walk.toe_height_m[0], w.walk.toe_height_m[1]}};
+    double worst = -1.0;
+    int worst_frame = -1;
+    for (int f = 0; f < w.walk.motion.frame_count; ++f)
+      for (int j = 0; j < 2; ++j)
+        for (int s = 0; s < 2; ++s) {
+          const Eigen::Vector3d p = w.at(f, joints[j][s]);
+          const double depth =
+              GroundHeightAt(path, w.walk.plan.segments, &terrain, p.head<2>(), p.z() + 0.5) + heights[j][s] - p.z();
+          if (depth > worst) worst = depth, worst_frame = f;
+        }
+    EXPECT_LT(worst, 1e-6) << "a joint " << worst * 1000.0 << " mm through the ground at frame " << worst_frame;
+    // Stance feet stay exactly on their footprints.
+    for (const PathWalkFootprint& fp : w.walk.footprints) {
+      const int s = fp.footprint.foot;
+      const Eigen::Vector3d planted = fp.footprint.position + Eigen::Vector3d(0, 0, w.walk.ankle_height_m[s]);
+      for (int f = fp.ankle_planted.first; f <= fp.ankle_planted.last; ++f)
+        ASSERT_LT((w.at(f, joints[0][s]) - planted).norm(), 1e-6);
+    }
+  }
+}
+
 TEST(PathWalkGround, ACeilingOverTheStairsIsOverheadNotGround) {
   MeshBuilder m;
   m.Quad({-2, -2, 0}, {2, -2, 0}, {2, 7, 0}, {-2, 7, 0});
