@@ -446,3 +446,29 @@ def test_a_rigify_rig_walks_the_scene_within_the_acceptance_limits(scenes, name,
     _assert_keep_out(label, manifest[name], joints, metrics)
     _assert_standing_ends(rig_name, manifest[name]["path"])
     _assert_footprints_turn_within_the_limit(label, result)
+
+
+@pytest.mark.parametrize("kind", ("walker", "rigify_metarig"))
+def test_the_terrain_walked_on_its_ground_with_the_flat_segment_stays_out_of_it(scenes, kind, tmp_path):
+    # Without Segments from Ground the one flat segment's 0.65 m steps take two stair treads in a
+    # swing and land just past a nosing; the ground still decides where the feet go.
+    folder, manifest = scenes
+    entry = manifest["terrain"]
+    bpy.ops.wm.open_mainfile(filepath=str(folder / entry["blend"]))
+    rig_name = entry["rig"]
+    if kind == "rigify_metarig":
+        bpy.ops.preferences.addon_enable(module="rigify")
+        bpy.ops.object.armature_human_metarig_add()
+        rig_name = bpy.context.active_object.name
+    blend = tmp_path / ("terrain_%s.blend" % kind)
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
+    baked = tmp_path / ("terrain_%s_flat_baked.blend" % kind)
+    _bake(blend, rig_name, entry["path"], baked, "--ground", entry["terrain_collection"])
+    metrics, result, _, _, _ = measure_baked_smoothness(baked, rig_name, entry["path"])
+    label = "terrain with its flat segment on the %s" % kind.replace("_", " ")
+    assert len(result["segments"]) == 1, label
+    print("%s: penetration %.1f mm (%s), sole gap %.2f mm" % (
+        label, 1000 * metrics["terrain"]["penetration_m"], metrics["terrain"]["penetration_worst"],
+        1000 * metrics["terrain"]["sole_gap_m"]))
+    _assert_accepted(label, metrics, result)
+    assert walk_checks.terrain_failures(metrics["terrain"]) == [], label
