@@ -36,6 +36,12 @@ constexpr double kToeFloorSoftness = 0.025;
 // Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
 // lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
 constexpr double kToeFloorSoftLift = 0.1;
+// Half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope, in leg
+// lengths (about 4 cm), widening from none over the same lift as the toe floor's.
+constexpr double kSwingFloorSoftness = 0.05;
+// Width of the smooth minimum that lowers the pelvis to keep the feet in reach, in leg lengths (the
+// procedure's own is procedure_internal::kReachSoftness).
+constexpr double kPathReachSoftness = 0.08;
 
 // Vertical distance from a joint to the ground under it when the foot stands on ground pitched by
 // `pitch` (the joint is `height` above the sole, square to it).
@@ -574,9 +580,16 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
           end_height = (1.0 - progress) * OverPitched(g.ankle_height, e.pa) +
                        progress * OverPitched(g.ankle_height, e.pb);
         }
-        const double nominal = end_height + (1.0 - lift) * (e.za + progress * (e.zb - e.za)) +
+        // The ground under the height curve goes from one footprint's height to the other's with zero
+        // vertical speed at both ends: a foot stepping down (or up) does not start falling (rising)
+        // at lift-off, nor land still moving by the rise.
+        const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(progress) * (e.zb - e.za)) +
                                lift * (e.top + e.height);
-        ankle = Eigen::Vector3d(xy.x(), xy.y(), std::max(nominal, e.Min(progress)));
+        // The clearance envelope is a floor under the swing's own height curve: where one takes over
+        // from the other the ankle's vertical speed would change in one frame, so the maximum is a
+        // smooth one, exact at lift-off and landing and never below either.
+        const double width = kSwingFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
+        ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(progress), width));
         heading = e.ha + progress * e.dh;
         stands_z = std::max(e.za, e.zb);
         std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
@@ -661,7 +674,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     Eigen::Vector3d pelvis(middle.x(), middle.y(),
                            ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +
                                centre[kChPelvisHeight] * leg);
-    procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis);
+    // A path walk stretches its legs more than the gait's own steps (up stairs, over stepping stones,
+    // long steps at a corner's exit): its reach limit is softer, so the pelvis lowers earlier and the
+    // knee does not snap straight and back where a leg nears full reach.
+    procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis, kPathReachSoftness);
     f.pelvis = pelvis;
     f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
     if (weight < 1.0)

@@ -53,9 +53,10 @@ struct FrameTargets {
 };
 
 // Lowers `pelvis.z()` smoothly where a planned ankle would be out of reach of its hip. Symmetric in the
-// two legs, so a mirrored frame half a cycle later gets the same height.
+// two legs, so a mirrored frame half a cycle later gets the same height. `softness` is the smooth
+// minimum's width in leg lengths.
 void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
-                      Eigen::Vector3d* pelvis);
+                      Eigen::Vector3d* pelvis, double softness = kReachSoftness);
 
 // Arm targets of side s (0 left, 1 right) at that side's own phase (the left curves, mirrored).
 void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f);

@@ -141,7 +141,7 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
 namespace procedure_internal {
 
 void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
-                      Eigen::Vector3d* pelvis) {
+                      Eigen::Vector3d* pelvis, double softness) {
   const Eigen::Vector3d pelvis_rest = rig.faced_rest_positions[size_t(rig.roles.pelvis)];
   double z_limit[2];
   for (int s = 0; s < 2; ++s) {
@@ -154,7 +154,7 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
     const double rise = horizontal2 < reach * reach ? std::sqrt(reach * reach - horizontal2) : 0.0;
     z_limit[s] = ankle[s].z() + rise - hip_offset.z();
   }
-  const double k = kReachSoftness * rig.leg_length_m;
+  const double k = softness * rig.leg_length_m;
   pelvis->z() = SoftMin(pelvis->z(), SoftMin(z_limit[0], z_limit[1], k), k);
 }
 
