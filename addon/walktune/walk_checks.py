@@ -45,6 +45,23 @@ class WalkCheckError(ValueError):
     """The joint tracks or the walk result do not fit together; the message names the field."""
 
 
+def _scale(scale):
+    if isinstance(scale, bool) or not isinstance(scale, (int, float, np.floating)) or not np.isfinite(scale) \
+            or scale <= 0:
+        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    return float(scale)
+
+
+def _frame_count(result):
+    """result['frame_count'] of a walk result, validated; the result itself must be a dict."""
+    if not isinstance(result, dict):
+        raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
+    frame_count = result.get("frame_count")
+    if isinstance(frame_count, bool) or not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
+        raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
+    return int(frame_count)
+
+
 def _tracks(joints, frame_count):
     """The (F, 3) float arrays of joints[foot][joint], validated."""
     if not isinstance(joints, dict):
@@ -169,14 +186,8 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
     ground_height: f(result, xyz) -> ground z under xyz; defaults to walktune.path_walk.ground_height.
     Returns a dict of maxima, each with where it happened, plus the per-swing clearances.
     """
-    if not isinstance(result, dict):
-        raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
-    frame_count = result.get("frame_count")
-    if not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
-        raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
-    frame_count = int(frame_count)
-    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
-        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    frame_count = _frame_count(result)
+    scale = _scale(scale)
     if ground_height is None:
         from .path_walk import ground_height
     tracks = _tracks(joints, frame_count)
@@ -394,12 +405,6 @@ def peak_accelerations(positions, fps, roles, scale=1.0):
     return out
 
 
-def _scale(scale):
-    if isinstance(scale, bool) or not isinstance(scale, (int, float, np.floating)) or not np.isfinite(scale) \
-            or scale <= 0:
-        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
-    return float(scale)
-
 
 def velocity_jumps(positions, fps):
     """(F, J) velocity jumps (m/s) at each frame of `positions` (F, J, 3, metres), the walk held still
@@ -576,10 +581,7 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
     if result is not None:
         if not isinstance(result, dict):
             raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
-        frame_count = result.get("frame_count")
-        if isinstance(frame_count, bool) or not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
-            raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
-        frame_count = int(frame_count)
+        frame_count = _frame_count(result)
     p = _positions(positions, frame_count) * _scale(scale)
     joints = role_joints(roles, p.shape[1])
     peaks = peak_accelerations(p, fps, roles)
@@ -685,8 +687,7 @@ def measure_ends(positions, result, pelvis, ankles, planted_heights=None, scale=
     if not np.isfinite(p).all():
         raise WalkCheckError("positions: every coordinate must be finite")
     frames, joint_count = p.shape[0], p.shape[1]
-    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
-        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    scale = _scale(scale)
     fps = result.get("fps")
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and fps > 0):
         raise WalkCheckError("result['fps']: expected a positive number, got %r" % (fps,))
@@ -964,14 +965,8 @@ def measure_terrain(joints, result, ground, planted_heights=None, scale=1.0, mar
       surface under the sole swept from the footprint it leaves to the one it lands on, against the
       margin.
     """
-    if not isinstance(result, dict):
-        raise WalkCheckError("result: expected the dict walktune.path_walk.walk returns")
-    frame_count = result.get("frame_count")
-    if not isinstance(frame_count, (int, np.integer)) or frame_count < 1:
-        raise WalkCheckError("result['frame_count']: expected a positive integer, got %r" % (frame_count,))
-    frame_count = int(frame_count)
-    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
-        raise WalkCheckError("scale: expected a positive number, got %r" % (scale,))
+    frame_count = _frame_count(result)
+    scale = _scale(scale)
     if margin_m is None:
         margin_m = (result.get("ground_surface") or {}).get("clearance_margin_m")
     if not (isinstance(margin_m, (int, float)) and np.isfinite(margin_m) and margin_m >= 0):

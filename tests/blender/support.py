@@ -109,6 +109,25 @@ def world_heads(objects, frames, bone_names):
     return out
 
 
+def baked_ends(rig, path):
+    """walk_checks.measure_ends of the walk baked onto `rig` along `path` (the plan and the bake record
+    they store), on every evaluated bone head in the rig's armature space; also the plan and the world
+    heads (frames, bones, 3)."""
+    from walktune import walk_checks
+    from walktune.blender import rig_skeleton, walk_props
+
+    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
+    assert result is not None and bake is not None and result["frame_count"] == bake["frame_count"]
+    skeleton = rig_skeleton.rig_clip(rig)
+    frames = [bake["frame_start"] + f for f in range(bake["frame_count"])]
+    world = world_heads([rig], frames, skeleton.bone_names)[rig.name]
+    inverse = np.array(rig.matrix_world.inverted())
+    local = world @ inverse[:3, :3].T + inverse[:3, 3]
+    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
+    metrics = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
+    return metrics, result, world
+
+
 def armature(name, bones):
     """An armature object linked to the scene from (name, head, tail, parent name) tuples, in Object Mode."""
     data = bpy.data.armatures.new(name)

@@ -66,16 +66,7 @@ def _bake(rig, start="STANDING", end="STANDING", hold_start=0, hold_end=0):
     settings.start_mode, settings.end_mode = start, end
     settings.hold_start, settings.hold_end = hold_start, hold_end
     assert bpy.ops.walktune.walk_bake() == {'FINISHED'}
-    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
-    assert result["frame_count"] == bake["frame_count"]
-    skeleton = rig_skeleton.rig_clip(rig)
-    frames = [bake["frame_start"] + f for f in range(bake["frame_count"])]
-    world = support.world_heads([rig], frames, skeleton.bone_names)[rig.name]
-    inverse = np.array(rig.matrix_world.inverted())
-    local = world @ inverse[:3, :3].T + inverse[:3, 3]
-    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
-    metrics = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
-    return metrics, result, world
+    return support.baked_ends(rig, path)
 
 
 @pytest.mark.parametrize("make_rig", [lambda _: _bvh_rig(), lambda _: _metarig(), _rigify_generated],
@@ -120,8 +111,8 @@ def test_batch_bake_start_stop_options(tmp_path, capsys):
     from walktune.blender import batch_commands
 
     for argv, message in ((["--start", "run"], "argument --start: invalid choice: 'run'"),
-                          (["--hold-start", "-1"], "--hold-start must be a whole number of frames"),
-                          (["--hold-end", "2", "--end", "mid-stride"], "--hold-end holds the standing pose")):
+                          (["--hold-start", "-1"], "--hold-start: must be a whole number of frames"),
+                          (["--hold-end", "2", "--end", "mid-stride"], "--hold-end: holds the standing pose")):
         status = batch_commands.run(["bake", "--rig", "r", "--path", "p", *argv])
         err = capsys.readouterr().err.strip().splitlines()
         assert status == 2 and err and message in err[-1] and err[-1].startswith("walktune batch"), (argv, err)

@@ -278,15 +278,7 @@ def _assert_keep_out(name, entry, joints, metrics):
 
 def _assert_standing_ends(rig_name, path_name):
     # The open baked scene starts and stops standing: measure_ends on every evaluated bone head.
-    rig, path = bpy.data.objects[rig_name], bpy.data.objects[path_name]
-    result, bake = walk_props.stored_plan(path), walk_props.stored_bake(rig)
-    skeleton = rig_skeleton.rig_clip(rig)
-    frames = [bake["frame_start"] + f for f in range(result["frame_count"])]
-    world = support.world_heads([rig], frames, skeleton.bone_names)[rig.name]
-    inverse = np.array(rig.matrix_world.inverted())
-    local = world @ inverse[:3, :3].T + inverse[:3, 3]
-    ankles = {"L": skeleton.roles["left"]["ankle"], "R": skeleton.roles["right"]["ankle"]}
-    ends = walk_checks.measure_ends(local, result, skeleton.roles["pelvis"], ankles, scale=bake["scale"])
+    ends, _, _ = support.baked_ends(bpy.data.objects[rig_name], bpy.data.objects[path_name])
     problems = walk_checks.end_failures(ends)
     assert problems == [], "%s:\n  %s" % (path_name, "\n  ".join(problems))
 

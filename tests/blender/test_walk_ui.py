@@ -625,8 +625,8 @@ else:
             (["bake", "--rig", "r", "--path", "p", "--library", str(bad)], "--library"),
             (["bake", "--rig", "r", "--path", "p", "--save", str(tmp_path / "out.txt")], "must end in .blend"),
             (["bake", "--rig", "r", "--path", "p", "--max-turn-deg", "5"],
-             "--max-turn-deg must be a number of degrees in [10, 90] (got 5.0)"),
-            (["bake", "--rig", "r", "--path", "p", "--max-turn-deg", "nan"], "--max-turn-deg must be"),
+             "--max-turn-deg: must be a number of degrees in [10, 90] (got 5.0)"),
+            (["bake", "--rig", "r", "--path", "p", "--max-turn-deg", "nan"], "--max-turn-deg: must be"),
         ]
         for argv, message in cases:
             status, line = _batch_error(argv, capsys)

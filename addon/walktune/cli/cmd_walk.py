@@ -46,6 +46,16 @@ def register(subparsers):
     parser.add_argument("--clamp", action="store_true",
                         help="clamp infeasible segments (too long a step, too high a rise) with a warning "
                              "instead of failing")
+    add_walk_shape_options(parser)
+    parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default: auto)")
+    add_clip_options(parser)
+    parser.set_defaults(func=run)
+    return parser
+
+
+def add_walk_shape_options(parser):
+    """The options that shape a path walk, shared by `walktune walk` and `batch.py bake`: the turn
+    limit, how it starts and ends, and the standing holds."""
     parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
                         help="largest change of foot heading from one footprint to the next, degrees "
                              "(10-90, default 40)")
@@ -57,10 +67,20 @@ def register(subparsers):
                         help="frames of the standing pose before the walk (needs --start standing)")
     parser.add_argument("--hold-end", type=int, default=0, metavar="N",
                         help="frames of the standing pose after the walk (needs --end standing)")
-    parser.add_argument("--preset", default="auto", help="joint-name preset for the role mapping (default: auto)")
-    add_clip_options(parser)
-    parser.set_defaults(func=run)
-    return parser
+
+
+def walk_shape_problem(args):
+    """What is wrong with the add_walk_shape_options values of `args`, as "--option: why", or None."""
+    from .. import path_walk
+
+    lo, hi = path_walk.MAX_TURN_RANGE_DEG
+    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
+        return "--max-turn-deg: must be a number of degrees in [%g, %g] (got %r)" % (lo, hi, args.max_turn_deg)
+    for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
+        problem = path_walk.hold_problem(value, end, option.replace("hold-", ""))
+        if problem:
+            return "%s: %s" % (option, problem)
+    return None
 
 
 def _check_output(option, path):
@@ -105,15 +125,11 @@ def run(args):
 
     if not (math.isfinite(args.fps) and 0 < args.fps <= 1000):
         raise CliError("--fps: must be a number in (0, 1000] (got %r)" % args.fps)
-    lo, hi = path_walk.MAX_TURN_RANGE_DEG
-    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
-        raise CliError("--max-turn-deg: must be a number of degrees in [%g, %g] (got %r)" % (lo, hi, args.max_turn_deg))
+    problem = walk_shape_problem(args)
+    if problem:
+        raise CliError(problem)
     if not (math.isfinite(args.step_seconds) and args.step_seconds >= 0):
         raise CliError("--step-seconds: must be 0 (cadence model) or positive (got %r)" % args.step_seconds)
-    for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
-        problem = path_walk.hold_problem(value, end, option.replace("hold-", ""))
-        if problem:
-            raise CliError("%s: %s" % (option, problem))
     _check_output("-o", args.output)
     if args.footsteps_json:
         _check_output("--footsteps-json", args.footsteps_json)

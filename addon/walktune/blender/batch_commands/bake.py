@@ -34,31 +34,20 @@ def add_arguments(parser):
     parser.add_argument("--segments-from-ground", action="store_true",
                         help="fill the curve's segments from the Ground collection before baking "
                              "(the panel's Segments from Ground)")
-    parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
-                        help="largest change of foot heading from one footprint to the next, degrees "
-                             "(10-90, default 40)")
-    parser.add_argument("--start", choices=("standing", "mid-stride"), default="standing",
-                        help="standing: start with both feet side by side (default); mid-stride: already walking")
-    parser.add_argument("--end", choices=("standing", "mid-stride"), default="standing",
-                        help="standing: stop with both feet side by side (default); mid-stride: still walking")
-    parser.add_argument("--hold-start", type=int, default=0, metavar="N",
-                        help="frames of the standing pose before the walk (needs --start standing)")
-    parser.add_argument("--hold-end", type=int, default=0, metavar="N",
-                        help="frames of the standing pose after the walk (needs --end standing)")
+    from ...cli.cmd_walk import add_walk_shape_options
+
+    add_walk_shape_options(parser)
     parser.add_argument("--save", metavar="OUT.blend", help="save the scene to this .blend file afterwards")
 
 
 def check_arguments(args):
     from . import ArgumentError, check_save
 
-    import math
+    from ...cli.cmd_walk import walk_shape_problem
 
-    from ...path_walk import MAX_TURN_RANGE_DEG
-
-    lo, hi = MAX_TURN_RANGE_DEG
-    if not (math.isfinite(args.max_turn_deg) and lo <= args.max_turn_deg <= hi):
-        raise ArgumentError("walktune batch bake: --max-turn-deg must be a number of degrees in [%g, %g] (got %r)"
-                            % (lo, hi, args.max_turn_deg))
+    problem = walk_shape_problem(args)
+    if problem:
+        raise ArgumentError("walktune batch bake: %s" % problem)
     if args.segments is not None:
         args.segments_list = _read_segments(args.segments, ArgumentError)
     if args.segments is not None and args.segments_from_ground:
@@ -74,12 +63,6 @@ def check_arguments(args):
             load_library(args.library)
         except (FormatError, OSError) as exc:
             raise ArgumentError("walktune batch bake: --library: %s" % exc) from None
-    from ...path_walk import hold_problem
-
-    for option, value, end in (("--hold-start", args.hold_start, args.start), ("--hold-end", args.hold_end, args.end)):
-        problem = hold_problem(value, end, option.replace("hold-", ""))
-        if problem:
-            raise ArgumentError("walktune batch bake: %s %s" % (option, problem))
     check_save("bake", args.save)
 
 
