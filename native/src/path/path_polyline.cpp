@@ -57,12 +57,6 @@ PathPolyline::Sample PathPolyline::At(double s) const {
   return out;
 }
 
-double PathPolyline::SmoothHeading(double s, double half_window) const {
-  const Eigen::Vector2d d = (At(s + half_window).position - At(s - half_window).position).head<2>();
-  if (d.squaredNorm() < 1e-16) return At(s).heading_rad;
-  return HeadingOf(d);
-}
-
 double PathPolyline::Project(const Eigen::Vector2d& p) const {
   double best_s = 0.0, best_d2 = std::numeric_limits<double>::infinity();
   const size_t pieces = points_.size() - 1;

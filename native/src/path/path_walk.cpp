@@ -113,7 +113,7 @@ struct BodyProgress {
     const double s = std::clamp((time - t[a]) / h, 0.0, 1.0);
     const bool from_rest = rest_start && a == 0, to_rest = rest_end && b + 1 == t.size();
     const double span = arc[b] - arc[a];
-    if (from_rest && to_rest) return arc[a] + span * s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+    if (from_rest && to_rest) return arc[a] + span * EaseStep(s, true, true);
     // p(v) = c3 v^3 + c4 v^4 from the rest end: p(1) = span, p'(1) = the far end's speed.
     auto from_end = [&](double v, double far_speed) {
       const double c4 = far_speed - 3.0 * span, c3 = 4.0 * span - far_speed;
@@ -632,15 +632,12 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
       }
       f.ankle[s] = ankle;
-      if (weight < 1.0) {
-        for (int ch : kStandingArm) {
-          const double mean = CycleMean(curves, ch);
-          left[s][ch] = mean + weight * (curves.Left(ch, own) - mean);
-        }
-        procedure_internal::SetArmTargets(left[s], s, &f);
-      } else {
-        procedure_internal::SetArmTargets(curves, s, own, &f);
+      for (int ch : kStandingArm) {
+        const double value = curves.Left(ch, own);
+        const double mean = weight < 1.0 ? CycleMean(curves, ch) : 0.0;
+        left[s][ch] = weight < 1.0 ? mean + weight * (value - mean) : value;
       }
+      procedure_internal::SetArmTargets(left[s], s, &f);
 
       // Which joints sit exactly where this footprint planted them.
       const Eigen::Vector3d planted_ankle =
@@ -668,19 +665,15 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     const double heading = trajectory.Heading(along, 0.3 * leg);
     const Eigen::Quaterniond turn = AxisAngle(heading, Z);
     Eigen::Quaterniond yaw_rotation;
-    double lead = params[kPelvisLead];
-    if (weight < 1.0) {
-      for (int ch : kStandingCentre) {
-        const bool horizontal = ch == kChPelvisSurge || ch == kChPelvisSway;
-        const double rest = horizontal ? 0.0 : CycleMean(curves, ch);
-        centre[ch] = rest + weight * (curves.Value(ch, phase) - rest);
-      }
-      lead *= weight;
-      f.pelvis_delta = turn * procedure_internal::PelvisRotation(centre, &yaw_rotation);
-    } else {
-      for (int ch : kStandingCentre) centre[ch] = curves.Value(ch, phase);
-      f.pelvis_delta = turn * procedure_internal::PelvisRotation(curves, phase, &yaw_rotation);
+    // The full gait takes the channels as they are (weight 1 leaves them bit for bit).
+    for (int ch : kStandingCentre) {
+      const double value = curves.Value(ch, phase);
+      const bool horizontal = ch == kChPelvisSurge || ch == kChPelvisSway;
+      const double rest = weight < 1.0 && !horizontal ? CycleMean(curves, ch) : 0.0;
+      centre[ch] = weight < 1.0 ? rest + weight * (value - rest) : value;
     }
+    const double lead = weight < 1.0 ? params[kPelvisLead] * weight : params[kPelvisLead];
+    f.pelvis_delta = turn * procedure_internal::PelvisRotation(centre, &yaw_rotation);
     const Eigen::Vector2d middle = trajectory.At(along).position.head<2>() + LeftOf(heading) * (centre[kChPelvisSway] * leg) +
                                    DirectionOf(heading) * ((centre[kChPelvisSurge] + lead) * leg);
     Eigen::Vector3d pelvis(middle.x(), middle.y(),
@@ -692,10 +685,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis, kPathReachSoftness);
     f.pelvis = pelvis;
     f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
-    if (weight < 1.0)
-      procedure_internal::SetTrunkTargets(rig, centre, &f);
-    else
-      procedure_internal::SetTrunkTargets(rig, curves, phase, &f);
+    procedure_internal::SetTrunkTargets(rig, centre, &f);
     frame_targets[size_t(frame)] = f;
   }
   procedure_internal::PoseSink sink;

@@ -58,17 +58,13 @@ struct FrameTargets {
 void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta, const Eigen::Vector3d ankle[2],
                       Eigen::Vector3d* pelvis, double softness = kReachSoftness);
 
-// Arm targets of side s (0 left, 1 right) at that side's own phase (the left curves, mirrored).
-void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f);
-// The same from the left curves' values at that phase, left[channel].
+// Arm targets of side s (0 left, 1 right) from the left curves' values at that side's own phase,
+// left[channel] (ChannelCurves::Left; mirrored for the right side).
 void SetArmTargets(const double* left, int s, FrameTargets* f);
-// Pelvis rotation in the walking frame at cycle time `time`; *yaw_rotation gets its yaw part, which
-// the knee poles follow.
-Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation);
-// The same from the centre channels' values at that time, value[channel] (ChannelCurves::Value).
+// Pelvis rotation in the walking frame from the centre channels' values at a cycle time,
+// value[channel] (ChannelCurves::Value); *yaw_rotation gets its yaw part, which the knee poles follow.
 Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation);
-// Trunk targets (spine and neck shares of the chest and head rotations) at cycle time `time`.
-void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f);
+// Trunk targets (spine and neck shares of the chest and head rotations) from the same values.
 void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f);
 
 // Where EvaluateFrames writes local poses: Eigen arrays [frame * joint_count + joint], or (when those

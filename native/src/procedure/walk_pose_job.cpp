@@ -158,13 +158,6 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
   pelvis->z() = SoftMin(pelvis->z(), SoftMin(z_limit[0], z_limit[1], k), k);
 }
 
-void SetArmTargets(const ChannelCurves& c, int s, double phase, FrameTargets* f) {
-  double left[kChannelCount];
-  for (int ch : {kChClavicleSwing, kChShoulderSwing, kChShoulderAbduction, kChElbowFlex, kChWristFlex})
-    left[ch] = c.Left(ch, phase);
-  SetArmTargets(left, s, f);
-}
-
 void SetArmTargets(const double* left, int s, FrameTargets* f) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   const double sigma = s == 0 ? 1.0 : -1.0;
@@ -180,23 +173,11 @@ void SetArmTargets(const double* left, int s, FrameTargets* f) {
   for (int a = 0; a < 3; ++a) f->arm_dir[s][a] = AxisAngle(flex[a], X) * f->abducted_down[s];
 }
 
-Eigen::Quaterniond PelvisRotation(const ChannelCurves& c, double time, Eigen::Quaterniond* yaw_rotation) {
-  double value[kChannelCount];
-  for (int ch : {kChPelvisYaw, kChPelvisRoll, kChPelvisTilt}) value[ch] = c.Value(ch, time);
-  return PelvisRotation(value, yaw_rotation);
-}
-
 Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   // Computed once: the pelvis and the knee pole both turn by the yaw.
   *yaw_rotation = AxisAngle(-value[kChPelvisYaw] * kDeg, Z);
   return *yaw_rotation * AxisAngle(value[kChPelvisRoll] * kDeg, Y) * AxisAngle(-value[kChPelvisTilt] * kDeg, X);
-}
-
-void SetTrunkTargets(const WalkRig& rig, const ChannelCurves& c, double time, FrameTargets* f) {
-  double value[kChannelCount];
-  for (int ch : {kChSpineTwist, kChSpineSideBend, kChSpinePitch, kChHeadYaw, kChHeadPitch}) value[ch] = c.Value(ch, time);
-  SetTrunkTargets(rig, value, f);
 }
 
 void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f) {

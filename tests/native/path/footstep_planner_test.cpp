@@ -47,7 +47,6 @@ TEST(PathPolyline, ArcLengthHeadingAndProjection) {
   EXPECT_NEAR(p.At(-1.0).position.y(), -1.0, 1e-12);    // Extended before the start.
   EXPECT_NEAR(p.Project({0.3, 1.5}), 1.5, 1e-12);
   EXPECT_NEAR(p.Project({-1.0, 2.4}), 3.0, 1e-12);
-  EXPECT_NEAR(p.SmoothHeading(2.0, 0.5), M_PI / 4, 1e-12);  // Turns through the corner.
   EXPECT_THROW(PathPolyline::Build({{0, 0, 0}}), Error);
   EXPECT_THROW(PathPolyline::Build({{0, 0, 0}, {0, 0, 5}}), Error);  // No length in the ground plane.
   EXPECT_THROW(PathPolyline::Build({{0, 0, 0}, {0, NAN, 0}}), Error);

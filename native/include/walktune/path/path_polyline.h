@@ -36,9 +36,6 @@ class PathPolyline {
   // Point and tangent at arc length s. Beyond either end the path continues straight along its end
   // piece, so a footstep or a body position just before the start or after the end is defined.
   Sample At(double s) const;
-  // Heading averaged over [s - half_window, s + half_window] (the chord's direction), which turns
-  // smoothly through the polyline's corners instead of jumping at them.
-  double SmoothHeading(double s, double half_window) const;
   // Arc length of the point of the path nearest to `p` in the ground plane (the path extended at both
   // ends, so a point before the start gets a negative arc length).
   double Project(const Eigen::Vector2d& p) const;
