@@ -267,21 +267,22 @@ def measure(joints, result, planted_heights=None, scale=1.0, ground_height=None)
     }
 
 
+def worst_place(worst):
+    """Where a worst case (a metrics' ``*_worst`` dict) was found, as a failure line says it:
+    "footstep 3, foot L, joint toe, frame 41" (the keys it has, in that order)."""
+    return ", ".join("%s %s" % (key, worst[key]) for key in ("footstep", "foot", "joint", "frame") if key in worst)
+
+
 def failures(metrics, tolerances=None):
     """One readable line per acceptance limit that `metrics` (from measure) exceeds; empty when it passes."""
     limits = dict(TOLERANCES, **(tolerances or {}))
     out = []
-
-    def where(worst):
-        return ", ".join("%s %s" % (key, worst[key]) for key in ("footstep", "foot", "joint", "frame")
-                         if key in worst)
-
     if metrics["planted_distance_m"] > limits["planted_m"]:
         out.append("planted joint %.4f m from its footprint (limit %g; %s)"
-                   % (metrics["planted_distance_m"], limits["planted_m"], where(metrics["planted_worst"])))
+                   % (metrics["planted_distance_m"], limits["planted_m"], worst_place(metrics["planted_worst"])))
     if metrics["stance_slide_m"] > limits["slide_m"]:
         out.append("stance slide %.4f m (limit %g; %s)"
-                   % (metrics["stance_slide_m"], limits["slide_m"], where(metrics["slide_worst"])))
+                   % (metrics["stance_slide_m"], limits["slide_m"], worst_place(metrics["slide_worst"])))
     for swing in metrics["swings"]:
         if swing["requested_m"] - swing["achieved_m"] > limits["clearance_m"]:
             out.append("swing %d (%s, segment %s) clears %.4f m, the segment asks for %.4f m (limit %g)"
@@ -290,7 +291,7 @@ def failures(metrics, tolerances=None):
     if metrics["ground_penetration_m"] > limits["penetration_m"]:
         out.append("joint %.4f m through the ground (limit %g; %s)"
                    % (metrics["ground_penetration_m"], limits["penetration_m"],
-                      where(metrics["penetration_worst"])))
+                      worst_place(metrics["penetration_worst"])))
     return out
 
 
@@ -1044,18 +1045,13 @@ def terrain_failures(metrics, tolerances=None):
     """One readable line per terrain limit that `metrics` (from measure_terrain) exceeds; empty when it passes."""
     limits = dict(TERRAIN_TOLERANCES, **(tolerances or {}))
     out = []
-
-    def where(worst):
-        return ", ".join("%s %s" % (key, worst[key]) for key in ("footstep", "foot", "joint", "frame")
-                         if key in worst)
-
     if metrics["sole_worst"] is not None and abs(metrics["sole_gap_m"]) > limits["sole_m"]:
         out.append("planted sole %.4f m %s the ground (limit %g; %s)"
                    % (abs(metrics["sole_gap_m"]), "above" if metrics["sole_gap_m"] > 0 else "into",
-                      limits["sole_m"], where(metrics["sole_worst"])))
+                      limits["sole_m"], worst_place(metrics["sole_worst"])))
     if metrics["penetration_m"] > limits["penetration_m"]:
         out.append("joint %.4f m through the ground (limit %g; %s)"
-                   % (metrics["penetration_m"], limits["penetration_m"], where(metrics["penetration_worst"])))
+                   % (metrics["penetration_m"], limits["penetration_m"], worst_place(metrics["penetration_worst"])))
     for swing in metrics["swings"]:
         if metrics["margin_m"] - swing["over_m"] > limits["margin_shortfall_m"]:
             out.append("swing %d (%s, footsteps %d-%d) clears the ground under it by %.4f m, the margin is %.4f m "

@@ -100,6 +100,16 @@ def test_a_sliding_stance_foot_is_measured_and_named():
     assert "stance slide 0.0070 m" in line and "footstep 1" in line and "joint toe" in line
 
 
+def test_foot_and_terrain_failures_say_where_in_one_way():
+    worst = {"value": 0.02, "frame": 41, "joint": "toe", "footstep": 3, "foot": "L"}
+    assert walk_checks.worst_place(worst) == "footstep 3, foot L, joint toe, frame 41"
+    assert walk_checks.worst_place({"value": 0.02, "frame": 7}) == "frame 7"
+    metrics = {"sole_worst": worst, "sole_gap_m": -0.02, "penetration_m": 0.03, "penetration_worst": worst,
+               "margin_m": 0.05, "swings": []}
+    lines = walk_checks.terrain_failures(metrics)
+    assert len(lines) == 2 and all(line.endswith("; footstep 3, foot L, joint toe, frame 41)") for line in lines)
+
+
 def test_a_footprint_off_by_more_than_a_centimetre_fails_even_without_sliding():
     result, tracks = synthetic_walk()
     first, last = result["footsteps"][2]["ankle_planted"]
