@@ -434,7 +434,9 @@ def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Opt
               max_turn_deg: float = 40.0, source: str = "path", start: str = "standing", end: str = "standing",
               hold_start: int = 0, hold_end: int = 0, ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
     """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ...; hold_start and
-    hold_end frames of the standing pose before and after the walk."""
+    hold_end frames of the standing pose before and after the walk. Each step has library_side (inside,
+    longer, higher, shorter, lower: where it lies against the library's walks), outside_library and
+    shortened (shorter than its segments' full steps: into or out of standing, or turning)."""
 
 
 # --- Blender pose-bone bases ----------------------------------------------------------------------

@@ -393,7 +393,9 @@ void BindPath(py::module_& m) {
           e["step_height_m"] = s.step_height_m;
           e["rise_m"] = s.rise_m;
           e["seconds"] = s.seconds;
-          e["outside_library"] = s.outside_library;
+          e["outside_library"] = s.outside_library();
+          e["library_side"] = LibrarySideName(s.library_side);
+          e["shortened"] = s.shortened;
           steps.append(e);
         }
         d["footsteps"] = footsteps;

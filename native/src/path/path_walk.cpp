@@ -305,10 +305,11 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
 }
 
 // Library (or default) parameters for a step of that length and height (metres), with the step's own
-// length and height written in, in leg lengths and within the parameters' bounds. A length or height
-// that is not a number (which the planner reports) asks for a plain walk.
+// length and height written in, in leg lengths and within the parameters' bounds, and where the step
+// lies against the library's walks (side, optional). A length or height that is not a number (which
+// the planner reports) asks for a plain walk.
 std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m, double height_m, double leg,
-                               bool* outside) {
+                               LibrarySide* side) {
   double length_rel = std::clamp(length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
   double height_rel = std::clamp(height_m / leg, Param(kStepHeight).lower, Param(kStepHeight).upper);
   if (!std::isfinite(length_rel) || !std::isfinite(height_rel)) {
@@ -316,7 +317,7 @@ std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m,
     height_rel = 0.1;
   }
   std::vector<double> v = DefaultParams();
-  *outside = false;
+  if (side != nullptr) *side = LibrarySide::kInside;
   if (library != nullptr) {
     LibraryQueryResult result;
     LibraryQueryJob job;
@@ -327,7 +328,15 @@ std::vector<double> StepParams(const GaitLibraryIndex* library, double length_m,
     job.values_size = kParamCount;
     job.result = &result;
     job.Run();
-    *outside = result.has(kQueryOutsideHull);
+    if (side != nullptr && result.has(kQueryOutsideHull)) {
+      const SiteNormalization& n = library->normalization();
+      const Eigen::Vector2d away =
+          n.Normalize(Eigen::Vector2d(length_rel, height_rel)) - n.Normalize(result.answered_at);
+      if (std::abs(away.x()) >= std::abs(away.y()))
+        *side = away.x() > 0.0 ? LibrarySide::kLonger : LibrarySide::kShorter;
+      else
+        *side = away.y() > 0.0 ? LibrarySide::kHigher : LibrarySide::kLower;
+    }
   }
   v[kStepLength] = length_rel;
   v[kStepHeight] = height_rel;
@@ -355,6 +364,17 @@ void Extend(FrameRange* r, int frame, char* closed) {
 
 }  // namespace
 
+const char* LibrarySideName(LibrarySide side) {
+  switch (side) {
+    case LibrarySide::kInside: return "inside";
+    case LibrarySide::kLonger: return "longer";
+    case LibrarySide::kHigher: return "higher";
+    case LibrarySide::kShorter: return "shorter";
+    case LibrarySide::kLower: return "lower";
+  }
+  return "?";
+}
+
 double StepSeconds(double leg_length_m, double step_height_m, double rise_m) {
   const double leg = std::max(leg_length_m, 1e-3);
   const double high = std::max(0.0, step_height_m / leg - 0.15);
@@ -380,9 +400,8 @@ FootstepPlan PlanPathFootsteps(const WalkRig& rig, const PathPolyline& path, con
   request.sole[0] = SoleOf(left);
   request.sole[1] = SoleOf(right);
   for (const StepSegment& s : segments) {
-    bool outside = false;
     // Only the width is needed here; out-of-range requests are reported by the planner itself.
-    const std::vector<double> p = StepParams(library, s.step_length_m, s.step_height_m, leg, &outside);
+    const std::vector<double> p = StepParams(library, s.step_length_m, s.step_height_m, leg, nullptr);
     request.segment_step_widths_m.push_back(p[kStepWidth] * leg);
   }
   return PlanFootsteps(path, request);
@@ -455,7 +474,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   const int step_count = M - 2;
   std::vector<std::vector<double>> step_params(size_t(std::max(step_count, 1)));
   std::vector<double> contact_time(static_cast<size_t>(M), 0.0);
-  int outside_count = 0;
+  int beyond_count = 0, full_count = 0, short_count = 0;
   for (int i = 1; i <= step_count; ++i) {
     PathWalkStep st;
     st.from_footprint = i;
@@ -467,16 +486,31 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
-    step_params[size_t(i - 1)] = StepParams(library, st.step_length_m, st.step_height_m, leg, &st.outside_library);
-    if (st.outside_library) ++outside_count;
+    step_params[size_t(i - 1)] = StepParams(library, st.step_length_m, st.step_height_m, leg, &st.library_side);
+    // The steps into and out of standing and the turning steps are shorter than their segments' full
+    // steps by design, so shorter than the library's walks is news only for a full step.
+    const double full = std::min(walk.plan.segments[size_t(F[size_t(behind)].segment)].step_length_m,
+                                 walk.plan.segments[size_t(F[size_t(i + 1)].segment)].step_length_m);
+    st.shortened = st.step_length_m < full - 1e-6 * leg;
+    if (st.library_side == LibrarySide::kLonger || st.library_side == LibrarySide::kHigher) ++beyond_count;
+    if (!st.shortened) {
+      ++full_count;
+      if (st.library_side == LibrarySide::kShorter) ++short_count;
+    }
     contact_time[size_t(i + 1)] = contact_time[size_t(i)] + st.seconds;
     walk.steps.push_back(st);
   }
   if (step_count < 1) throw Error(options.source + ": the path holds a single footprint; make it longer");
   contact_time[0] = -walk.steps.front().seconds;
-  if (outside_count > 0)
-    walk.warnings.push_back(std::to_string(outside_count) + " of " + std::to_string(step_count) +
+  // A step lower than the library's walks is not reported: its own height is written into its
+  // parameters, so the closest walk lends it no more than its style, and low steps over flat ground
+  // are the common case (the panel's default step height is below the default library's walks).
+  if (beyond_count > 0)
+    walk.warnings.push_back(std::to_string(beyond_count) + " of " + std::to_string(step_count) +
                             " steps are longer or higher than the gait library's walks; they use its closest walk");
+  if (short_count > 0)
+    walk.warnings.push_back(std::to_string(short_count) + " of " + std::to_string(full_count) +
+                            " full steps are shorter than the gait library's walks; they use its closest walk");
 
   const double total = contact_time[size_t(M - 1)];
   // A standing end gets a frame at the last contact itself (the time is held there), so the walk ends

@@ -68,10 +68,21 @@ struct PathWalkSwing {
   int segment = 0;                     // Segment of the landing footprint.
 };
 
+// Where a step lies against the gait library's walks (the hull of its sites over step length and step
+// height). Outside, the library answers at the nearest point of its hull; the side is the axis along
+// which the step is farther from that point, in the library's normalised units (so a step just under
+// the hull's sloping lower edge is lower, not shorter).
+enum class LibrarySide { kInside, kLonger, kHigher, kShorter, kLower };
+
+const char* LibrarySideName(LibrarySide side);  // "inside", "longer", "higher", "shorter", "lower".
+
 struct PathWalkStep {
   int from_footprint = 0;            // Step from this contact to the next one.
   double step_length_m = 0.0, step_height_m = 0.0, rise_m = 0.0, seconds = 0.0;
-  bool outside_library = false;      // The library answered at the nearest point of its hull.
+  LibrarySide library_side = LibrarySide::kInside;
+  // Shorter than the full steps of its segments: a step into or out of standing, or a turning step.
+  bool shortened = false;
+  bool outside_library() const { return library_side != LibrarySide::kInside; }
 };
 
 struct PathWalk {
