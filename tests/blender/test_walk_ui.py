@@ -467,6 +467,44 @@ else:
         labels = _labels(_panel())
         assert "Plan failed:" not in labels and not any(line.startswith("Old plan") for line in labels)
 
+    @pytest.mark.parametrize("prop, value, name", [
+        ("start_mode", 'MID_STRIDE', "Start"), ("end_mode", 'MID_STRIDE', "End"), ("hold_start", 12, "Hold Start"),
+        ("hold_end", 8, "Hold End"), ("max_turn_deg", 30.0, "Max Turn per Step"), ("clamp", True, "Clamp"),
+        ("library", 'SCENE', "Library"), ("ground_collection", "floor", "Ground"),
+    ])
+    def test_a_plan_is_old_once_a_setting_it_was_made_with_changes(prop, value, name):
+        _, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        plan = walk_props.stored_plan(path)
+        assert walk_props.plan_is_current(path, plan) and walk_props.plan_changes(path, plan) == []
+        was = getattr(settings, prop)
+        setattr(settings, prop, bpy.data.collections.new(value) if prop == "ground_collection" else value)
+        label = settings.bl_rna.properties[prop].name
+        assert label.startswith(name) and walk_props.plan_changes(path, plan) == [label]
+        assert not walk_props.plan_is_current(path, plan)
+        assert "%s changed: plan again" % label in " ".join(_labels(_panel()))
+        assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
+        path.walktune_segments[0].step_height_m = 0.2
+        assert walk_props.plan_changes(path, plan) == ["Segments", label]
+        path.walktune_segments[0].step_height_m = SEGMENTS[0]["step_height_m"]
+        setattr(settings, prop, was)
+        assert walk_props.plan_is_current(path, plan)
+
+    def test_a_hold_at_a_mid_stride_end_is_not_a_change_and_a_setting_may_fix_a_failure():
+        rig, path = build_scene()
+        settings = bpy.context.scene.walktune_path_walk
+        settings.end_mode = 'MID_STRIDE'
+        assert bpy.ops.walktune.walk_plan() == {'FINISHED'}
+        settings.hold_end = 20  # Holds only count at a standing end.
+        assert walk_props.plan_is_current(path, walk_props.stored_plan(path))
+        _plan_failing(path)
+        assert walk_props.current_error(path, rig) is not None
+        settings.clamp = True  # What the message asks for: the failure is no longer shown.
+        assert walk_props.current_error(path, rig) is None and "Plan failed:" not in _labels(_panel())
+        settings.clamp = False
+        assert walk_props.current_error(path, rig) is not None
+
     def _no_rig(settings):
         settings.rig = None
         return "rig"

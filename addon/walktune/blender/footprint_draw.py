@@ -3,8 +3,8 @@
 The plan stored on the curve (walk_props.stored_plan) holds footprints in the armature space of the
 rig it was planned for; they are drawn through that rig's current matrix_world, so they follow the
 rig when it moves. Each footprint is an outline from behind the ankle to beyond the toe point, blue
-for the left foot and orange for the right, paler when the segments changed or a Plan or Bake failed
-since the plan.
+for the left foot and orange for the right, paler when the segments or the panel's settings changed
+or a Plan or Bake failed since the plan.
 
 Nothing is drawn, and no handler is added, in a Blender without a window (blender -b).
 """
@@ -17,8 +17,8 @@ from mathutils import Matrix, Vector
 from . import walk_props
 
 _COLORS = {"L": (0.25, 0.55, 1.0, 0.9), "R": (1.0, 0.55, 0.15, 0.9)}
-# An old plan (segments edited, or a Plan or Bake failed since) in paler colours of the same feet:
-# still plain on the ground, where a failed step's footprints are what the artist looks at.
+# An old plan (segments or settings changed, or a Plan or Bake failed since) in paler colours of the
+# same feet: still plain on the ground, where a failed step's footprints are what the artist looks at.
 _STALE_COLORS = {foot: tuple(0.5 * c + 0.5 for c in rgba[:3]) + (0.9,) for foot, rgba in _COLORS.items()}
 # Outline of a footprint beyond its two planned points (the ankle's and the toe's ground points),
 # in metres of the rig's armature space: the heel sits behind the ankle, the tips of the toes ahead.
@@ -78,7 +78,7 @@ def _lines_for(scene):
     rig = bpy.data.objects.get(plan.get("rig", ""))
     # Without its rig (renamed or deleted) the plan's space is unknown; draw it where it was planned.
     matrix = rig.matrix_world if rig is not None else Matrix.Identity(4)
-    stale = not walk_props.plan_is_current(path, plan)
+    stale = not walk_props.plan_is_current(path, plan, settings)
     key = (text, tuple(tuple(row) for row in matrix), stale)
     if _cache["key"] == key:
         return _cache["lines"]

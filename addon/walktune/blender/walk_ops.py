@@ -94,6 +94,8 @@ class WalkInputs:
         self.points, self.scale = curve_path.armature_points(self.path, self.rig)
         self.armature_segments = curve_path.segments_in_armature_space(self.segments, self.scale)
         self.library, self.library_label = _library(context, settings, library_file)
+        # What the plan is made with, kept with it so the panel can tell when the settings changed.
+        self.settings = walk_props.plan_settings(settings, library_file)
         self.skeleton = rig_skeleton.rig_clip(self.rig)
         self.clamp = settings.clamp
         self.start, self.end, self.hold_start, self.hold_end = walk_props.walk_ends(settings)
@@ -132,7 +134,7 @@ class Progress:
         self.wm.progress_end()
 
 
-def _store_failure(context, operation, rig_name, path_name, message, field=None):
+def _store_failure(context, operation, rig_name, path_name, message, field=None, library_file=""):
     # A missing choice of the panel's on the scene, beside its field; anything else on the path the
     # operator ran on, with the segments it failed for.
     if field is not None and not rig_name and not path_name:
@@ -144,7 +146,7 @@ def _store_failure(context, operation, rig_name, path_name, message, field=None)
     if path is None or path.type != 'CURVE':
         return
     rig = bpy.data.objects.get(rig_name) if rig_name else settings.rig
-    walk_props.store_error(path, rig, operation, message)
+    walk_props.store_error(path, rig, operation, message, library_file)
     walk_props.redraw_viewports()
 
 
@@ -164,7 +166,8 @@ def _run(operator, context, operation, work):
         message = "walktune path walk %s failed unexpectedly (%s: %s); the traceback is in the system console" % (
             operation.lower(), type(exc).__name__, exc)
     operator.report({'ERROR'}, message)
-    _store_failure(context, operation, operator.rig, operator.path, message, field)
+    _store_failure(context, operation, operator.rig, operator.path, message, field,
+                   getattr(operator, "library_file", ""))
     return {'CANCELLED'}
 
 
@@ -209,7 +212,7 @@ class WALKTUNE_OT_walk_plan(bpy.types.Operator):
                                 start=inputs.start, end=inputs.end, max_turn_deg=inputs.max_turn_deg,
                                 ground=inputs.ground)
         _note_ground(result, inputs)
-        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
+        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result, inputs.settings)
         walk_props.redraw_viewports()
         for warning in result.get("warnings") or []:
             self.report({'WARNING'}, warning)
@@ -264,7 +267,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                 progress=lambda fraction: progress.update(0.4 + 0.6 * fraction, "keying"))
         finally:
             progress.end()
-        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result)
+        walk_props.store_plan(inputs.path, inputs.rig, inputs.segments, result, inputs.settings)
         warnings = list(result.get("warnings") or []) + list(report.warnings)
         walk_props.store_bake(inputs.rig, {
             "action": report.action_name, "path": inputs.path.name, "library": inputs.library_label,

@@ -47,17 +47,17 @@ def _draw_active_segment(layout, path):
 
 def _draw_plan(layout, context, settings, path, plan):
     col = layout.box().column(align=True)
-    # As walk_props.plan_is_current, saying what made the plan old: a failure (for these segments)
-    # first, since planning again is what failed.
-    edited = plan.get("requested_segments") != walk_props.segments_of(path)
-    failed = walk_props.current_error(path, bpy.data.objects.get(plan.get("rig", "")))
+    # As walk_props.plan_is_current, saying what made the plan old: a failure (with these segments and
+    # settings) first, since planning again is what failed.
+    changed = walk_props.plan_changes(path, plan, settings)
+    failed = walk_props.current_error(path, bpy.data.objects.get(plan.get("rig", "")), settings)
     col.label(text="%d footprints" % len(plan.get("footsteps") or []),
-              icon='ERROR' if edited or failed else 'CHECKMARK')
+              icon='ERROR' if changed or failed else 'CHECKMARK')
     if failed:
         col.label(text="Old plan: %s failed" % failed.get("operation", "Plan"), icon='BLANK1')
-    elif edited:
-        col.label(text="Segments changed:", icon='BLANK1')
-        col.label(text="plan again", icon='BLANK1')
+    elif changed:
+        _draw_lines(col, "%s changed: plan again" % ", ".join(changed), context, _MAX_ERROR_LINES,
+                    first_icon='BLANK1')
     col.prop(settings, "show_footprints")
     for seg in plan.get("segments") or []:
         stretch = seg.get("stretch", 1.0)
@@ -273,7 +273,7 @@ def draw_path_walk(layout, context):
 
     if path is None:
         return
-    error = walk_props.current_error(path, settings.rig)
+    error = walk_props.current_error(path, settings.rig, settings)
     if error is not None:
         _draw_failure(layout.box(), context, error)
     plan = walk_props.stored_plan(path)

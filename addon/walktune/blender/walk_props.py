@@ -5,8 +5,8 @@ or stairs), so they are a collection on the curve object and travel with it when
 another file. The rig, the path and the bake options are the scene's.
 
 What a Plan computed is kept on the curve as JSON (``["walktune_plan"]``, see PLAN_PROPERTY), with
-the segments it was planned for, so the viewport can draw its footprints and the panel can say when
-the segments have changed since. What a Bake did is kept on the rig (``["walktune_path_walk"]``).
+the segments and the panel's settings it was planned with, so the viewport can draw its footprints and
+the panel can say when they have changed since. What a Bake did is kept on the rig (``["walktune_path_walk"]``).
 Why the last Plan or Bake of the path failed is kept on the curve too (``["walktune_walk_error"]``),
 so the panel keeps saying it, and that the plan it shows is older, after the status bar has moved on
 and after the file is saved and reopened. A Plan or Bake that failed for want of a rig, a path or a
@@ -215,31 +215,76 @@ def stored_plan(curve_obj):
     return _stored_json(curve_obj, PLAN_PROPERTY, PLAN_FORMAT)
 
 
-def store_plan(curve_obj, rig_obj, segments, result):
+# What a plan is made from besides the path and its segments: (key in plan_settings, the panel's
+# property that sets it), in the panel's order.
+PLAN_SETTINGS = (("library", "library"), ("library_file", "library_file"), ("clamp", "clamp"),
+                 ("max_turn_deg", "max_turn_deg"), ("start", "start_mode"), ("hold_start", "hold_start"),
+                 ("end", "end_mode"), ("hold_end", "hold_end"), ("ground_collection", "ground_collection"))
+
+
+def plan_settings(settings, library_file=""):
+    """The Path Walk panel's settings a plan or a bake is made with, as plain values (kept with the plan
+    and with a failure, to tell when they changed since). library_file: a library file an operator
+    was given instead of the panel's Library choice."""
+    start, end, hold_start, hold_end = walk_ends(settings)
+    library = ('FILE', library_file) if library_file else (
+        settings.library, settings.library_file if settings.library == 'FILE' else "")
+    ground = settings.ground_collection
+    return {"library": library[0], "library_file": library[1], "clamp": bool(settings.clamp),
+            # Single precision, as the segments: rounded so that a value reads back as it was set.
+            "max_turn_deg": round(float(settings.max_turn_deg), 6), "start": start, "hold_start": hold_start,
+            "end": end, "hold_end": hold_end, "ground_collection": ground.name if ground is not None else ""}
+
+
+def store_plan(curve_obj, rig_obj, segments, result, settings):
     """Keeps a plan or walk `result` on the curve (all of it but the walk's Clip): what the viewport
-    draws and the panel shows, and what walktune.walk_checks measures a baked walk against."""
+    draws and the panel shows, and what walktune.walk_checks measures a baked walk against; with the
+    segments and the settings (plan_settings) it was made with."""
     doc = {key: value for key, value in result.items() if key != "clip"}
-    doc.update({"format": PLAN_FORMAT, "version": 1, "rig": rig_obj.name, "requested_segments": segments})
+    doc.update({"format": PLAN_FORMAT, "version": 1, "rig": rig_obj.name, "requested_segments": segments,
+                "requested_settings": settings})
     from ..io.json_util import to_jsonable
 
     curve_obj[PLAN_PROPERTY] = json.dumps(to_jsonable(doc))
     clear_error(curve_obj)
 
 
-def plan_is_current(curve_obj, plan):
-    """True when the curve's segments are those the plan was made for and no Plan or Bake of the
-    plan's rig along the curve has failed since."""
-    if plan is None or plan.get("requested_segments") != segments_of(curve_obj):
+def _panel_settings(settings):
+    return settings if settings is not None else bpy.context.scene.walktune_path_walk
+
+
+def plan_changes(curve_obj, plan, settings=None):
+    """What the plan (or a failure's record) was made from that differs now, as the panel's field names
+    ("Segments", "Start", "Max Turn per Step", ...), in the panel's order; [] when nothing does.
+    `settings`: the Path Walk panel's (default: the context scene's)."""
+    changed = [] if plan.get("requested_segments") == segments_of(curve_obj) else ["Segments"]
+    was, now = plan.get("requested_settings"), plan_settings(_panel_settings(settings))
+    if not isinstance(was, dict):
+        return changed + ["Settings"]  # Made before the settings were kept with it.
+    fields = _panel_settings(settings).bl_rna.properties
+    for key, prop in PLAN_SETTINGS:
+        name = fields[prop].name
+        if was.get(key) != now[key] and name not in changed:
+            changed.append(name)
+    return changed
+
+
+def plan_is_current(curve_obj, plan, settings=None):
+    """True when the curve's segments and the panel's settings are those the plan was made with
+    (plan_changes) and no Plan or Bake of the plan's rig along the curve has failed since."""
+    if plan is None or plan_changes(curve_obj, plan, settings):
         return False
-    return current_error(curve_obj, bpy.data.objects.get(plan.get("rig", ""))) is None
+    return current_error(curve_obj, bpy.data.objects.get(plan.get("rig", "")), settings) is None
 
 
-def store_error(curve_obj, rig_obj, operation, message):
+def store_error(curve_obj, rig_obj, operation, message, library_file=""):
     """Keeps why `operation` ("Plan" or "Bake") of `rig_obj` (None: no rig was picked) along the
-    curve failed, with the segments it failed on; the next successful plan (store_plan) clears it."""
+    curve failed, with the segments and the panel's settings it failed with (library_file: the
+    operator's own library file, as for plan_settings); the next successful plan (store_plan) clears it."""
     curve_obj[ERROR_PROPERTY] = json.dumps({
         "format": ERROR_FORMAT, "version": 1, "operation": operation, "message": message,
         "rig": rig_obj.name if rig_obj is not None else "", "requested_segments": segments_of(curve_obj),
+        "requested_settings": plan_settings(bpy.context.scene.walktune_path_walk, library_file),
     })
 
 
@@ -248,12 +293,12 @@ def clear_error(curve_obj):
         del curve_obj[ERROR_PROPERTY]
 
 
-def current_error(curve_obj, rig_obj):
+def current_error(curve_obj, rig_obj, settings=None):
     """The stored failure ({"operation", "message", "rig", ...}) of the last Plan or Bake of `rig_obj`
-    along the curve, or None: none failed, or the segments were edited since (the edit may be the
-    fix), or it was another rig's."""
+    along the curve, or None: none failed, or the segments or the panel's settings were changed since
+    (the change may be the fix), or it was another rig's."""
     error = _stored_json(curve_obj, ERROR_PROPERTY, ERROR_FORMAT)
-    if error is None or error.get("requested_segments") != segments_of(curve_obj):
+    if error is None or plan_changes(curve_obj, error, settings):
         return None
     return error if error.get("rig", "") == (rig_obj.name if rig_obj is not None else "") else None
 
