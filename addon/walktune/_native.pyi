@@ -420,6 +420,7 @@ def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: Float
 GROUND_MAX_PITCH_DEG: float
 GROUND_CLEARANCE_LEGS: float  # The swing's clearance over the ground from the scene, in leg lengths.
 GROUND_REACH_LEGS: float  # Geometry higher than this above where the foot stands is overhead, leg lengths.
+MAX_HOLD_FRAMES: int  # The longest hold of the standing pose at either end of a path walk, frames.
 
 
 def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,

@@ -279,6 +279,7 @@ void BindPath(py::module_& m) {
   m.attr("GROUND_MAX_PITCH_DEG") = kMaxGroundPitchDeg;
   m.attr("GROUND_CLEARANCE_LEGS") = kGroundClearanceLegs;
   m.attr("GROUND_REACH_LEGS") = kGroundReachLegs;
+  m.attr("MAX_HOLD_FRAMES") = kMaxHoldFrames;
 
   m.def(
       "plan_footsteps",

@@ -491,6 +491,12 @@ else:
         setattr(settings, prop, was)
         assert walk_props.plan_is_current(path, plan)
 
+    def test_the_panels_holds_go_as_far_as_the_walks():
+        from walktune import path_walk
+
+        props = bpy.context.scene.walktune_path_walk.bl_rna.properties
+        assert props["hold_start"].hard_max == props["hold_end"].hard_max == path_walk.MAX_HOLD_FRAMES
+
     def test_a_hold_at_a_mid_stride_end_is_not_a_change_and_a_setting_may_fix_a_failure():
         rig, path = build_scene()
         settings = bpy.context.scene.walktune_path_walk

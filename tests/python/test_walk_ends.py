@@ -180,6 +180,18 @@ def test_bad_start_and_stop_options_name_the_field(clip, kwargs, message):
             path_walk.plan(clip, [[0, 0, 0], [0, 4, 0]], SEGMENTS[:1], **kwargs)
 
 
+def test_the_longest_hold_is_the_native_walks(native, clip):
+    from walktune import path_walk
+
+    longest = path_walk.MAX_HOLD_FRAMES
+    assert longest == native.MAX_HOLD_FRAMES
+    assert path_walk.hold_problem(longest, "standing", "start") is None
+    assert "in [0, %d], found %d" % (longest, longest + 1) in path_walk.hold_problem(longest + 1, "standing", "start")
+    with pytest.raises(native.Error, match=r"hold_end_frames must be in \[0, %d\]" % longest):
+        native.walk_path(clip, np.array([[0.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.array([[0.0, 0.7, 0.1, 0.0]]),
+                         hold_end=longest + 1)
+
+
 def test_walk_cli_start_stop_flags(native, tmp_path):
     path = tmp_path / "PATH.json"
     path.write_text(json.dumps({"points": [[0, 0, 0], [0, 4, 0]], "segments": SEGMENTS[:1]}))

@@ -148,6 +148,8 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         name="End", items=WALK_END_ITEMS, default='STANDING',
         description="How the walk ends: stopping to stand, feet side by side, or still mid-stride",
     )
+    # max: walktune.path_walk.MAX_HOLD_FRAMES, the native walk's (tests/blender/test_walk_ui.py holds
+    # them equal); written out, as the settings register before the native module is ever loaded.
     hold_start: IntProperty(
         name="Hold Start", default=0, min=0, max=100000,
         description="Frames of the standing pose before the walk (with a standing start)",

@@ -75,7 +75,8 @@ def _run(call, source):
 
 
 WALK_ENDS = ("standing", "mid-stride")
-MAX_HOLD_FRAMES = 100000
+# The longest hold of the standing pose at either end, frames: the native walk's (kMaxHoldFrames).
+MAX_HOLD_FRAMES = _native().MAX_HOLD_FRAMES
 
 
 def _walk_end(value, field, source):

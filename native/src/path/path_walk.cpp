@@ -432,12 +432,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     throw Error(options.source + ": fps must be in (0, 1000] (got " + std::to_string(options.fps) + ")");
   if (!(options.step_seconds >= 0.0) || !std::isfinite(options.step_seconds))
     throw Error(options.source + ": step_seconds must be 0 (cadence model) or positive");
-  constexpr int kMaxHold = 100000;
-  if (options.hold_start_frames < 0 || options.hold_start_frames > kMaxHold)
-    throw Error(options.source + ": hold_start_frames must be in [0, " + std::to_string(kMaxHold) + "] (got " +
+  if (options.hold_start_frames < 0 || options.hold_start_frames > kMaxHoldFrames)
+    throw Error(options.source + ": hold_start_frames must be in [0, " + std::to_string(kMaxHoldFrames) + "] (got " +
                 std::to_string(options.hold_start_frames) + ")");
-  if (options.hold_end_frames < 0 || options.hold_end_frames > kMaxHold)
-    throw Error(options.source + ": hold_end_frames must be in [0, " + std::to_string(kMaxHold) + "] (got " +
+  if (options.hold_end_frames < 0 || options.hold_end_frames > kMaxHoldFrames)
+    throw Error(options.source + ": hold_end_frames must be in [0, " + std::to_string(kMaxHoldFrames) + "] (got " +
                 std::to_string(options.hold_end_frames) + ")");
   const bool rest_start = options.start == WalkEnd::kStanding, rest_end = options.end == WalkEnd::kStanding;
   if (options.hold_start_frames > 0 && !rest_start)

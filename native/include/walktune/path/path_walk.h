@@ -26,7 +26,8 @@ struct PathWalkOptions {
   // Standing ends start from (and stop in) the gait's standing pose: both feet side by side, the
   // pelvis over their midpoint, every joint at rest. Mid-stride ends cut the walk out of a steady gait.
   WalkEnd start = WalkEnd::kStanding, end = WalkEnd::kStanding;
-  // Frames of the standing pose before the walk's first frame and after its last (standing ends only).
+  // Frames of the standing pose before the walk's first frame and after its last (standing ends only),
+  // each at most kMaxHoldFrames.
   int hold_start_frames = 0, hold_end_frames = 0;
   std::string source = "path walk";
   // The ground from the scene (not owned; null: the path's height plus the segments' rise). With it the
@@ -34,6 +35,10 @@ struct PathWalkOptions {
   // kGroundClearanceLegs leg lengths (a segment's step height is then a minimum).
   const GroundSurface* ground = nullptr;
 };
+
+// The longest hold of the standing pose at either end of a walk, frames (an hour at 30 fps is 108000:
+// anything longer is a typo, not a hold).
+constexpr int kMaxHoldFrames = 100000;
 
 // Clearance of the swing sole over the highest ground under its path at the swing's apex, when the
 // ground comes from the scene, in leg lengths (so it scales with the rig): 5 cm for a 0.85 m leg.
