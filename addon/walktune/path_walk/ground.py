@@ -5,25 +5,7 @@ has none), as the native walk sees it."""
 import numpy as np
 
 from .errors import PathWalkError
-
-
-def _project(points, xy):
-    """Arc length (ground plane) of the path point nearest ``xy``, the end pieces extended."""
-    p = np.asarray(points, dtype=float)[:, :2]
-    keep = np.r_[True, np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6]
-    p = p[keep]
-    pieces = p[1:] - p[:-1]
-    lengths = np.linalg.norm(pieces, axis=1)
-    arc = np.r_[0.0, np.cumsum(lengths)]
-    u = ((xy - p[:-1]) * pieces).sum(axis=1) / (lengths ** 2)
-    lo = np.zeros_like(u)
-    hi = np.ones_like(u)
-    lo[0] = -np.inf
-    hi[-1] = np.inf
-    u = np.clip(u, lo, hi)
-    d = np.linalg.norm(p[:-1] + u[:, None] * pieces - xy, axis=1)
-    i = int(np.argmin(d))
-    return arc[i] + u[i] * lengths[i], i, u[i]
+from .polyline import ground_polyline, project
 
 
 def reach(result):
@@ -38,9 +20,7 @@ def ground_height(result, xyz, surface=None):
     """Ground height under the point ``xyz`` for a plan() or walk() result (which carries its path).
     surface: the native GroundSurface the walk was made on (None: the path and its segments' rise);
     its highest point at most reach(result) above ``xyz``."""
-    points = np.asarray(result["points"], dtype=float)
-    keep = np.r_[True, np.linalg.norm(np.diff(points[:, :2], axis=0), axis=1) > 1e-6]
-    points = points[keep]
+    points, arc = ground_polyline(result["points"])
     xy = np.asarray(xyz, dtype=float)[:2]
     if surface is None and "ground_surface" in result:
         # The segments' rise was not this walk's ground: answering with it would be silently wrong.
@@ -50,7 +30,7 @@ def ground_height(result, xyz, surface=None):
         hit = surface.cast(float(xy[0]), float(xy[1]), float(xyz[2]) + reach(result))
         if hit is not None:
             return float(hit[0])
-    s, i, u = _project(points, xy)
+    s, i, u = project(points, arc, xy)
     z = points[i, 2] + u * (points[i + 1, 2] - points[i, 2])
     if surface is not None:
         return float(z)

@@ -5,6 +5,7 @@ import numpy as np
 
 from .errors import PathWalkError
 from .ground_json import ground_surface
+from .polyline import ground_polyline
 
 # Spacing of the ground samples along the path, metres.
 SAMPLE_M = 0.01
@@ -19,9 +20,7 @@ def _path(points, source):
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) < 2 or not np.isfinite(p).all():
         raise PathWalkError("%s: points: expected an (N, 3) array of finite numbers, N >= 2" % source)
-    keep = np.r_[True, np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1) > 1e-6]
-    p = p[keep]
-    arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1))]
+    p, arc = ground_polyline(p)
     if len(p) < 2 or arc[-1] < 0.01:
         raise PathWalkError("%s: the path is shorter than 1 cm in the ground plane" % source)
     return p, arc
