@@ -777,7 +777,9 @@ def _wrapped(angle):
     return float(-((-angle + np.pi) % (2.0 * np.pi) - np.pi))
 
 
-def _soles(result, sole):
+def plan_soles(result, sole=None):
+    """{"L": [heel_m, front_m, half_width_m], "R": [...]}: the sole rectangles of `sole` or, without it,
+    of result["sole_m"] (the planner's), validated (WalkCheckError naming the field)."""
     source = sole if sole is not None else result.get("sole_m")
     where = "sole" if sole is not None else "result['sole_m']"
     if not isinstance(source, dict):
@@ -799,7 +801,10 @@ def _soles(result, sole):
     return out
 
 
-def _sole_corners(position, heading, sole):
+def sole_corners(position, heading, sole):
+    """(4, 2) corners in the ground plane of the sole rectangle `sole` ([heel_m, front_m, half_width_m])
+    of a footprint at `position` (the ground point under the ankle) with `heading`: heel left, front
+    left, front right, heel right."""
     heel, front, half = sole
     forward = np.array([-np.sin(heading), np.cos(heading)])
     left = np.array([-np.cos(heading), -np.sin(heading)])
@@ -839,14 +844,14 @@ def measure_footprints(result, sole=None):
     steps = result.get("footsteps")
     if not isinstance(steps, list) or len(steps) < 2:
         raise WalkCheckError("result['footsteps']: expected a list of at least two footprints")
-    soles = _soles(result, sole)
+    soles = plan_soles(result, sole)
     prints = []
     for index, step in enumerate(steps):
         if not isinstance(step, dict) or step.get("foot") not in FEET:
             raise WalkCheckError("result['footsteps'][%d]['foot']: expected 'L' or 'R'" % index)
         position = _point(step.get("position"), "result['footsteps'][%d]['position']" % index)
         heading = _heading_rad(step, index)
-        prints.append((step["foot"], position, heading, _sole_corners(position, heading, soles[step["foot"]])))
+        prints.append((step["foot"], position, heading, sole_corners(position, heading, soles[step["foot"]])))
 
     turn = {"value": 0.0, "footstep": 1}
     same = {"value": 0.0, "footstep": 2}

@@ -322,13 +322,22 @@ else:
         with pytest.raises(curve_path.PathError, match="not a curve"):
             curve_path.world_points(rig)
 
-    def test_footprint_outline_runs_from_heel_to_toe_along_the_heading():
-        step = {"foot": "L", "position": [0.0, 1.0, 0.0], "toe_position": [0.0, 1.13, 0.0], "heading_rad": 0.0}
-        ys = [p[1] for p in footprint_draw.footprint_outline(step)]
-        assert min(ys) == pytest.approx(1.0 - 0.07) and max(ys) == pytest.approx(1.13 + 0.05)
-        turned = dict(step, position=[0.0, 0.0, 0.0], toe_position=[-0.13, 0.0, 0.0], heading_rad=math.pi / 2)
-        xs = [p[0] for p in footprint_draw.footprint_outline(turned)]
-        assert min(xs) == pytest.approx(-0.18) and max(xs) == pytest.approx(0.07)
+    def test_footprint_outline_is_the_plans_sole_along_the_heading_and_the_slope():
+        sole = [0.06, 0.25, 0.04]  # heel_m, front_m, half_width_m
+        step = {"foot": "L", "position": [0.0, 1.0, 0.5], "heading_rad": 0.0}
+        outline = np.array(footprint_draw.footprint_outline(step, sole))
+        assert outline.shape == (8, 3)  # Four sides, as line pairs.
+        assert outline[:, 1].min() == pytest.approx(1.0 - 0.06) and outline[:, 1].max() == pytest.approx(1.25)
+        assert outline[:, 0].min() == pytest.approx(-0.04) and outline[:, 0].max() == pytest.approx(0.04)
+        assert np.allclose(outline[:, 2], 0.5 + footprint_draw._LIFT_M)
+        turned = dict(step, position=[0.0, 0.0, 0.0], heading_rad=math.pi / 2)
+        xs = [p[0] for p in footprint_draw.footprint_outline(turned, sole)]
+        assert min(xs) == pytest.approx(-0.25) and max(xs) == pytest.approx(0.06)
+        # On a slope, toes up: the front of the sole on the ground ahead, the heel below the ankle's.
+        pitched = np.array(footprint_draw.footprint_outline(dict(step, pitch_rad=math.radians(10.0)), sole))
+        z = {round(y, 6): h for _, y, h in pitched}
+        assert z[1.25] == pytest.approx(0.5 + 0.25 * math.tan(math.radians(10.0)) + footprint_draw._LIFT_M)
+        assert z[0.94] == pytest.approx(0.5 - 0.06 * math.tan(math.radians(10.0)) + footprint_draw._LIFT_M)
 
     def test_plan_stores_footprints_drawn_through_the_rig_and_paler_when_stale():
         rig, path = build_scene()
@@ -344,6 +353,12 @@ else:
         first = np.array(plan["footsteps"][1]["position"]) + np.array(rig.matrix_world.translation)
         left = np.array(lines[footprint_draw._COLORS[plan["footsteps"][1]["foot"]]])
         assert np.linalg.norm(left[:, :2] - first[:2], axis=1).min() < 0.1
+        # Each outline is its foot's sole as the planner laid it (walking along +Y here).
+        sole = plan["sole_m"][plan["footsteps"][1]["foot"]]
+        outline = left[:8] - first
+        assert outline[:, 1].min() == pytest.approx(-sole["heel_m"], abs=1e-5)
+        assert outline[:, 1].max() == pytest.approx(sole["front_m"], abs=1e-5)
+        assert np.ptp(outline[:, 0]) == pytest.approx(2 * sole["half_width_m"], abs=1e-5)
         path.walktune_segments[1].step_height_m = 0.25
         assert set(footprint_draw._lines_for(bpy.context.scene)) == set(footprint_draw._STALE_COLORS.values())
         # An old plan stays plain on the ground: each foot its own colour, as opaque as a current one.

@@ -2,9 +2,10 @@
 
 The plan stored on the curve (walk_props.stored_plan) holds footprints in the armature space of the
 rig it was planned for; they are drawn through that rig's current matrix_world, so they follow the
-rig when it moves. Each footprint is an outline from behind the ankle to beyond the toe point, blue
-for the left foot and orange for the right, paler when the segments or the panel's settings changed
-or a Plan or Bake failed since the plan.
+rig when it moves. Each footprint is the outline of the sole rectangle the planner kept the soles apart
+with (the plan's ``sole_m``: from behind the heel to beyond the toes), on the ground it stands on
+(pitched with it on a slope), blue for the left foot and orange for the right, paler when the segments
+or the panel's settings changed or a Plan or Bake failed since the plan.
 
 Nothing is drawn, and no handler is added, in a Blender without a window (blender -b).
 """
@@ -14,17 +15,13 @@ import math
 import bpy
 from mathutils import Matrix, Vector
 
+from .. import walk_checks
 from . import walk_props
 
 _COLORS = {"L": (0.25, 0.55, 1.0, 0.9), "R": (1.0, 0.55, 0.15, 0.9)}
 # An old plan (segments or settings changed, or a Plan or Bake failed since) in paler colours of the
 # same feet: still plain on the ground, where a failed step's footprints are what the artist looks at.
 _STALE_COLORS = {foot: tuple(0.5 * c + 0.5 for c in rgba[:3]) + (0.9,) for foot, rgba in _COLORS.items()}
-# Outline of a footprint beyond its two planned points (the ankle's and the toe's ground points),
-# in metres of the rig's armature space: the heel sits behind the ankle, the tips of the toes ahead.
-_HEEL_BACK_M = 0.07
-_TOE_AHEAD_M = 0.05
-_HALF_WIDTH_M = 0.045
 # Lifted off the ground a little so the outline is not hidden in the floor it stands on.
 _LIFT_M = 0.003
 
@@ -47,19 +44,19 @@ def _shader():
     return None
 
 
-def footprint_outline(step):
-    """The closed outline of one footprint (list of (x, y, z) in the plan's space), as line pairs."""
+def footprint_outline(step, sole):
+    """The closed outline of one footprint (list of (x, y, z) in the plan's space, as line pairs): the
+    sole rectangle `sole` ([heel_m, front_m, half_width_m], walk_checks.plan_soles) about the ground
+    point under its ankle, along its heading, on its ground's slope (pitch_rad, toes up > 0)."""
     heading = float(step.get("heading_rad", 0.0))
+    position = step["position"]
     # The path module's heading: about +Z from +Y, so heading 0 walks along +Y.
     forward = (-math.sin(heading), math.cos(heading))
-    side = (forward[1], -forward[0])
-    ankle, toe = step["position"], step.get("toe_position") or step["position"]
-    back = (ankle[0] - forward[0] * _HEEL_BACK_M, ankle[1] - forward[1] * _HEEL_BACK_M, ankle[2])
-    front = (toe[0] + forward[0] * _TOE_AHEAD_M, toe[1] + forward[1] * _TOE_AHEAD_M, toe[2])
+    slope = math.tan(float(step.get("pitch_rad", 0.0)))
     corners = []
-    for base, sign in ((back, 1.0), (front, 1.0), (front, -1.0), (back, -1.0)):
-        corners.append((base[0] + sign * side[0] * _HALF_WIDTH_M, base[1] + sign * side[1] * _HALF_WIDTH_M,
-                        base[2] + _LIFT_M))
+    for x, y in walk_checks.sole_corners(position, heading, sole):
+        along = (x - position[0]) * forward[0] + (y - position[1]) * forward[1]
+        corners.append((float(x), float(y), position[2] + slope * along + _LIFT_M))
     lines = []
     for i in range(4):
         lines += [corners[i], corners[(i + 1) % 4]]
@@ -83,9 +80,16 @@ def _lines_for(scene):
     if _cache["key"] == key:
         return _cache["lines"]
     lines = {}
-    for step in plan.get("footsteps") or []:
-        color = (_STALE_COLORS if stale else _COLORS).get(step.get("foot"), _STALE_COLORS["L"])
-        lines.setdefault(color, []).extend(tuple(matrix @ Vector(p)) for p in footprint_outline(step))
+    try:
+        soles = walk_checks.plan_soles(plan)
+    except walk_checks.WalkCheckError:
+        soles = None  # A plan stored before it kept its soles: the panel asks to plan again.
+    for step in (plan.get("footsteps") or []) if soles is not None else []:
+        if step.get("foot") not in soles:
+            continue
+        color = (_STALE_COLORS if stale else _COLORS)[step["foot"]]
+        outline = footprint_outline(step, soles[step["foot"]])
+        lines.setdefault(color, []).extend(tuple(matrix @ Vector(p)) for p in outline)
     _cache["key"], _cache["lines"] = key, lines
     return lines
 
