@@ -85,6 +85,13 @@ constexpr int kStandingCentre[] = {kChPelvisSurge, kChPelvisHeight, kChPelvisSwa
 constexpr int kStandingArm[] = {kChClavicleSwing, kChShoulderSwing, kChShoulderAbduction, kChElbowFlex,
                                 kChWristFlex};
 constexpr int kMeanSamples = 32;
+// The body smoothing's taps: 2 kSmoothingTaps + 1 offsets spread evenly over kSmoothingReach standard
+// deviations either side (the Gaussian's weight beyond is under 1%).
+constexpr int kSmoothingTaps = 6;
+constexpr double kSmoothingReach = 2.5;
+constexpr int kSwingChannels = 5;
+constexpr int kSwingEased[] = {kChFootProgress, kChFootLift, kChFootLateral};
+constexpr double kSwingEaseMin = 0.0;
 
 // Mean of a channel over one cycle: the centre value (both halves) or the left curve (sided).
 double CycleMean(const ChannelCurves& c, int channel) {
@@ -467,7 +474,13 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     st.step_height_m = walk.plan.landing_step_height_m[size_t(i + 1)];
     st.rise_m = F[size_t(i + 1)].ground_z - F[size_t(i - 1)].ground_z;
     st.seconds = options.step_seconds > 0.0 ? options.step_seconds : StepSeconds(leg, st.step_height_m, st.rise_m);
-    step_params[size_t(i - 1)] = StepParams(library, st.step_length_m, st.step_height_m, leg, &st.outside_library);
+    // The library is asked for the gait of the segment the step lands in: a start, stop or turning step
+    // is a shortened step of that gait (the library's short steps are other, slower walks, whose trunk
+    // and arms move differently), with its own length written in.
+    const double gait_length_m = walk.plan.segments[size_t(F[size_t(i + 1)].segment)].step_length_m;
+    step_params[size_t(i - 1)] = StepParams(library, gait_length_m, st.step_height_m, leg, &st.outside_library);
+    step_params[size_t(i - 1)][kStepLength] =
+        std::clamp(st.step_length_m / leg, Param(kStepLength).lower, Param(kStepLength).upper);
     if (st.outside_library) ++outside_count;
     contact_time[size_t(i + 1)] = contact_time[size_t(i)] + st.seconds;
     walk.steps.push_back(st);
@@ -531,27 +544,195 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   // and no acceleration at rest).
   const double ease_in_until = contact_time[size_t(std::min(3, M - 1))];
   const double ease_out_from = contact_time[size_t(std::max(1, M - 3))];
-  double left[2][kChannelCount], centre[kChannelCount];
+  // Where the gait is at a time: its step, the step's (warped) progress, phase, parameter blend and
+  // gait weight, with the parameters and channel curves there. Before the first contact and after the
+  // last, a mid-stride end runs the gait's phase on (its parameters held), a standing end stands.
+  struct GaitAt {
+    int step = 1;
+    double u = 0.0, phase = 0.0, blend = 0.0, weight = 1.0;
+    double t = 0.0;       // The time, held at a standing end's contact.
+    double run_on = 0.0;  // Seconds past a mid-stride end (negative before the start).
+  };
+  auto gait_at = [&](double t, GaitAt* g, std::vector<double>* q, ChannelCurves* c) {
+    if (rest_start || rest_end) t = std::clamp(t, 0.0, total);
+    int step = 1;
+    while (step < step_count && t >= contact_time[size_t(step + 1)]) ++step;
+    const double T = contact_time[size_t(step + 1)] - contact_time[size_t(step)];
+    double raw = (t - contact_time[size_t(step)]) / T;
+    const bool run_on = (raw < 0.0 && step == 1 && !rest_start) || (raw > 1.0 && step == step_count && !rest_end);
+    g->t = t;
+    g->run_on = 0.0;
+    if (run_on) g->run_on = raw < 0.0 ? t - contact_time[size_t(step)] : t - contact_time[size_t(step + 1)];
+    if (!run_on) raw = std::clamp(raw, 0.0, 1.0);
+    g->step = step;
+    g->u = run_on ? raw : EaseStep(raw, rest_start && step == 1, rest_end && step == step_count);
+    g->weight = 1.0;
+    if (rest_start) g->weight *= EaseStep(std::clamp(t / ease_in_until, 0.0, 1.0), true, true);
+    if (rest_end) g->weight *= EaseStep(std::clamp((total - t) / (total - ease_out_from), 0.0, 1.0), true, true);
+    g->phase = 0.5 * (step - 1) + 0.5 * g->u;
+    g->blend = Smoothstep(g->u);
+    const std::vector<double>& qa = contact_params[size_t(step)];
+    const std::vector<double>& qb = contact_params[size_t(step + 1)];
+    for (int k = 0; k < kParamCount; ++k) (*q)[size_t(k)] = qa[size_t(k)] + (qb[size_t(k)] - qa[size_t(k)]) * g->blend;
+    // A foot leaves the ground and lands on it no faster than its timing's mean rate (ease 0): the
+    // fits' faster arrivals stop the foot from full speed within a frame or two.
+    for (int ch : kSwingEased) {
+      double& leave = (*q)[size_t(TimingParamIndex(ch, 2, false))];
+      double& land = (*q)[size_t(TimingParamIndex(ch, 3, true))];
+      leave = std::max(leave, kSwingEaseMin);
+      land = std::max(land, kSwingEaseMin);
+    }
+    for (bool in : {true, false}) {
+      double& apex = (*q)[size_t(TimingParamIndex(kChFootLift, in ? 2 : 3, in))];
+      apex = std::max(apex, kSwingEaseMin);
+    }
+    c->Build(q->data());
+  };
+  // The body's channels (trunk, head, arms) at a gait point, eased towards the standing pose by its
+  // weight. The full gait takes the channels as they are (weight 1 leaves them bit for bit).
+  auto body_channels = [&](const GaitAt& g, const ChannelCurves& c, double arm[2][kChannelCount],
+                           double trunk[kChannelCount]) {
+    for (int s = 0; s < 2; ++s) {
+      const double own = s == 0 ? g.phase : g.phase - 0.5;
+      for (int ch : kStandingArm) {
+        const double value = c.Left(ch, own);
+        const double mean = g.weight < 1.0 ? CycleMean(c, ch) : 0.0;
+        arm[s][ch] = g.weight < 1.0 ? mean + g.weight * (value - mean) : value;
+      }
+    }
+    for (int ch : kStandingCentre) {
+      const double value = c.Value(ch, g.phase);
+      const bool horizontal = ch == kChPelvisSurge || ch == kChPelvisSway;
+      const double rest = g.weight < 1.0 && !horizontal ? CycleMean(c, ch) : 0.0;
+      trunk[ch] = g.weight < 1.0 ? rest + g.weight * (value - rest) : value;
+    }
+  };
+  // Where the body is carried at a gait point: its walking distance along the trajectory (past a
+  // mid-stride end it runs on at the end's speed), its heading there, and the pelvis's horizontal
+  // position (the lead ahead of the feet, the sway and surge of `trunk`).
+  auto body_along = [&](const GaitAt& g) {
+    auto at = [&](double time, int step, double u) {
+      if (body.cubic) return body.At(time, step, u);
+      const double a = 0.5 * (F[size_t(step - 1)].trajectory_m + F[size_t(step)].trajectory_m);
+      const double b = 0.5 * (F[size_t(step)].trajectory_m + F[size_t(step + 1)].trajectory_m);
+      return a + (b - a) * u;
+    };
+    if (g.run_on == 0.0) return at(g.t, g.step, g.u);
+    const double T = contact_time[size_t(g.step + 1)] - contact_time[size_t(g.step)];
+    const double u_end = g.run_on < 0.0 ? 0.0 : 1.0, du = 1e-3;
+    const double end = at(contact_time[size_t(g.step)] + u_end * T, g.step, u_end);
+    const double near = at(contact_time[size_t(g.step)] + (u_end + (g.run_on < 0.0 ? du : -du)) * T, g.step,
+                           u_end + (g.run_on < 0.0 ? du : -du));
+    return end + (end - near) / (du * T) * std::abs(g.run_on);
+  };
+  auto body_xy = [&](const GaitAt& g, const std::vector<double>& q, const double trunk[kChannelCount],
+                     double* heading) {
+    const double along = body_along(g);
+    *heading = trajectory.Heading(along, 0.3 * leg);
+    const double lead = g.weight < 1.0 ? q[kPelvisLead] * g.weight : q[kPelvisLead];
+    return Eigen::Vector2d(trajectory.At(along).position.head<2>() + LeftOf(*heading) * (trunk[kChPelvisSway] * leg) +
+                           DirectionOf(*heading) * ((trunk[kChPelvisSurge] + lead) * leg));
+  };
+  // A foot's own channels at a gait point: foot progress (with its cycles), lift as a fraction of the
+  // step height, lateral swing, and the foot's and toes' pitch (radians, eased by the gait weight).
+  auto swing_channels = [&](const GaitAt& g, const ChannelCurves& c, const std::vector<double>& q, int s,
+                            double out[kSwingChannels]) {
+    const double own = s == 0 ? g.phase : g.phase - 0.5;
+    out[0] = c.Left(kChFootProgress, own);
+    out[1] = c.Left(kChFootLift, own) / q[kStepHeight];
+    out[2] = c.Left(kChFootLateral, own);
+    out[3] = c.Left(kChFootPitch, own) * kDeg * g.weight;
+    out[4] = c.Left(kChToePitch, own) * kDeg * g.weight;
+  };
+  // The body's channels are smoothed over time (a Gaussian of options.body_smoothing_s, sampled at
+  // fixed offsets so the motion does not depend on the frame rate): the tuned timing curves meet at
+  // the keys with different slopes, and a blend of parameters across segments adds its own bends.
+  std::vector<double> tap_offset, tap_weight;
+  if (options.body_smoothing_s > 0.0) {
+    for (int j = -kSmoothingTaps; j <= kSmoothingTaps; ++j) {
+      const double x = kSmoothingReach * double(j) / kSmoothingTaps;
+      tap_offset.push_back(x * options.body_smoothing_s);
+      tap_weight.push_back(std::exp(-0.5 * x * x));
+    }
+    double sum = 0.0;
+    for (double w : tap_weight) sum += w;
+    for (double& w : tap_weight) w /= sum;
+  }
+  // A swing is smoothed like the body, but the kernel narrows to nothing towards lift-off and landing
+  // (the swing of the foot that swings in a step spans that step), so both stay exactly where and when
+  // they were.
+  auto smoothed_swing = [&](double t, int step, int s, double out[kSwingChannels]) {
+    const double room = std::min(t - contact_time[size_t(step)], contact_time[size_t(step + 1)] - t);
+    const double narrow = std::clamp(room / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
+    std::vector<double> q(kParamCount);
+    ChannelCurves c;
+    double tap[kSwingChannels];
+    for (int k = 0; k < kSwingChannels; ++k) out[k] = 0.0;
+    for (size_t j = 0; j < tap_offset.size(); ++j) {
+      GaitAt g;
+      gait_at(t + narrow * tap_offset[j], &g, &q, &c);
+      swing_channels(g, c, q, s, tap);
+      for (int k = 0; k < kSwingChannels; ++k) out[k] += tap_weight[j] * tap[k];
+    }
+  };
+  // The smoothed lift at the swing's apex (its own phase three quarters through the cycle, where the
+  // lift's key is the step height), found by bisection on the step's time.
+  auto smoothed_apex = [&](int step, int s) {
+    double lo = contact_time[size_t(step)], hi = contact_time[size_t(step + 1)];
+    std::vector<double> q(kParamCount);
+    ChannelCurves c;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      GaitAt g;
+      gait_at(mid, &g, &q, &c);
+      const double own = s == 0 ? g.phase : g.phase - 0.5;
+      ((own - std::floor(own + 1e-9)) < 0.75 ? lo : hi) = mid;
+    }
+    double out[kSwingChannels];
+    smoothed_swing(0.5 * (lo + hi), step, s, out);
+    return out[1] > 0.0 ? out[1] : 1.0;
+  };
+  std::map<std::pair<int, int>, double> swing_apex;  // smoothed_apex by (step, foot).
+  std::vector<double> tap_params(kParamCount);
+  ChannelCurves tap_curves;
+  double left[2][kChannelCount] = {}, centre[kChannelCount] = {};
+  double tap_left[2][kChannelCount] = {}, tap_centre[kChannelCount] = {};
+  std::vector<double> reach_drop(static_cast<size_t>(frame_count), 0.0);  // How far the reach limit lowered the pelvis.
 
-  int step = 1;
   for (int frame = 0; frame < frame_count; ++frame) {
     // Holds repeat the first (last) walk frame; a standing end is clamped to the last contact.
     const bool holding = frame < hold_start || frame >= hold_start + walk_frames;
     double t = double(frame - hold_start) / options.fps;
     if (rest_start || rest_end) t = std::clamp(t, 0.0, total);
-    while (step < step_count && t >= contact_time[size_t(step + 1)]) ++step;
-    const double T = contact_time[size_t(step + 1)] - contact_time[size_t(step)];
-    const double u = EaseStep(std::clamp((t - contact_time[size_t(step)]) / T, 0.0, 1.0), rest_start && step == 1,
-                              rest_end && step == step_count);
-    double weight = 1.0;
-    if (rest_start) weight *= EaseStep(std::clamp(t / ease_in_until, 0.0, 1.0), true, true);
-    if (rest_end) weight *= EaseStep(std::clamp((total - t) / (total - ease_out_from), 0.0, 1.0), true, true);
-    const double phase = 0.5 * (step - 1) + 0.5 * u;
-    const double blend = Smoothstep(u);
-    const std::vector<double>& qa = contact_params[size_t(step)];
-    const std::vector<double>& qb = contact_params[size_t(step + 1)];
-    for (int k = 0; k < kParamCount; ++k) params[size_t(k)] = qa[size_t(k)] + (qb[size_t(k)] - qa[size_t(k)]) * blend;
-    curves.Build(params.data());
+    GaitAt gait;
+    gait_at(t, &gait, &params, &curves);
+    const int step = gait.step;
+    const double phase = gait.phase, blend = gait.blend;
+    Eigen::Vector2d middle;  // The pelvis's horizontal position.
+    double heading;          // The body's.
+    if (tap_offset.empty()) {
+      body_channels(gait, curves, left, centre);
+      middle = body_xy(gait, params, centre, &heading);
+    } else {
+      for (int s = 0; s < 2; ++s)
+        for (int ch : kStandingArm) left[s][ch] = 0.0;
+      for (int ch : kStandingCentre) centre[ch] = 0.0;
+      middle.setZero();
+      double turned = 0.0, own_heading = 0.0;
+      for (size_t j = 0; j < tap_offset.size(); ++j) {
+        GaitAt tg;
+        gait_at(t + tap_offset[j], &tg, &tap_params, &tap_curves);
+        body_channels(tg, tap_curves, tap_left, tap_centre);
+        for (int s = 0; s < 2; ++s)
+          for (int ch : kStandingArm) left[s][ch] += tap_weight[j] * tap_left[s][ch];
+        for (int ch : kStandingCentre) centre[ch] += tap_weight[j] * tap_centre[ch];
+        double h;
+        middle += tap_weight[j] * body_xy(tg, tap_params, tap_centre, &h);
+        if (j == 0) own_heading = h;
+        turned += tap_weight[j] * std::remainder(h - own_heading, 2.0 * M_PI);
+      }
+      heading = own_heading + turned;
+    }
 
     for (int s = 0; s < 2; ++s) {
       const FootGeometry& g = foot[s];
@@ -560,15 +741,26 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       const double frac = own - cycle;
       const int from = s == 0 ? int(2 * cycle + 1) : int(2 * cycle + 2);
       const bool swinging = frac >= 0.5 - 1e-12 && from + 2 < M;
-      const double progress = swinging ? std::clamp(curves.Left(kChFootProgress, own) - cycle, 0.0, 1.0) : 0.0;
-      const double lift_rel = curves.Left(kChFootLift, own);
-      const double lift = swinging ? std::clamp(lift_rel / params[kStepHeight], 0.0, 1.0) : 0.0;
+      double swing[kSwingChannels];
+      swing_channels(gait, curves, params, s, swing);
+      if (swinging && !tap_offset.empty()) {
+        smoothed_swing(t, step, s, swing);
+        // Smoothing lowers the apex, which is the step height the swing must clear: the lift is
+        // scaled so that its smoothed apex is the apex again.
+        auto key = std::make_pair(step, s);
+        auto apex = swing_apex.find(key);
+        if (apex == swing_apex.end()) apex = swing_apex.emplace(key, smoothed_apex(step, s)).first;
+        swing[1] /= apex->second;
+      }
+      const double progress = swinging ? std::clamp(swing[0] - cycle, 0.0, 1.0) : 0.0;
+      // (Not clamped above: the scaled smoothed lift passes 1 by a hair beside its apex.)
+      const double lift = swinging ? std::max(swing[1], 0.0) : 0.0;
       // The standing pose has both feet flat. The foot standing at a standing start does not strike
       // with its heel (it is already flat); a foot in its last stance before a standing end does not
       // roll onto its toes (it will not push off again).
       const bool first_stance = rest_start && !swinging && from == 1;
       const bool last_stance = rest_end && !swinging && from + 2 >= M;
-      double pitch = curves.Left(kChFootPitch, own) * kDeg * weight;
+      double pitch = swing[3];
       if (first_stance) pitch = std::min(pitch, 0.0);
       if (last_stance) pitch = std::max(pitch, 0.0);
       // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
@@ -585,7 +777,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       } else {
         const SwingEnvelope& e = envelopes.at(from);
         const Eigen::Vector2d xy = SwingGround(trajectory, F[size_t(from)], F[size_t(from + 2)], progress, leg) +
-                                   e.outward * (curves.Left(kChFootLateral, own) * leg);
+                                   e.outward * (swing[2] * leg);
         double end_height = g.ankle_height;
         if (e.pa != 0.0 || e.pb != 0.0) {
           ground_pitch = e.pa + progress * (e.pb - e.pa);
@@ -613,7 +805,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       const Eigen::Quaterniond turn =
           ground_pitch == 0.0 ? AxisAngle(heading, Z) : AxisAngle(heading, Z) * AxisAngle(ground_pitch, X);
       f.foot[s] = turn * AxisAngle(pitch, X);
-      const double toe = last_stance ? 0.0 : curves.Left(kChToePitch, own) * kDeg * weight;
+      const double toe = last_stance ? 0.0 : swing[4];
       f.toe[s] = f.foot[s] * AxisAngle(toe, X);
       if (g.has_toe) {
         // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
@@ -632,11 +824,6 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
       }
       f.ankle[s] = ankle;
-      for (int ch : kStandingArm) {
-        const double value = curves.Left(ch, own);
-        const double mean = weight < 1.0 ? CycleMean(curves, ch) : 0.0;
-        left[s][ch] = weight < 1.0 ? mean + weight * (value - mean) : value;
-      }
       procedure_internal::SetArmTargets(left[s], s, &f);
 
       // Which joints sit exactly where this footprint planted them.
@@ -657,36 +844,48 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
 
     // Body: carried along the planner's trajectory (the path, corners rounded) between the two
     // footprints of the step (the pelvis lead ahead of their midpoint), at their mean ground height.
-    const double mid_a = 0.5 * (F[size_t(step - 1)].trajectory_m + F[size_t(step)].trajectory_m);
-    const double mid_b = 0.5 * (F[size_t(step)].trajectory_m + F[size_t(step + 1)].trajectory_m);
     const double ground_a = 0.5 * (F[size_t(step - 1)].ground_z + F[size_t(step)].ground_z);
     const double ground_b = 0.5 * (F[size_t(step)].ground_z + F[size_t(step + 1)].ground_z);
-    const double along = body.cubic ? body.At(t, step, u) : mid_a + (mid_b - mid_a) * u;
-    const double heading = trajectory.Heading(along, 0.3 * leg);
     const Eigen::Quaterniond turn = AxisAngle(heading, Z);
     Eigen::Quaterniond yaw_rotation;
-    // The full gait takes the channels as they are (weight 1 leaves them bit for bit).
-    for (int ch : kStandingCentre) {
-      const double value = curves.Value(ch, phase);
-      const bool horizontal = ch == kChPelvisSurge || ch == kChPelvisSway;
-      const double rest = weight < 1.0 && !horizontal ? CycleMean(curves, ch) : 0.0;
-      centre[ch] = weight < 1.0 ? rest + weight * (value - rest) : value;
-    }
-    const double lead = weight < 1.0 ? params[kPelvisLead] * weight : params[kPelvisLead];
     f.pelvis_delta = turn * procedure_internal::PelvisRotation(centre, &yaw_rotation);
-    const Eigen::Vector2d middle = trajectory.At(along).position.head<2>() + LeftOf(heading) * (centre[kChPelvisSway] * leg) +
-                                   DirectionOf(heading) * ((centre[kChPelvisSurge] + lead) * leg);
     Eigen::Vector3d pelvis(middle.x(), middle.y(),
                            ground_a + (ground_b - ground_a) * blend + rig.rest_pelvis_height_m +
                                centre[kChPelvisHeight] * leg);
     // A path walk stretches its legs more than the gait's own steps (up stairs, over stepping stones,
     // long steps at a corner's exit): its reach limit is softer, so the pelvis lowers earlier and the
     // knee does not snap straight and back where a leg nears full reach.
+    const double free_z = pelvis.z();
     procedure_internal::LimitPelvisReach(rig, f.pelvis_delta, f.ankle, &pelvis, kPathReachSoftness);
+    reach_drop[size_t(frame)] = free_z - pelvis.z();
     f.pelvis = pelvis;
     f.pole[0] = f.pole[1] = turn * (yaw_rotation * Y);
     procedure_internal::SetTrunkTargets(rig, centre, &f);
     frame_targets[size_t(frame)] = f;
+  }
+  // The reach limit lowers the pelvis most where a leg nears full stretch, and there its drop turns in
+  // a frame or two (the rise a leg allows falls steeply near full reach). The drop is widened to the
+  // largest within the body smoothing's reach either side and then smoothed by it: never less than
+  // what each frame needs, so the feet stay in reach.
+  if (!tap_offset.empty()) {
+    const double sigma = options.body_smoothing_s * options.fps;
+    const int R = int(std::ceil(kSmoothingReach * sigma));
+    std::vector<double> widened(reach_drop.size()), weights;
+    for (int k = -R; k <= R; ++k) weights.push_back(std::exp(-0.5 * (k / sigma) * (k / sigma)));
+    double sum = 0.0;
+    for (double w : weights) sum += w;
+    const int n = frame_count;
+    for (int k = 0; k < n; ++k) {
+      double most = 0.0;
+      for (int j = std::max(0, k - R); j <= std::min(n - 1, k + R); ++j) most = std::max(most, reach_drop[size_t(j)]);
+      widened[size_t(k)] = most;
+    }
+    for (int k = 0; k < n; ++k) {
+      double drop = 0.0;
+      for (int j = -R; j <= R; ++j) drop += weights[size_t(j + R)] * widened[size_t(std::clamp(k + j, 0, n - 1))];
+      Eigen::Vector3d& pelvis = frame_targets[size_t(k)].pelvis;
+      pelvis.z() += reach_drop[size_t(k)] - drop / sum;
+    }
   }
   procedure_internal::PoseSink sink;
   sink.t = m.translations.data();

@@ -16,6 +16,9 @@ namespace walktune {
 
 class GaitLibraryIndex;
 
+// The body smoothing's default (PathWalkOptions::body_smoothing_s).
+constexpr double kDefaultBodySmoothingSeconds = 0.04;
+
 struct PathWalkOptions {
   double fps = 30.0;
   // Duration of one step (contact to the next opposite contact), seconds; 0 = the cadence model
@@ -28,6 +31,10 @@ struct PathWalkOptions {
   WalkEnd start = WalkEnd::kStanding, end = WalkEnd::kStanding;
   // Frames of the standing pose before the walk's first frame and after its last (standing ends only).
   int hold_start_frames = 0, hold_end_frames = 0;
+  // Standard deviation, in seconds, of the Gaussian the body's channels (pelvis, trunk, head, arms)
+  // are smoothed with over time; 0 takes them as the procedure gives them. The feet are not smoothed:
+  // their planted frames stay exact.
+  double body_smoothing_s = kDefaultBodySmoothingSeconds;
   std::string source = "path walk";
   // The ground from the scene (not owned; null: the path's height plus the segments' rise). With it the
   // footprints are cast onto it, and each swing clears the highest geometry under the swept sole by
