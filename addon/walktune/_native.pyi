@@ -418,6 +418,8 @@ def ground_from_height_field(x0: float, y0: float, cell_m: float, heights: Float
 
 
 GROUND_MAX_PITCH_DEG: float
+DEFAULT_SMOOTHING_S: float
+MAX_SMOOTHING_S: float
 GROUND_CLEARANCE_LEGS: float  # The swing's clearance over the ground from the scene, in leg lengths.
 GROUND_REACH_LEGS: float  # Geometry higher than this above where the foot stands is overhead, leg lengths.
 
@@ -432,9 +434,11 @@ def plan_footsteps(clip: Clip, points: FloatArray, segments: FloatArray,
 def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Optional[GaitLibraryIndex] = None,
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
               max_turn_deg: float = 40.0, source: str = "path", start: str = "standing", end: str = "standing",
-              hold_start: int = 0, hold_end: int = 0, ground: Optional[GroundSurface] = None) -> Dict[str, Any]:
-    """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, ...; hold_start and
-    hold_end frames of the standing pose before and after the walk."""
+              hold_start: int = 0, hold_end: int = 0, ground: Optional[GroundSurface] = None,
+              smoothing_s: float = 0.04) -> Dict[str, Any]:
+    """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, smoothing_s, ...;
+    hold_start and hold_end frames of the standing pose before and after the walk; smoothing_s the Gaussian
+    (seconds) the body and swings are smoothed with over time."""
 
 
 # --- Blender pose-bone bases ----------------------------------------------------------------------

@@ -561,6 +561,22 @@ def _reference_near(reference, speed, nearest):
             "velocity_jump_mps": median("velocity_jump_mps")}
 
 
+def _speed_parts(result, frame_count):
+    """[(segment or None, first frame, last frame)]: the walk cut where a segment's first footprint lands
+    (the first part from frame 0, the last to the end); without a walk result, the whole walk."""
+    if result is None:
+        return [(None, 0, frame_count - 1)]
+    frames, segments = _landings(result, frame_count)
+    parts = [[segments[0], 0]]
+    for k in range(1, len(frames)):
+        if segments[k] != segments[k - 1] and frames[k] > parts[-1][1]:
+            parts.append([segments[k], frames[k]])
+        elif segments[k] != segments[k - 1]:
+            parts[-1][0] = segments[k]
+    return [(segment, first, (parts[i + 1][1] - 1) if i + 1 < len(parts) else frame_count - 1)
+            for i, (segment, first) in enumerate(parts)]
+
+
 def measure_smoothness(positions, fps, roles, result=None, reference=None, nearest=NEAREST_CLIPS, scale=1.0):
     """The smoothness figure of a walk from its joint positions.
 
@@ -572,9 +588,16 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
     reference: mocap_reference(...) of MoCap clips measured at the same fps, or None for no ratio;
     nearest: how many reference clips, those nearest the walk's speed, make the reference.
 
-    Returns peak_acceleration_mps2 {role: {value, joint, frame}}, velocity_jumps (per window: event,
-    frames, value, role, joint, frame), largest_velocity_jump, speed_mps, and with a reference: the
-    clips chosen (reference), acceleration_ratio {role: walk / MoCap} and worst_ratio {role, value}.
+    "At the same speed" is taken part by part: a walk that changes pace between segments (long steps,
+    then high slow ones) is cut where each segment's first footprint lands, and each part's peaks are
+    compared with the MoCap walks nearest that part's own pace.
+
+    Returns peak_acceleration_mps2 {role: {value, joint, frame}} (over the whole walk), velocity_jumps
+    (per window: event, frames, value, role, joint, frame), largest_velocity_jump, speed_mps (the whole
+    walk's pace), and with a reference: parts (per part: segment, frames, speed_mps, reference,
+    peak_acceleration_mps2 and acceleration_ratio {role: part's peak / MoCap's}), acceleration_ratio
+    {role: its largest over the parts}, worst_ratio {role, value, segment, frames}, and reference (the
+    clips nearest the whole walk's pace, for the record).
     """
     fps = _fps(fps)
     frame_count = None
@@ -585,7 +608,8 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
     p = _positions(positions, frame_count) * _scale(scale)
     joints = role_joints(roles, p.shape[1])
     peaks = peak_accelerations(p, fps, roles)
-    speed = walking_speed(p[:, joints["pelvis"][0][1]], fps)
+    pelvis = p[:, joints["pelvis"][0][1]]
+    speed = walking_speed(pelvis, fps)
 
     members = [(role, label, index) for role, group in joints.items() for label, index in group]
     jumps = velocity_jumps(p[:, [index for _, _, index in members]], fps)
@@ -604,16 +628,32 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
                         "joint": members[column][1], "frame": first + int(frame), "per_role": per_role})
     out = {"fps": fps, "frame_count": int(p.shape[0]), "speed_mps": speed, "peak_acceleration_mps2": peaks,
            "velocity_jumps": windows, "largest_velocity_jump": max(windows, key=lambda w: w["value"]),
-           "reference": None, "acceleration_ratio": {}, "worst_ratio": None}
+           "reference": None, "parts": [], "acceleration_ratio": {}, "worst_ratio": None}
     if reference is not None:
-        near = _reference_near(reference, speed, nearest)
-        ratios = {role: peaks[role]["value"] / near["peak_acceleration_mps2"][role]
-                  for role in peaks if near["peak_acceleration_mps2"].get(role, 0.0) > 0.0}
-        out["reference"] = near
-        out["acceleration_ratio"] = ratios
-        if ratios:
-            worst = max(ratios, key=ratios.get)
-            out["worst_ratio"] = {"role": worst, "value": ratios[worst]}
+        out["reference"] = _reference_near(reference, speed, nearest)
+        # Accelerations are measured at frames 2 .. F - 3 (two frames either side); a part's peak is over
+        # the measured frames it holds.
+        for segment, first, last in _speed_parts(result, p.shape[0]):
+            lo, hi = max(first, 2), min(last, p.shape[0] - 3)
+            if hi < lo:
+                continue
+            part_speed = walking_speed(pelvis[first:last + 1], fps)
+            near = _reference_near(reference, part_speed, nearest)
+            part_peaks = peak_accelerations(p[lo - 2:hi + 3], fps, roles)
+            for peak in part_peaks.values():
+                peak["frame"] += lo - 2
+            ratios = {role: part_peaks[role]["value"] / near["peak_acceleration_mps2"][role]
+                      for role in part_peaks if near["peak_acceleration_mps2"].get(role, 0.0) > 0.0}
+            out["parts"].append({"segment": segment, "frames": [first, last], "speed_mps": part_speed,
+                                 "reference": near, "peak_acceleration_mps2": part_peaks,
+                                 "acceleration_ratio": ratios})
+        for part in out["parts"]:
+            for role, ratio in part["acceleration_ratio"].items():
+                if ratio > out["acceleration_ratio"].get(role, -1.0):
+                    out["acceleration_ratio"][role] = ratio
+                    if out["worst_ratio"] is None or ratio > out["worst_ratio"]["value"]:
+                        out["worst_ratio"] = {"role": role, "value": ratio, "segment": part["segment"],
+                                              "frames": list(part["frames"])}
     return out
 
 
@@ -622,12 +662,14 @@ def smoothness_failures(metrics, limits=None):
     misses; empty when it meets them."""
     limits = dict(SMOOTHNESS_LIMITS, **(limits or {}))
     out = []
-    for role, ratio in metrics["acceleration_ratio"].items():
-        if ratio > limits["acceleration_ratio"]:
-            peak = metrics["peak_acceleration_mps2"][role]
-            out.append("%s: peak acceleration %.1f m/s^2 (%s, frame %d) is %.2fx MoCap's %.1f (limit %gx)"
-                       % (role, peak["value"], peak["joint"], peak["frame"], ratio,
-                          metrics["reference"]["peak_acceleration_mps2"][role], limits["acceleration_ratio"]))
+    for part in metrics.get("parts", []):
+        for role, ratio in part["acceleration_ratio"].items():
+            if ratio > limits["acceleration_ratio"]:
+                peak = part["peak_acceleration_mps2"][role]
+                out.append("%s: peak acceleration %.1f m/s^2 (%s, frame %d) is %.2fx MoCap's %.1f at %.2f m/s "
+                           "(limit %gx)" % (role, peak["value"], peak["joint"], peak["frame"], ratio,
+                                            part["reference"]["peak_acceleration_mps2"][role], part["speed_mps"],
+                                            limits["acceleration_ratio"]))
     for window in metrics["velocity_jumps"]:
         if window["value"] > limits["velocity_jump_mps"]:
             out.append("%s (frames %d-%d): velocity jump %.2f m/s at frame %d (%s; limit %g)"

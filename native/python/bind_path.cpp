@@ -277,6 +277,8 @@ void BindPath(py::module_& m) {
       py::arg("x0"), py::arg("y0"), py::arg("cell_m"), py::arg("heights"), py::arg("source") = "ground",
       "A GroundSurface from a regular height field: heights[i][j] at (x0 + j * cell_m, y0 + i * cell_m).");
   m.attr("GROUND_MAX_PITCH_DEG") = kMaxGroundPitchDeg;
+  m.attr("DEFAULT_SMOOTHING_S") = kDefaultBodySmoothingSeconds;
+  m.attr("MAX_SMOOTHING_S") = kMaxBodySmoothingSeconds;
   m.attr("GROUND_CLEARANCE_LEGS") = kGroundClearanceLegs;
   m.attr("GROUND_REACH_LEGS") = kGroundReachLegs;
 
@@ -323,7 +325,7 @@ void BindPath(py::module_& m) {
       [](const py::object& clip, const DoubleArray& points, const DoubleArray& segments, const py::object& library,
          double fps, double step_seconds, bool clamp, const std::string& preset, double max_turn_deg,
          const std::string& source, const std::string& start, const std::string& end, int hold_start,
-         int hold_end, const py::object& ground) {
+         int hold_end, const py::object& ground, double smoothing_s) {
         const ImportedClip& c = ClipOf(clip, "walk_path");
         const GaitLibraryIndex* lib = LibraryOf(library);
         const GroundSurface* surface = GroundOf(ground);
@@ -342,6 +344,7 @@ void BindPath(py::module_& m) {
           p.options.hold_start_frames = hold_start;
           p.options.hold_end_frames = hold_end;
           p.options.ground = surface;
+          p.options.body_smoothing_s = smoothing_s;
           walk = SynthesizePathWalk(*p.rig, p.path, p.segments, lib, p.options);
           leg = p.rig->leg_length_m;
           out->skeleton = c.skeleton;
@@ -403,6 +406,7 @@ void BindPath(py::module_& m) {
         d["clip"] = result_clip;
         d["frame_count"] = out->motion.frame_count;
         d["fps"] = fps;
+        d["smoothing_s"] = smoothing_s;
         d["leg_length_m"] = leg;
         d["ankle_height_m"] = py::make_tuple(walk.ankle_height_m[0], walk.ankle_height_m[1]);
         d["toe_height_m"] = py::make_tuple(walk.toe_height_m[0], walk.toe_height_m[1]);
@@ -412,10 +416,11 @@ void BindPath(py::module_& m) {
       py::arg("step_seconds") = 0.0, py::arg("clamp") = false, py::arg("preset") = "auto",
       py::arg("max_turn_deg") = 40.0, py::arg("source") = "path", py::arg("start") = "standing",
       py::arg("end") = "standing", py::arg("hold_start") = 0, py::arg("hold_end") = 0,
-      py::arg("ground") = py::none(),
+      py::arg("ground") = py::none(), py::arg("smoothing_s") = kDefaultBodySmoothingSeconds,
       "The walk along a path on the clip's skeleton (see plan_footsteps for points, segments, max_turn_deg, "
-      "start, end and ground; hold_start, hold_end: frames of the standing pose before and after). Returns the "
-      "plan's dict plus clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
+      "start, end and ground; hold_start, hold_end: frames of the standing pose before and after; smoothing_s: "
+      "the standard deviation in seconds of the Gaussian the body and the swings are smoothed with over time, "
+      "0 for none). Returns the plan's dict plus smoothing_s, clip (the walk as a Clip; its .raw is the walk in the source file's layout when the "
       "clip came from a BVH), footsteps with toe_position, contact_frame and the planted "
       "frame ranges, swings, steps, frame_count, fps, ankle_height_m and toe_height_m per side (L, R).");
 }

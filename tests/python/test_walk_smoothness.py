@@ -140,13 +140,63 @@ def test_the_ratio_is_against_the_median_of_the_clips_nearest_in_speed():
     assert near["peak_acceleration_mps2"]["pelvis"] == pytest.approx(3.0)
     assert metrics["acceleration_ratio"]["pelvis"] == pytest.approx(3.0)
     assert metrics["acceleration_ratio"]["knees"] == pytest.approx(0.0, abs=1e-9)
-    assert metrics["worst_ratio"] == {"role": "pelvis", "value": pytest.approx(3.0)}
+    assert metrics["worst_ratio"] == {"role": "pelvis", "value": pytest.approx(3.0), "segment": None,
+                                      "frames": [0, frames - 1]}
+    assert len(metrics["parts"]) == 1 and metrics["parts"][0]["reference"] == near
     lines = smoothness_failures(metrics)
     assert len(lines) == 3 and lines[0].startswith("pelvis: peak acceleration 9.0 m/s^2 (pelvis, frame")
-    assert "3.00x MoCap's 3.0 (limit 1.5x)" in lines[0]
+    assert "3.00x MoCap's 3.0 at 1.20 m/s (limit 1.5x)" in lines[0]
     assert lines[1].startswith("start") and lines[2].startswith("stop")
     # It stops from 18 m/s upwards.
     assert smoothness_failures(metrics, {"acceleration_ratio": 3.5, "velocity_jump_mps": 18.5}) == []
+
+
+def test_each_segment_is_compared_with_mocap_at_its_own_pace():
+    # 0.6 m/s for 60 frames, then 1.4 m/s; the right wrist accelerates at 4 m/s^2 in the slow part and at
+    # 6 m/s^2 in the fast one. Slow MoCap has 2 m/s^2 at the wrists, fast MoCap 6: the slow part is the
+    # one that is twice its MoCap, although its peak is the smaller.
+    frames, cut = 120, 60
+    t = times(frames)
+    p = gliding(frames)
+    # The pace changes smoothly over frames 50-70 (about 2 m/s^2 at most, on every joint).
+    ramp = np.clip((np.arange(frames) - 50) / 20.0, 0.0, 1.0)
+    speed = 0.6 + 0.8 * ramp * ramp * (3 - 2 * ramp)
+    p[:, :, 1] = (np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]))]) / FPS)[:, None]
+    wrist = ROLES["right"]["wrist"]
+    # Sideways, piecewise constant accelerations with the velocity continuous: 4 m/s^2 over frames
+    # 10-40, none from 40 to 80, 6 m/s^2 over 80-110 (exactly what the second difference measures).
+    accel = np.zeros(frames)
+    accel[10:40], accel[80:110] = 4.0, 6.0
+    dt = 1.0 / FPS
+    x = np.zeros(frames)
+    v = 0.0
+    for f in range(1, frames):
+        x[f] = x[f - 1] + v * dt + 0.5 * accel[f - 1] * dt * dt
+        v += accel[f - 1] * dt
+    p[:, wrist, 0] += x
+    def entry(name, speed, wrists):
+        peaks = {role: 1.0 for role in walk_checks.SMOOTHNESS_ROLES}
+        peaks["wrists"] = wrists
+        return {"clip": name, "speed_mps": speed, "peak_acceleration_mps2": peaks,
+                "velocity_jump_mps": {role: 0.5 for role in walk_checks.SMOOTHNESS_ROLES}}
+    reference = [entry("slow", 0.6, 2.0), entry("fast", 1.4, 6.0)]
+    contacts = [0, 0, 20, 40, 60, 80, 100]
+    result = {"frame_count": frames, "footsteps": footsteps(contacts, [0, 0, 0, 0, 1, 1, 1])}
+    metrics = measure_smoothness(p, FPS, ROLES, result, reference=reference, nearest=1)
+    slow, fast = metrics["parts"]
+    assert (slow["segment"], slow["frames"], fast["segment"], fast["frames"]) == (0, [0, 59], 1, [60, 119])
+    assert slow["speed_mps"] == pytest.approx(0.6, rel=0.1) and fast["speed_mps"] == pytest.approx(1.4, rel=0.1)
+    assert [c["clip"] for c in slow["reference"]["clips"]] == ["slow"]
+    assert [c["clip"] for c in fast["reference"]["clips"]] == ["fast"]
+    assert slow["acceleration_ratio"]["wrists"] == pytest.approx(2.0, rel=1e-6)
+    assert fast["acceleration_ratio"]["wrists"] == pytest.approx(1.0, rel=1e-6)
+    assert metrics["acceleration_ratio"]["wrists"] == pytest.approx(2.0, rel=1e-6)
+    assert metrics["worst_ratio"]["segment"] == 0 and metrics["worst_ratio"]["role"] == "wrists"
+    # The peak over the whole walk is the fast part's; its frame lies in that part.
+    assert metrics["peak_acceleration_mps2"]["wrists"]["value"] == pytest.approx(6.0, rel=1e-6)
+    assert fast["peak_acceleration_mps2"]["wrists"]["frame"] >= 60
+    lines = smoothness_failures(metrics)
+    assert any(line.startswith("wrists: peak acceleration 4.0 m/s^2") and "at 0.60 m/s" in line for line in lines)
 
 
 def test_without_a_walk_result_the_start_and_stop_are_the_first_and_last_second():

@@ -17,7 +17,8 @@ from .ground import ground_height, reach
 from .ground_json import ground_from_json, ground_surface
 from .ground_segments import segments_from_ground
 from .segments import ground_of_path_json, path_from_json, segments_from_json, segments_to_json
-from .synthesis import MAX_HOLD_FRAMES, MAX_TURN_RANGE_DEG, WALK_ENDS, hold_problem, plan, resolve_library, walk
+from .synthesis import (MAX_HOLD_FRAMES, MAX_TURN_RANGE_DEG, WALK_ENDS, hold_problem, plan, resolve_library,
+                        smoothing_problem, walk)
 
 __all__ = [
     "MAX_HOLD_FRAMES",
@@ -35,6 +36,7 @@ __all__ = [
     "segments_from_ground",
     "segments_from_json",
     "segments_to_json",
+    "smoothing_problem",
     "walk",
     "WALK_ENDS",
 ]

@@ -134,16 +134,28 @@ def plan(clip, points, segments, library=None, clamp=False, preset="auto", sourc
     return _with_ground(out, surface)
 
 
+def smoothing_problem(value):
+    """What is wrong with `value` as a walk's smoothing (seconds), as a phrase to follow the field or option
+    name; None when it is valid."""
+    top = _native().MAX_SMOOTHING_S
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) \
+            or not 0.0 <= value <= top:
+        return "must be a number of seconds in [0, %g], found %r" % (top, value)
+    return None
+
+
 def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="auto", step_seconds=0.0,
          source="path", start="standing", end="standing", hold_start=0, hold_end=0, max_turn_deg=40.0,
-         ground=None):
+         ground=None, smoothing_s=None):
     """The walk along the path on the clip's skeleton: a dict with clip (the walk), footsteps, swings,
     steps, segments, ground, warnings, frame_count, fps, leg_length_m, ankle_height_m and toe_height_m
     (planted joint heights above the ground, per side L, R), max_turn_deg, turning_steps, sole_m and
     points (the path). start, end, max_turn_deg as for plan(); hold_start, hold_end: frames of the
     standing pose before and after the walk. With a ground (see plan), each swing's step height is the
     geometry under it plus the clearance margin, the segment's step height being a minimum, and
-    ground_surface describes it."""
+    ground_surface describes it. smoothing_s: the standard deviation (seconds) of the Gaussian the body
+    (pelvis, trunk, head, arms) and the swings are smoothed with over time; None is the default
+    (_native.DEFAULT_SMOOTHING_S), 0 the procedure's curves as they are. Planted feet stay exact either way."""
     turn = _max_turn(max_turn_deg, source)
     p, s, index = _points(points, source), _segments(segments, source), resolve_library(library)
     if not (isinstance(fps, (int, float)) and np.isfinite(fps) and 0 < fps <= 1000):
@@ -151,9 +163,15 @@ def walk(clip, points, segments, library=None, fps=30.0, clamp=False, preset="au
     start, end = _walk_end(start, "start", source), _walk_end(end, "end", source)
     hold_start = _hold(hold_start, "hold_start", start, source)
     hold_end = _hold(hold_end, "hold_end", end, source)
+    if smoothing_s is None:
+        smoothing_s = _native().DEFAULT_SMOOTHING_S
+    problem = smoothing_problem(smoothing_s)
+    if problem:
+        raise PathWalkError("%s: smoothing_s %s" % (source, problem))
     surface = ground_surface(ground, source)
     out = _run(lambda: _native().walk_path(clip, p, s, index, float(fps), float(step_seconds), bool(clamp),
-                                          preset, turn, source, start, end, hold_start, hold_end, surface),
+                                          preset, turn, source, start, end, hold_start, hold_end, surface,
+                                          float(smoothing_s)),
                source)
     out["points"] = p.tolist()
     return _with_ground(out, surface)

@@ -427,6 +427,9 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   if (options.hold_end_frames < 0 || options.hold_end_frames > kMaxHold)
     throw Error(options.source + ": hold_end_frames must be in [0, " + std::to_string(kMaxHold) + "] (got " +
                 std::to_string(options.hold_end_frames) + ")");
+  if (!(options.body_smoothing_s >= 0.0 && options.body_smoothing_s <= kMaxBodySmoothingSeconds))
+    throw Error(options.source + ": body smoothing must be in [0, " + std::to_string(kMaxBodySmoothingSeconds) +
+                "] s (got " + std::to_string(options.body_smoothing_s) + ")");
   const bool rest_start = options.start == WalkEnd::kStanding, rest_end = options.end == WalkEnd::kStanding;
   if (options.hold_start_frames > 0 && !rest_start)
     throw Error(options.source + ": hold_start_frames holds the standing pose; it needs a standing start");

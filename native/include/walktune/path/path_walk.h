@@ -16,8 +16,9 @@ namespace walktune {
 
 class GaitLibraryIndex;
 
-// The body smoothing's default (PathWalkOptions::body_smoothing_s).
+// The body smoothing's default and largest value (PathWalkOptions::body_smoothing_s), seconds.
 constexpr double kDefaultBodySmoothingSeconds = 0.04;
+constexpr double kMaxBodySmoothingSeconds = 0.2;
 
 struct PathWalkOptions {
   double fps = 30.0;
