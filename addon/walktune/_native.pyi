@@ -435,7 +435,7 @@ def walk_path(clip: Clip, points: FloatArray, segments: FloatArray, library: Opt
               fps: float = 30.0, step_seconds: float = 0.0, clamp: bool = False, preset: str = "auto",
               max_turn_deg: float = 40.0, source: str = "path", start: str = "standing", end: str = "standing",
               hold_start: int = 0, hold_end: int = 0, ground: Optional[GroundSurface] = None,
-              smoothing_s: float = 0.04) -> Dict[str, Any]:
+              smoothing_s: float = 0.05) -> Dict[str, Any]:
     """The walk along a path: the plan's dict plus clip, swings, steps, frame_count, fps, smoothing_s, ...;
     hold_start and hold_end frames of the standing pose before and after the walk; smoothing_s the Gaussian
     (seconds) the body and swings are smoothed with over time."""

@@ -90,8 +90,6 @@ constexpr int kMeanSamples = 32;
 constexpr int kSmoothingTaps = 6;
 constexpr double kSmoothingReach = 2.5;
 constexpr int kSwingChannels = 5;
-constexpr int kSwingEased[] = {kChFootProgress, kChFootLift, kChFootLateral};
-constexpr double kSwingEaseMin = 0.0;
 
 // Mean of a channel over one cycle: the centre value (both halves) or the left curve (sided).
 double CycleMean(const ChannelCurves& c, int channel) {
@@ -577,19 +575,24 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     const std::vector<double>& qa = contact_params[size_t(step)];
     const std::vector<double>& qb = contact_params[size_t(step + 1)];
     for (int k = 0; k < kParamCount; ++k) (*q)[size_t(k)] = qa[size_t(k)] + (qb[size_t(k)] - qa[size_t(k)]) * g->blend;
-    // A foot leaves the ground and lands on it no faster than its timing's mean rate (ease 0): the
-    // fits' faster arrivals stop the foot from full speed within a frame or two.
-    for (int ch : kSwingEased) {
-      double& leave = (*q)[size_t(TimingParamIndex(ch, 2, false))];
-      double& land = (*q)[size_t(TimingParamIndex(ch, 3, true))];
-      leave = std::max(leave, kSwingEaseMin);
-      land = std::max(land, kSwingEaseMin);
-    }
-    for (bool in : {true, false}) {
-      double& apex = (*q)[size_t(TimingParamIndex(kChFootLift, in ? 2 : 3, in))];
-      apex = std::max(apex, kSwingEaseMin);
-    }
     c->Build(q->data());
+    // The tuned timings join at the keys with different slopes, and turn the motion round within a frame
+    // or two where they arrive fast at an extreme: the path walk makes every channel's timing C1 and
+    // no sharper than its mean rate at rests. Where a channel passes a key (non-zero slope), the two
+    // eases meeting there take their mean, so its speed does not jump; where it turns or rests there
+    // (zero slope: an extreme, a foot landing or leaving the ground, the lift's apex), both are at
+    // least 0, so it arrives and leaves no faster than its mean rate.
+    for (int ch = 0; ch < kChannelCount; ++ch)
+      for (int k = 0; k < kKeyCount; ++k) {
+        double& in = c->ease[ch][(k + kIntervalCount - 1) % kIntervalCount][1];
+        double& out = c->ease[ch][k][0];
+        if (c->tangents[ch][k] != 0.0) {
+          in = out = 0.5 * (in + out);
+        } else {
+          in = std::max(in, 0.0);
+          out = std::max(out, 0.0);
+        }
+      }
   };
   // The body's channels (trunk, head, arms) at a gait point, eased towards the standing pose by its
   // weight. The full gait takes the channels as they are (weight 1 leaves them bit for bit).

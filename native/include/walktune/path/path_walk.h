@@ -17,7 +17,7 @@ namespace walktune {
 class GaitLibraryIndex;
 
 // The body smoothing's default and largest value (PathWalkOptions::body_smoothing_s), seconds.
-constexpr double kDefaultBodySmoothingSeconds = 0.04;
+constexpr double kDefaultBodySmoothingSeconds = 0.05;
 constexpr double kMaxBodySmoothingSeconds = 0.2;
 
 struct PathWalkOptions {
