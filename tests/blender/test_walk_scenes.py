@@ -180,11 +180,14 @@ def _smoothness_summary(name, smoothness):
     if near is None:
         return line + "; no MoCap ratio: ../shared/mocap/ is absent"
     ratios = " ".join("%s %.2f" % (role, ratio) for role, ratio in smoothness["acceleration_ratio"].items())
+    paces = ", ".join("%s %.2f m/s (%d clips %.2f-%.2f)" % (
+        "segment %d" % p["segment"] if p["segment"] is not None else "walk", p["speed_mps"], p["reference"]["nearest"],
+        min(c["speed_mps"] for c in p["reference"]["clips"]), max(c["speed_mps"] for c in p["reference"]["clips"]))
+        for p in smoothness["parts"])
     worst = smoothness["worst_ratio"]
     failing = walk_checks.smoothness_failures(smoothness)
-    return line + "; peak acceleration / MoCap (%d clips %.2f-%.2f m/s, at most %.2f m/s off): %s; worst %s %.2f%s" % (
-        near["nearest"], min(c["speed_mps"] for c in near["clips"]), max(c["speed_mps"] for c in near["clips"]),
-        near["largest_speed_difference_mps"], ratios, worst["role"], worst["value"],
+    return line + "; peak acceleration / MoCap at each part's pace (%s): %s; worst %s %.2f (segment %s)%s" % (
+        paces, ratios, worst["role"], worst["value"], worst["segment"],
         "" if not failing else "; misses the targets (%s): %d" % (
             ", ".join("%s %g" % kv for kv in walk_checks.SMOOTHNESS_LIMITS.items()), len(failing)))
 
@@ -209,10 +212,21 @@ def _assert_smoothness_consistent(name, smoothness, result, bake):
     assert 0.95 * min(paces) <= smoothness["speed_mps"] <= 1.05 * max(paces), (smoothness["speed_mps"], paces)
     near = smoothness["reference"]
     if near is not None:
-        assert near["nearest"] == walk_checks.NEAREST_CLIPS
+        # The parts follow each other over the whole walk, one per segment; each ratio is the part's peak
+        # over the MoCap walks nearest its own pace; the walk's ratio is the largest part's.
+        parts = smoothness["parts"]
+        assert parts[0]["frames"][0] == 0 and parts[-1]["frames"][1] == result["frame_count"] - 1
+        assert all(a["frames"][1] + 1 == b["frames"][0] for a, b in zip(parts, parts[1:]))
+        assert [p["segment"] for p in parts] == sorted({s["segment"] for s in result["footsteps"]})
+        for part in parts:
+            assert part["reference"]["nearest"] == walk_checks.NEAREST_CLIPS
+            for role, ratio in part["acceleration_ratio"].items():
+                peak = part["peak_acceleration_mps2"][role]
+                assert ratio == pytest.approx(peak["value"] / part["reference"]["peak_acceleration_mps2"][role]), role
+                assert part["frames"][0] <= peak["frame"] <= part["frames"][1], (role, peak, part["frames"])
+                assert peak["value"] <= smoothness["peak_acceleration_mps2"][role]["value"] + 1e-9, role
         for role, ratio in smoothness["acceleration_ratio"].items():
-            peak = smoothness["peak_acceleration_mps2"][role]["value"]
-            assert ratio == pytest.approx(peak / near["peak_acceleration_mps2"][role]), role
+            assert ratio == max(p["acceleration_ratio"][role] for p in parts), role
         assert smoothness["worst_ratio"]["value"] == max(smoothness["acceleration_ratio"].values())
 
 
