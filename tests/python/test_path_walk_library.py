@@ -39,9 +39,9 @@ def test_a_standing_walk_at_a_library_step_gives_no_warning(clip, sites):
     result = path_walk.walk(clip, STRAIGHT, _segment(clip, *sites.mean(axis=0)))
     assert result["warnings"] == []
     sides = {(s["library_side"], s["shortened"]) for s in result["steps"]}
-    assert ("inside", False) in sides and not any(side != "inside" for side, short in sides if not short)
-    # The half steps into and out of standing are shorter than any walk of the library: by design.
-    assert ("shorter", True) in sides
+    # The half steps into and out of standing are short by design: they take their segment's gait,
+    # which the library holds, like every full step.
+    assert sides == {("inside", False), ("inside", True)}
     assert all(s["outside_library"] == (s["library_side"] != "inside") for s in result["steps"])
 
 

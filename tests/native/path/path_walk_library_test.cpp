@@ -60,10 +60,10 @@ TEST(PathWalkLibrary, AStraightWalkAtALibraryStepSaysNothingOfItsShortStartAndSt
   const Fixture fx;
   const PathWalk walk = fx.Walk(0.85, 0.15, WalkEnd::kStanding);
   EXPECT_TRUE(walk.warnings.empty()) << Warnings(walk);
-  // Half steps into and out of standing lie below the library: short by design.
-  EXPECT_GE(Count(walk, LibrarySide::kShorter, true), 2);
-  for (const PathWalkStep& s : walk.steps)
-    if (!s.shortened) EXPECT_EQ(s.library_side, LibrarySide::kInside);
+  // The half steps into and out of standing are short by design; they take their segment's gait from
+  // the library, which it holds.
+  EXPECT_GE(Count(walk, LibrarySide::kInside, true), 2);
+  for (const PathWalkStep& s : walk.steps) EXPECT_EQ(s.library_side, LibrarySide::kInside);
 }
 
 TEST(PathWalkLibrary, AUTurnSaysNothingOfItsTurningSteps) {
@@ -96,7 +96,8 @@ TEST(PathWalkLibrary, FullStepsShorterThanTheLibraryAreCountedApart) {
   const PathWalk walk = fx.Walk(0.4, 0.15, WalkEnd::kStanding);
   const int full = Count(walk, LibrarySide::kShorter, false);
   ASSERT_GT(full, 0);
-  ASSERT_GT(Count(walk, LibrarySide::kShorter, true), 0);  // The steps into and out of standing.
+  // The steps into and out of standing take their segment's gait, which is as short.
+  ASSERT_GT(Count(walk, LibrarySide::kShorter, true), 0);
   EXPECT_EQ(Count(walk, LibrarySide::kInside, false), 0);
   ASSERT_EQ(walk.warnings.size(), 1u) << Warnings(walk);
   EXPECT_EQ(walk.warnings[0], std::to_string(full) + " of " + std::to_string(full) +
