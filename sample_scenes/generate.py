@@ -214,8 +214,8 @@ def planned_footsteps(rig, path):
     result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments, library=inputs.library,
                             fps=inputs.fps, preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
                             hold_start=inputs.hold_start, hold_end=inputs.hold_end, max_turn_deg=inputs.max_turn_deg,
-                            ground=inputs.ground)
-    walk_props.store_plan(path, rig, inputs.segments, result)
+                            ground=inputs.ground, smoothing_s=inputs.smoothing_s)
+    walk_props.store_plan(path, rig, inputs.segments, result, inputs.settings)
     matrix = rig.matrix_world
     steps = []
     for step in result["footsteps"]:

@@ -380,6 +380,7 @@ else:
         assert bake["path"] == "path" and bake["library"] == "default library"
         assert scene.frame_end == bake["frame_start"] + bake["frame_count"] - 1 > 10
         assert len(walk_props.stored_plan(path)["swings"]) > 0
+        assert bake["smoothing_s"] == pytest.approx(scene.walktune_path_walk.smoothing_s)
         assert bpy.ops.walktune.walk_remove_bake() == {'FINISHED'}
         assert walk_props.stored_bake(rig) is None and rig.animation_data.action == own
         assert bake["action"] not in bpy.data.actions
@@ -511,6 +512,13 @@ else:
 
         props = bpy.context.scene.walktune_path_walk.bl_rna.properties
         assert props["hold_start"].hard_max == props["hold_end"].hard_max == path_walk.MAX_HOLD_FRAMES
+
+    def test_the_panels_smoothing_is_the_walks():
+        from walktune.native import _native
+
+        prop = bpy.context.scene.walktune_path_walk.bl_rna.properties["smoothing_s"]
+        assert prop.default == pytest.approx(_native.DEFAULT_SMOOTHING_S)
+        assert prop.hard_min == 0.0 and prop.hard_max == pytest.approx(_native.MAX_SMOOTHING_S)
 
     def test_a_hold_at_a_mid_stride_end_is_not_a_change_and_a_setting_may_fix_a_failure():
         rig, path = build_scene()

@@ -100,6 +100,7 @@ class WalkInputs:
         self.clamp = settings.clamp
         self.start, self.end, self.hold_start, self.hold_end = walk_props.walk_ends(settings)
         self.max_turn_deg = settings.max_turn_deg
+        self.smoothing_s = settings.smoothing_s
         # The ground from the scene, in the rig's armature space, where the walk is made.
         self.ground_collection = settings.ground_collection
         self.ground = None
@@ -257,7 +258,8 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
                                     library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
                                     preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
                                     hold_start=inputs.hold_start, hold_end=inputs.hold_end,
-                                    max_turn_deg=inputs.max_turn_deg, ground=inputs.ground)
+                                    max_turn_deg=inputs.max_turn_deg, ground=inputs.ground,
+                                    smoothing_s=inputs.smoothing_s)
             _note_ground(result, inputs)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
@@ -275,6 +277,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             "footsteps": len(result["footsteps"]), "segments": result["segments"], "warnings": warnings,
             "scale": inputs.scale, "nla_track": report.nla_track,
             "max_turn_deg": result["max_turn_deg"], "turning_steps": result["turning_steps"],
+            "smoothing_s": result["smoothing_s"],
         })
         scene_range.cover(context.scene, report.frame_start, report.frame_end)
         if self.print_progress or bpy.app.background:

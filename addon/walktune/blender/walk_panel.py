@@ -251,6 +251,7 @@ def draw_path_walk(layout, context):
     col.prop(settings, "push_to_nla")
     col.prop(settings, "clamp", text="Clamp Overlong Steps")
     col.prop(settings, "max_turn_deg", text="Max Turn/Step")
+    col.prop(settings, "smoothing_s")
     # Each end with its hold, which only a standing end has.
     for mode, hold in (("start_mode", "hold_start"), ("end_mode", "hold_end")):
         col = layout.column(align=True)

@@ -136,6 +136,14 @@ class WalktunePathWalkSettings(bpy.types.PropertyGroup):
         description="Largest change of foot heading from one footprint to the next, degrees: corners are "
                     "rounded for it, and sharper ones get short turning steps (or a turn on the spot)",
     )
+    # default and max: _native.DEFAULT_SMOOTHING_S and MAX_SMOOTHING_S (tests/blender/test_walk_ui.py holds
+    # them equal), written out for the same reason as the holds' limit below.
+    smoothing_s: FloatProperty(
+        name="Smoothing (s)", default=0.05, min=0.0, max=0.2, precision=3, step=0.5,
+        description="How much the body and the swinging feet are smoothed over time: the standard deviation "
+                    "of a Gaussian, seconds. 0 keeps the procedure's curves as they are; planted feet stay "
+                    "exact either way",
+    )
     show_footprints: BoolProperty(
         name="Show Footprints", default=True, update=redraw_viewports,
         description="Draw the planned footprints of the path in the viewport",

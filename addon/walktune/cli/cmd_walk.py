@@ -55,7 +55,7 @@ def register(subparsers):
 
 def add_walk_shape_options(parser):
     """The options that shape a path walk, shared by `walktune walk` and `batch.py bake`: the turn
-    limit, how it starts and ends, and the standing holds."""
+    limit, how it starts and ends, the standing holds and the smoothing."""
     parser.add_argument("--max-turn-deg", type=float, default=40.0, metavar="D",
                         help="largest change of foot heading from one footprint to the next, degrees "
                              "(10-90, default 40)")
@@ -67,6 +67,9 @@ def add_walk_shape_options(parser):
                         help="frames of the standing pose before the walk (needs --start standing)")
     parser.add_argument("--hold-end", type=int, default=0, metavar="N",
                         help="frames of the standing pose after the walk (needs --end standing)")
+    parser.add_argument("--smoothing", type=float, default=None, metavar="S",
+                        help="standard deviation, seconds, of the Gaussian the body and the swings are smoothed "
+                             "with over time (0-0.2; default 0.05; 0: the procedure's curves as they are)")
 
 
 def walk_shape_problem(args):
@@ -80,6 +83,10 @@ def walk_shape_problem(args):
         problem = path_walk.hold_problem(value, end, option.replace("hold-", ""))
         if problem:
             return "%s: %s" % (option, problem)
+    if args.smoothing is not None:
+        problem = path_walk.smoothing_problem(args.smoothing)
+        if problem:
+            return "--smoothing: %s" % problem
     return None
 
 
@@ -145,7 +152,8 @@ def run(args):
         result = path_walk.walk(clip, points, segments, library=args.library, fps=args.fps, clamp=args.clamp,
                                 preset=args.preset, step_seconds=args.step_seconds, source=args.path,
                                 start=args.start, end=args.end, hold_start=args.hold_start,
-                                hold_end=args.hold_end, max_turn_deg=args.max_turn_deg, ground=ground)
+                                hold_end=args.hold_end, max_turn_deg=args.max_turn_deg, ground=ground,
+                                smoothing_s=args.smoothing)
     except path_walk.PathWalkError as exc:
         raise CliError(str(exc)) from None
     walk = result["clip"]

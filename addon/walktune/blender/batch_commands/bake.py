@@ -138,6 +138,8 @@ def run(args):
     settings.end_mode = args.end.upper().replace("-", "_")
     settings.hold_start, settings.hold_end = args.hold_start, args.hold_end
     settings.max_turn_deg = args.max_turn_deg
+    if args.smoothing is not None:
+        settings.smoothing_s = args.smoothing
     library = os.path.abspath(args.library) if args.library else ""
     if not library:
         settings.library = 'DEFAULT'
