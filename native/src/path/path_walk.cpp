@@ -683,9 +683,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     out[3] = c.Left(kChFootPitch, own) * kDeg * g.weight;
     out[4] = c.Left(kChToePitch, own) * kDeg * g.weight;
   };
-  // The body's channels are smoothed over time (a Gaussian of options.body_smoothing_s, sampled at
-  // fixed offsets so the motion does not depend on the frame rate): the tuned timing curves meet at
-  // the keys with different slopes, and a blend of parameters across segments adds its own bends.
+  // The body's channels and path are smoothed over time (a Gaussian of options.body_smoothing_s,
+  // sampled at fixed offsets so the motion does not depend on the frame rate): the parameters blend
+  // from step to step, the body's progress bends at the contacts, and the fitted curves still turn
+  // sharply at their extremes, each within a frame or two.
   std::vector<double> tap_offset, tap_weight;
   if (options.body_smoothing_s > 0.0) {
     for (int j = -kSmoothingTaps; j <= kSmoothingTaps; ++j) {
