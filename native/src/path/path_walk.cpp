@@ -698,33 +698,39 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     for (double w : tap_weight) sum += w;
     for (double& w : tap_weight) w /= sum;
   }
+  // Scratch for the gait at the smoothing's taps, shared by every sum over them.
+  std::vector<double> tap_params(kParamCount);
+  ChannelCurves tap_curves;
+  // Calls take(weight, gait point) for each tap of the smoothing around t, its offsets scaled by
+  // `scale` (1: the full kernel); the gait point's parameters and curves are tap_params, tap_curves.
+  auto for_each_tap = [&](double t, double scale, auto&& take) {
+    for (size_t j = 0; j < tap_offset.size(); ++j) {
+      GaitAt g;
+      gait_at(t + scale * tap_offset[j], &g, &tap_params, &tap_curves);
+      take(tap_weight[j], g);
+    }
+  };
   // A swing is smoothed like the body, but the kernel narrows to nothing towards lift-off and landing
   // (the swing of the foot that swings in a step spans that step), so both stay exactly where and when
   // they were.
   auto smoothed_swing = [&](double t, int step, int s, double out[kSwingChannels]) {
     const double room = std::min(t - contact_time[size_t(step)], contact_time[size_t(step + 1)] - t);
     const double narrow = std::clamp(room / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
-    std::vector<double> q(kParamCount);
-    ChannelCurves c;
     double tap[kSwingChannels];
     for (int k = 0; k < kSwingChannels; ++k) out[k] = 0.0;
-    for (size_t j = 0; j < tap_offset.size(); ++j) {
-      GaitAt g;
-      gait_at(t + narrow * tap_offset[j], &g, &q, &c);
-      swing_channels(g, c, q, s, tap);
-      for (int k = 0; k < kSwingChannels; ++k) out[k] += tap_weight[j] * tap[k];
-    }
+    for_each_tap(t, narrow, [&](double w, const GaitAt& g) {
+      swing_channels(g, tap_curves, tap_params, s, tap);
+      for (int k = 0; k < kSwingChannels; ++k) out[k] += w * tap[k];
+    });
   };
   // The smoothed lift at the swing's apex (its own phase three quarters through the cycle, where the
   // lift's key is the step height), found by bisection on the step's time.
   auto smoothed_apex = [&](int step, int s) {
     double lo = contact_time[size_t(step)], hi = contact_time[size_t(step + 1)];
-    std::vector<double> q(kParamCount);
-    ChannelCurves c;
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (lo + hi);
       GaitAt g;
-      gait_at(mid, &g, &q, &c);
+      gait_at(mid, &g, &tap_params, &tap_curves);
       const double own = s == 0 ? g.phase : g.phase - 0.5;
       ((own - std::floor(own + 1e-9)) < 0.75 ? lo : hi) = mid;
     }
@@ -733,8 +739,6 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     return out[1] > 0.0 ? out[1] : 1.0;
   };
   std::map<std::pair<int, int>, double> swing_apex;  // smoothed_apex by (step, foot).
-  std::vector<double> tap_params(kParamCount);
-  ChannelCurves tap_curves;
   double left[2][kChannelCount] = {}, centre[kChannelCount] = {};
   double tap_left[2][kChannelCount] = {}, tap_centre[kChannelCount] = {};
   std::vector<double> reach_drop(static_cast<size_t>(frame_count), 0.0);  // How far the reach limit lowered the pelvis.
@@ -759,18 +763,18 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       for (int ch : kStandingCentre) centre[ch] = 0.0;
       middle.setZero();
       double turned = 0.0, own_heading = 0.0;
-      for (size_t j = 0; j < tap_offset.size(); ++j) {
-        GaitAt tg;
-        gait_at(t + tap_offset[j], &tg, &tap_params, &tap_curves);
+      bool first = true;
+      for_each_tap(t, 1.0, [&](double w, const GaitAt& tg) {
         body_channels(tg, tap_curves, tap_left, tap_centre);
         for (int s = 0; s < 2; ++s)
-          for (int ch : kStandingArm) left[s][ch] += tap_weight[j] * tap_left[s][ch];
-        for (int ch : kStandingCentre) centre[ch] += tap_weight[j] * tap_centre[ch];
+          for (int ch : kStandingArm) left[s][ch] += w * tap_left[s][ch];
+        for (int ch : kStandingCentre) centre[ch] += w * tap_centre[ch];
         double h;
-        middle += tap_weight[j] * body_xy(tg, tap_params, tap_centre, &h);
-        if (j == 0) own_heading = h;
-        turned += tap_weight[j] * std::remainder(h - own_heading, 2.0 * M_PI);
-      }
+        middle += w * body_xy(tg, tap_params, tap_centre, &h);
+        if (first) own_heading = h;
+        first = false;
+        turned += w * std::remainder(h - own_heading, 2.0 * M_PI);
+      });
       heading = own_heading + turned;
     }
 
