@@ -395,14 +395,24 @@ def peak_accelerations(positions, fps, roles, scale=1.0):
     """{role: {"value" (m/s^2), "joint", "frame"}}: per role the largest acceleration of its joints over
     the frames of `positions` (F, J, 3), measured as the section's comment says."""
     p = _positions(positions) * _scale(scale)
-    fps = _fps(fps)
-    joints = role_joints(roles, p.shape[1])
-    accel = np.linalg.norm(p[4:] - 2.0 * p[2:-2] + p[:-4], axis=2) * (0.5 * fps) ** 2
+    return _role_peaks(_accelerations(p, _fps(fps)), role_joints(roles, p.shape[1]))
+
+
+def _accelerations(p, fps):
+    """(F - 4, J): the acceleration of each joint at frames 2 .. F - 3 of positions p (F, J, 3), metres."""
+    return np.linalg.norm(p[4:] - 2.0 * p[2:-2] + p[:-4], axis=2) * (0.5 * fps) ** 2
+
+
+def _role_peaks(accel, joints, first=0, last=None):
+    """peak_accelerations' result from _accelerations' `accel`, over frames first .. last (inclusive,
+    each within 2 .. F - 3; default all of them)."""
+    lo = max(first, 2) - 2
+    hi = accel.shape[0] if last is None else last - 1
     out = {}
     for role, members in joints.items():
-        block = accel[:, [index for _, index in members]]
+        block = accel[lo:hi, [index for _, index in members]]
         frame, column = np.unravel_index(int(np.argmax(block)), block.shape)
-        out[role] = {"value": float(block[frame, column]), "joint": members[column][0], "frame": int(frame) + 2}
+        out[role] = {"value": float(block[frame, column]), "joint": members[column][0], "frame": lo + int(frame) + 2}
     return out
 
 
@@ -608,7 +618,8 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
         frame_count = _frame_count(result)
     p = _positions(positions, frame_count) * _scale(scale)
     joints = role_joints(roles, p.shape[1])
-    peaks = peak_accelerations(p, fps, roles)
+    accel = _accelerations(p, fps)
+    peaks = _role_peaks(accel, joints)
     pelvis = p[:, joints["pelvis"][0][1]]
     speed = walking_speed(pelvis, fps)
 
@@ -640,9 +651,7 @@ def measure_smoothness(positions, fps, roles, result=None, reference=None, neare
                 continue
             part_speed = walking_speed(pelvis[first:last + 1], fps)
             near = _reference_near(reference, part_speed, nearest)
-            part_peaks = peak_accelerations(p[lo - 2:hi + 3], fps, roles)
-            for peak in part_peaks.values():
-                peak["frame"] += lo - 2
+            part_peaks = _role_peaks(accel, joints, lo, hi)
             ratios = {role: part_peaks[role]["value"] / near["peak_acceleration_mps2"][role]
                       for role in part_peaks if near["peak_acceleration_mps2"].get(role, 0.0) > 0.0}
             out["parts"].append({"segment": segment, "frames": [first, last], "speed_mps": part_speed,
