@@ -88,6 +88,13 @@ def synth_walks(folder, walks, cycles=4):
     return folder
 
 
+def foot_tracks(positions, roles):
+    """{"L"|"R": {"ankle"|"toe": (F, 3) track}} of a walk's (F, J, 3) joint positions, as
+    walktune.walk_checks.measure and measure_terrain take them; roles: _native.map_roles's result."""
+    return {foot: {joint: positions[:, roles[side][joint]] for joint in ("ankle", "toe")}
+            for foot, side in (("L", "left"), ("R", "right"))}
+
+
 def run_cli(*args, timeout=120):
     """Runs ``python3 -m walktune ARGS`` (the interpreter running the tests) from the repository root."""
     return subprocess.run([sys.executable, "-m", "walktune", *args], cwd=REPO_ROOT, env=cli_env(),

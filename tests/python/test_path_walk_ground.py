@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import TEST_DATA_DIR, run_cli
+from conftest import TEST_DATA_DIR, foot_tracks, run_cli
 
 CMU_LIKE = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 PATH = [[0.0, 0.0, 0.0], [0.0, 5.5, 0.0]]
@@ -39,10 +39,7 @@ def clip(native):
 
 
 def _joints(native, clip, result):
-    positions = result["clip"].model_positions()
-    roles = native.map_roles(clip.joint_names, clip.parents)
-    return {foot: {joint: positions[:, roles[side][joint]] for joint in ("ankle", "toe")}
-            for foot, side in (("L", "left"), ("R", "right"))}
+    return foot_tracks(result["clip"].model_positions(), native.map_roles(clip.joint_names, clip.parents))
 
 
 def _error(func, *args, **kwargs):

@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from conftest import TEST_DATA_DIR, run_cli
+from conftest import TEST_DATA_DIR, foot_tracks, run_cli
 
 CMU_LIKE = os.path.join(TEST_DATA_DIR, "bvh", "skeletons", "cmu_like.bvh")
 STRAIGHT = [[0.0, 0.0, 0.0], [0.0, 6.0, 0.0]]
@@ -57,9 +57,7 @@ def test_smoothing_lowers_the_bodys_peak_accelerations_and_keeps_the_feet_plante
     for smoothing, result in results.items():
         assert result["smoothing_s"] == (native.DEFAULT_SMOOTHING_S if smoothing is None else smoothing)
         positions = result["clip"].model_positions()
-        feet = {foot: {joint: positions[:, roles[side][joint]] for joint in ("ankle", "toe")}
-                for foot, side in (("L", "left"), ("R", "right"))}
-        metrics = walk_checks.measure(feet, result)
+        metrics = walk_checks.measure(foot_tracks(positions, roles), result)
         assert walk_checks.failures(metrics) == [], (smoothing, walk_checks.failures(metrics))
         assert metrics["planted_distance_m"] < 1e-5 and metrics["stance_slide_m"] < 1e-5, smoothing
         acc = walk_checks.peak_accelerations(positions, result["fps"], roles)
