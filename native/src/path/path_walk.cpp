@@ -36,8 +36,8 @@ constexpr double kToeFloorSoftness = 0.025;
 // Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
 // lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
 constexpr double kToeFloorSoftLift = 0.1;
-// Half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope, in leg
-// lengths (about 4 cm), widening from none over the same lift as the toe floor's.
+// Largest half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope,
+// in leg lengths (about 4 cm).
 constexpr double kSwingFloorSoftness = 0.05;
 // Width of the smooth minimum that lowers the pelvis to keep the feet in reach, in leg lengths (the
 // procedure's own is procedure_internal::kReachSoftness).
@@ -715,7 +715,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   // they were.
   auto smoothed_swing = [&](double t, int step, int s, double out[kSwingChannels]) {
     const double room = std::min(t - contact_time[size_t(step)], contact_time[size_t(step + 1)] - t);
-    const double narrow = std::clamp(room / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
+    // Eased in, not clamped: where the kernel starts to narrow its rate of change would step from 0,
+    // which bends the foot's speed there by about the smoothing's width times its acceleration.
+    const double x = std::clamp(room / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
+    const double narrow = x * (2.0 - x);
     double tap[kSwingChannels];
     for (int k = 0; k < kSwingChannels; ++k) out[k] = 0.0;
     for_each_tap(t, narrow, [&](double w, const GaitAt& g) {
@@ -810,7 +813,13 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
       // onset, kRollOnsetRad): the heel starts to rise with zero speed instead of at the full roll
       // rate. Applied to the pitch itself, so the rolling foot stays rigid and its toe exact.
-      if (foot[s].has_toe && pitch < 0.0) pitch *= Smoothstep(-pitch / procedure_internal::kRollOnsetRad);
+      // A swinging foot does not roll: where its pitch crosses zero in the air the onset would bend the
+      // pitch's rate there (a toe kink of about 0.7 m/s), so it fades out as the foot lifts.
+      if (foot[s].has_toe && pitch < 0.0) {
+        const double onset = Smoothstep(-pitch / procedure_internal::kRollOnsetRad);
+        const double rolling = swinging ? 1.0 - Smoothstep(lift / kToeFloorSoftLift) : 1.0;
+        pitch *= 1.0 - rolling * (1.0 - onset);
+      }
       const Footprint& base = F[size_t(from)];
       Eigen::Vector3d ankle;
       double heading = base.heading_rad;
@@ -836,7 +845,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         // The clearance envelope is a floor under the swing's own height curve: where one takes over
         // from the other the ankle's vertical speed would change in one frame, so the maximum is a
         // smooth one, exact at lift-off and landing and never below either.
-        const double width = kSwingFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
+        // The width is at most half the lift above the footprints' own heights: where the envelope lies
+        // on those heights (flat ground, near the ends) the height curve is then exact, and the width
+        // closes towards lift-off and landing only as fast as the foot itself lifts or lands.
+        const double base = end_height + e.za + Smoothstep(progress) * (e.zb - e.za);
+        const double width = std::min(kSwingFloorSoftness * leg, 0.5 * std::max(nominal - base, 0.0));
         ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(progress), width));
         heading = e.ha + progress * e.dh;
         stands_z = std::max(e.za, e.zb);
