@@ -49,6 +49,27 @@ def test_a_steady_walk_has_no_velocity_jump_in_its_body_once_smoothed(clip, role
     assert jumps[0.0] > 5 * jumps[None], jumps
 
 
+STONES = [[0.0, 0.0, 0.0], [0.0, 7.84, 0.0]]
+STONE_SEGMENTS = [{"start_m": 0.0, "step_length_m": 0.68, "step_height_m": 0.13},
+                  {"start_m": 2.72, "step_length_m": 0.8, "step_height_m": 0.15},
+                  {"start_m": 5.12, "step_length_m": 0.68, "step_height_m": 0.13}]
+
+
+@pytest.mark.parametrize("segments", [SEGMENT, STONE_SEGMENTS], ids=["one segment", "segment changes"])
+def test_the_legs_move_without_velocity_jumps_from_standing_to_standing(clip, roles, segments):
+    from walktune import path_walk, walk_checks
+
+    # At 240 fps what a smooth curve changes in a frame is an eighth of its 30 fps change, so what is
+    # left is a real kink: every joint, the whole walk (start, segment changes, stop). The feet used to
+    # bend their speed 0.7-1.3 m/s in the air: where the stance roll's onset met a pitch crossing zero,
+    # where the swing's smooth floor closed near landing, where the smoothing kernel began to narrow.
+    result = path_walk.walk(clip, STRAIGHT if segments is SEGMENT else STONES, segments, fps=240.0)
+    positions = result["clip"].model_positions()
+    legs = [roles[side][part] for side in ("left", "right") for part in ("hip", "knee", "ankle", "toe")]
+    jumps = walk_checks.velocity_jumps(positions, 240.0)[:, legs]
+    assert jumps.max() < 0.5, "largest jump %.2f m/s at frame %d" % (jumps.max(), np.argmax(jumps.max(axis=1)))
+
+
 def test_smoothing_lowers_the_bodys_peak_accelerations_and_keeps_the_feet_planted(native, clip, roles):
     from walktune import path_walk, walk_checks
 
