@@ -20,6 +20,8 @@ using procedure_internal::kDeg;
 
 // Samples of a swing's clearance envelope along its chord.
 constexpr int kEnvelopeSamples = 64;
+// Samples of a swing's route through a turn (about a degree of its turn each at the turn limit).
+constexpr int kRouteSamples = 48;
 // Steepest rise of the envelope, metres up per metre forward. The foot starts lifting well before a
 // riser: a steeper envelope would lift it at the speed it moves forward in mid-swing, a visible pop.
 constexpr double kEnvelopeSlope = 1.2;
@@ -208,6 +210,25 @@ struct SwingEnvelope {
   double height = 0.0;             // Asked-for apex above `top`.
   Eigen::Vector2d outward = Eigen::Vector2d::Zero();  // Away from the body, for the lateral swing.
   std::array<double, kEnvelopeSamples + 1> ankle_min{};
+  // Where the swing foot goes through a turn (SwingGround at even steps of progress), with the length
+  // walked to each point; empty where the path has no corners (the chord).
+  std::vector<Eigen::Vector2d> route;
+  std::vector<double> route_m;
+
+  // The swing foot's ground point at `progress`: along the route by its length, so the foot's speed
+  // is the progress channel's wherever the trajectory turns tighter than its walking distance (and
+  // its spin turns) instead of stepping where a corner starts or ends.
+  Eigen::Vector2d Ground(double progress) const {
+    progress = std::clamp(progress, 0.0, 1.0);
+    if (route.empty() || !(route_m.back() > 0.0)) return a + progress * (b - a);
+    const double at = progress * route_m.back();
+    const size_t i = std::min(size_t(std::upper_bound(route_m.begin(), route_m.end(), at) - route_m.begin()),
+                              route_m.size() - 1);
+    if (i == 0) return route.front();
+    const double span = route_m[i] - route_m[i - 1];
+    const double u = span > 0.0 ? (at - route_m[i - 1]) / span : 1.0;
+    return route[i - 1] + u * (route[i] - route[i - 1]);
+  }
 
   double Min(double p) const {
     const double x = std::clamp(p, 0.0, 1.0) * kEnvelopeSamples;
@@ -259,13 +280,19 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
   const double chord_heading = length > 1e-9 ? HeadingOf(chord) : e.ha;
   e.outward = LeftOf(chord_heading) * (side == 0 ? 1.0 : -1.0);
 
+  if (!plan.trajectory.corners().empty()) {
+    for (int i = 0; i <= kRouteSamples; ++i) {
+      e.route.push_back(SwingGround(plan.trajectory, from, to, double(i) / kRouteSamples, leg));
+      e.route_m.push_back(i == 0 ? 0.0 : e.route_m.back() + (e.route[size_t(i)] - e.route[size_t(i - 1)]).norm());
+    }
+  }
   std::array<double, kEnvelopeSamples + 1> ground{}, under{};
   e.top = std::max(e.za, e.zb);
   const double reach_top = e.top + reach;  // Higher geometry is overhead.
   for (int i = 0; i <= kEnvelopeSamples; ++i) {
     const double p = double(i) / kEnvelopeSamples;
     // Where the swing foot goes (SwingGround), not the chord: through a turn they differ.
-    const Eigen::Vector2d centre = SwingGround(plan.trajectory, from, to, p, leg);
+    const Eigen::Vector2d centre = e.Ground(p);
     const Eigen::Vector2d dir = DirectionOf(e.ha + p * e.dh);
     double g = -1e300;
     constexpr int kSpanSamples = 7;
@@ -829,7 +856,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
       } else {
         const SwingEnvelope& e = envelopes.at(from);
-        const Eigen::Vector2d xy = SwingGround(trajectory, F[size_t(from)], F[size_t(from + 2)], progress, leg) +
+        const Eigen::Vector2d xy = e.Ground(progress) +
                                    e.outward * (swing[2] * leg);
         double end_height = g.ankle_height;
         if (e.pa != 0.0 || e.pb != 0.0) {
