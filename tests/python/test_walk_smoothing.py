@@ -55,15 +55,23 @@ STONE_SEGMENTS = [{"start_m": 0.0, "step_length_m": 0.68, "step_height_m": 0.13}
                   {"start_m": 5.12, "step_length_m": 0.68, "step_height_m": 0.13}]
 
 
-@pytest.mark.parametrize("segments", [SEGMENT, STONE_SEGMENTS], ids=["one segment", "segment changes"])
-def test_the_legs_move_without_velocity_jumps_from_standing_to_standing(clip, roles, segments):
+# Out 3 m, round a 0.6 m-wide turn, back: a corner tighter than its walking distance (turning steps).
+U_TURN = ([[0.0, 0.0, 0.0]] + [[-0.3 + 0.3 * np.cos(a), 3.0 + 0.3 * np.sin(a), 0.0] for a in np.linspace(0, np.pi, 9)]
+          + [[-0.6, 0.0, 0.0]])
+WALKS = {"one segment": (STRAIGHT, SEGMENT), "segment changes": (STONES, STONE_SEGMENTS), "u-turn": (U_TURN, SEGMENT)}
+
+
+@pytest.mark.parametrize("walk", sorted(WALKS))
+def test_the_legs_move_without_velocity_jumps_from_standing_to_standing(clip, roles, walk):
     from walktune import path_walk, walk_checks
 
     # At 240 fps what a smooth curve changes in a frame is an eighth of its 30 fps change, so what is
     # left is a real kink: every joint, the whole walk (start, segment changes, stop). The feet used to
     # bend their speed 0.7-1.3 m/s in the air: where the stance roll's onset met a pitch crossing zero,
-    # where the swing's smooth floor closed near landing, where the smoothing kernel began to narrow.
-    result = path_walk.walk(clip, STRAIGHT if segments is SEGMENT else STONES, segments, fps=240.0)
+    # where the swing's smooth floor closed near landing, where the smoothing kernel began to narrow; and
+    # through the U-turn 3.5 m/s, where the swing's route turned tighter than its walking distance.
+    points, segments = WALKS[walk]
+    result = path_walk.walk(clip, points, segments, fps=240.0)
     positions = result["clip"].model_positions()
     legs = [roles[side][part] for side in ("left", "right") for part in ("hip", "knee", "ankle", "toe")]
     jumps = walk_checks.velocity_jumps(positions, 240.0)[:, legs]
