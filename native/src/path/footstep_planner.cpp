@@ -131,6 +131,12 @@ void KeepSolesApart(const FootstepRequest& r, FootstepPlan* plan) {
 constexpr int kSoleSamples = 9;
 // How far a footprint may slide along its heading to get its whole sole onto one level, leg lengths.
 constexpr double kEdgeSlideLegs = 0.15;
+// Ground kept level behind a heel, leg lengths (about 6 cm), where the tread allows it and the slide
+// reaches it: a foot stepping down past an edge then has room to come down before its heel is at the
+// riser, instead of dropping the riser's height in the swing's last frames; stepping up, its heel
+// passes the nosing earlier. Tried in kHeelRoomSteps steps down to none.
+constexpr double kHeelRoomLegs = 0.07;
+constexpr int kHeelRoomSteps = 4;
 // A sole is on one level when the ground under it departs from a plane by at most this, metres.
 constexpr double kSoleFlatness = 0.005;
 
@@ -161,23 +167,28 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
   const double top = below_z + kGroundReachLegs * r.leg_length_m;
   // A sole across an edge would stand on the nosing with its heel in the air (or its toes in the
   // riser): the footprint slides along its heading, as little as it can, until the whole sole is on
-  // one level. Beyond the slide it rests on the nosing.
-  if (length > 0.0 && SoleUnevenness(path, r, *plan, f->position.head<2>() + mid * dir, dir, length, top) > kSoleFlatness) {
+  // one level. Beyond the slide it rests on the nosing. The level is wanted to reach some way behind
+  // the heel too (kHeelRoom), less where the tread is too short for it.
+  auto flat = [&](double d, double room) {
+    return SoleUnevenness(path, r, *plan, f->position.head<2>() + (mid + d - 0.5 * room) * dir, dir, length + room,
+                          top) <= kSoleFlatness;
+  };
+  const double room = kHeelRoomLegs * r.leg_length_m;
+  if (length > 0.0 && !flat(0.0, room)) {
     const double step = 0.005 * r.leg_length_m, most = kEdgeSlideLegs * r.leg_length_m;
-    for (double d = step; d <= most + 1e-12; d += step) {
-      double found = 0.0;
-      for (double signed_d : {-d, d})
-        if (found == 0.0 &&
-            SoleUnevenness(path, r, *plan, f->position.head<2>() + (mid + signed_d) * dir, dir, length, top) <=
-                kSoleFlatness)
-          found = signed_d;
-      if (found != 0.0) {
-        f->position.head<2>() += found * dir;
-        f->trajectory_m += found;
-        f->arc_m += found;
-        f->slid_m = found;
-        break;
-      }
+    double found = 0.0;
+    for (int k = kHeelRoomSteps; k >= 0 && found == 0.0; --k) {
+      const double behind = room * k / kHeelRoomSteps;
+      if (k < kHeelRoomSteps && flat(0.0, behind)) break;  // As much room as this tread gives, in place.
+      for (double d = step; d <= most + 1e-12 && found == 0.0; d += step)
+        for (double signed_d : {-d, d})
+          if (found == 0.0 && flat(signed_d, behind)) found = signed_d;
+    }
+    if (found != 0.0) {
+      f->position.head<2>() += found * dir;
+      f->trajectory_m += found;
+      f->arc_m += found;
+      f->slid_m = found;
     }
   }
   const Eigen::Vector2d centre = f->position.head<2>() + mid * dir;

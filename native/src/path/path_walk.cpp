@@ -329,7 +329,12 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
       // footprints' own points, on their level).
       double below = under[size_t(i)];
       if (i > 0 && i < kEnvelopeSamples) below = std::max({below, under[size_t(i - 1)], under[size_t(i + 1)]});
-      floor = std::max(floor, below);
+      // Past an edge the ankle comes down no steeper than the envelope's slope, as the sole does, and
+      // not a riser's height within a sample; near the ends only as far as there is room.
+      double cone = below;
+      for (int k = 0; k <= kEnvelopeSamples; ++k)
+        cone = std::max(cone, under[size_t(k)] - kEnvelopeSlope * std::abs(p - double(k) / kEnvelopeSamples) * length);
+      floor = std::max(floor, below + w * (cone - below));
     }
     e.ankle_min[size_t(i)] = foot.ankle_height + floor;
   }
@@ -772,6 +777,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   double left[2][kChannelCount] = {}, centre[kChannelCount] = {};
   double tap_left[2][kChannelCount] = {}, tap_centre[kChannelCount] = {};
   std::vector<double> reach_drop(static_cast<size_t>(frame_count), 0.0);  // How far the reach limit lowered the pelvis.
+  // Per foot and frame of its swing: the swing it is in (its start footprint; -1 in stance) and how far
+  // the floors (clearance envelope, toe floor) lifted its ankle above the swing's own height curve.
+  std::vector<int> raise_swing[2] = {std::vector<int>(size_t(frame_count), -1), std::vector<int>(size_t(frame_count), -1)};
+  std::vector<double> raise[2] = {std::vector<double>(size_t(frame_count), 0.0),
+                                  std::vector<double>(size_t(frame_count), 0.0)};
 
   for (int frame = 0; frame < frame_count; ++frame) {
     // Holds repeat the first (last) walk frame; a standing end is clamped to the last contact.
@@ -852,6 +862,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       double heading = base.heading_rad;
       double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
       double stands_z = base.ground_z;       // Where the foot stands, or the higher end of its swing.
+      double nominal_z = 0.0;  // The swing's own height curve, before the floors.
       if (!swinging) {
         ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
       } else {
@@ -869,6 +880,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         // at lift-off, nor land still moving by the rise.
         const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(progress) * (e.zb - e.za)) +
                                lift * (e.top + e.height);
+        nominal_z = nominal;
         // The clearance envelope is a floor under the swing's own height curve: where one takes over
         // from the other the ankle's vertical speed would change in one frame, so the maximum is a
         // smooth one, exact at lift-off and landing and never below either.
@@ -908,6 +920,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
       }
       f.ankle[s] = ankle;
+      if (swinging && !holding) {
+        raise_swing[s][size_t(frame)] = from;
+        raise[s][size_t(frame)] = ankle.z() - nominal_z;
+      }
       procedure_internal::SetArmTargets(left[s], s, &f);
 
       // Which joints sit exactly where this footprint planted them.
@@ -969,6 +985,39 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       for (int j = -R; j <= R; ++j) drop += weights[size_t(j + R)] * widened[size_t(std::clamp(k + j, 0, n - 1))];
       Eigen::Vector3d& pelvis = frame_targets[size_t(k)].pelvis;
       pelvis.z() += reach_drop[size_t(k)] - drop / sum;
+    }
+  }
+  // The floors lift a swinging ankle where they bind, and they bend where the ground does (an edge
+  // under the toe, a block's corner, the envelope's slope), so the lift turned within a frame there. It
+  // is widened and smoothed over the body smoothing's reach like the reach drop, never below what each
+  // frame needs, within the swing: the reach narrows towards lift-off and landing, which stay exact.
+  if (!tap_offset.empty()) {
+    const double sigma = options.body_smoothing_s * options.fps;
+    const int R = int(std::ceil(kSmoothingReach * sigma));
+    for (int s = 0; s < 2; ++s) {
+      const std::vector<int>& id = raise_swing[s];
+      std::vector<double>& up = raise[s];
+      std::vector<double> out(up.size(), 0.0);
+      for (int first = 0; first < frame_count;) {
+        int last = first;
+        while (last + 1 < frame_count && id[size_t(last + 1)] == id[size_t(first)]) ++last;
+        if (id[size_t(first)] >= 0) {
+          for (int k = first; k <= last; ++k) {
+            const int r = std::min({R, k - first, last - k});
+            double sum = 0.0, weight = 0.0;
+            for (int j = k - r; j <= k + r; ++j) {
+              double most = 0.0;
+              for (int i = std::max(first, j - r); i <= std::min(last, j + r); ++i) most = std::max(most, up[size_t(i)]);
+              const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
+              sum += w * most;
+              weight += w;
+            }
+            out[size_t(k)] = sum / weight;
+          }
+          for (int k = first; k <= last; ++k) frame_targets[size_t(k)].ankle[s].z() += out[size_t(k)] - up[size_t(k)];
+        }
+        first = last + 1;
+      }
     }
   }
   procedure_internal::PoseSink sink;
