@@ -38,6 +38,9 @@ constexpr double kToeFloorSoftness = 0.025;
 // Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
 // lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
 constexpr double kToeFloorSoftLift = 0.1;
+// Step down (leg lengths, about 11 cm) at which a swing's way along it leads its progress the most
+// (see `along`).
+constexpr double kStepDownLegs = 0.12;
 // Largest half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope,
 // in leg lengths (about 4 cm).
 constexpr double kSwingFloorSoftness = 0.05;
@@ -867,18 +870,26 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
       } else {
         const SwingEnvelope& e = envelopes.at(from);
-        const Eigen::Vector2d xy = e.Ground(progress) +
+        // Stepping down, the foot reaches over the edge and then lowers: its way along the swing leads
+        // the swing's progress towards landing, the more the deeper the step (up to kStepDownLegs), so
+        // a foot landing past a nosing comes down over the last part of the swing's time instead of
+        // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
+        // reaching over, made the forward motion too abrupt: lifting off stays as it is.)
+        double along = progress;
+        const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
+        if (down > 0.0) along = 1.0 - std::pow(1.0 - along, 1.0 + down);
+        const Eigen::Vector2d xy = e.Ground(along) +
                                    e.outward * (swing[2] * leg);
         double end_height = g.ankle_height;
         if (e.pa != 0.0 || e.pb != 0.0) {
-          ground_pitch = e.pa + progress * (e.pb - e.pa);
-          end_height = (1.0 - progress) * OverPitched(g.ankle_height, e.pa) +
-                       progress * OverPitched(g.ankle_height, e.pb);
+          ground_pitch = e.pa + along * (e.pb - e.pa);
+          end_height = (1.0 - along) * OverPitched(g.ankle_height, e.pa) +
+                       along * OverPitched(g.ankle_height, e.pb);
         }
         // The ground under the height curve goes from one footprint's height to the other's with zero
         // vertical speed at both ends: a foot stepping down (or up) does not start falling (rising)
         // at lift-off, nor land still moving by the rise.
-        const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(progress) * (e.zb - e.za)) +
+        const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(along) * (e.zb - e.za)) +
                                lift * (e.top + e.height);
         nominal_z = nominal;
         // The clearance envelope is a floor under the swing's own height curve: where one takes over
@@ -887,10 +898,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         // The width is at most half the lift above the footprints' own heights: where the envelope lies
         // on those heights (flat ground, near the ends) the height curve is then exact, and the width
         // closes towards lift-off and landing only as fast as the foot itself lifts or lands.
-        const double base = end_height + e.za + Smoothstep(progress) * (e.zb - e.za);
+        const double base = end_height + e.za + Smoothstep(along) * (e.zb - e.za);
         const double width = std::min(kSwingFloorSoftness * leg, 0.5 * std::max(nominal - base, 0.0));
-        ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(progress), width));
-        heading = e.ha + progress * e.dh;
+        ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(along), width));
+        heading = e.ha + along * e.dh;
         stands_z = std::max(e.za, e.zb);
         std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
         if (!holding) {
