@@ -155,6 +155,34 @@ def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
     assert any("through the ground" in p for p in problems)
 
 
+def _ledge(edge_y, height):
+    """A floor of `height` up to edge_y and the ground beyond it, as a mesh document: one step down."""
+    return {"mesh": {"vertices": [[-1, -1, height], [1, -1, height], [1, edge_y, height], [-1, edge_y, height],
+                                  [-1, edge_y, 0], [1, edge_y, 0], [1, 7, 0], [-1, 7, 0]],
+                     "triangles": [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]}}
+
+
+@pytest.mark.parametrize("edge_y", np.round(np.arange(1.9, 2.6, 0.06), 2))
+def test_a_step_down_is_landed_past_its_edge_and_walked_without_a_velocity_jump(native, clip, edge_y):
+    from walktune import path_walk, walk_checks
+
+    # Wherever the edge falls between two footprints: the first footprint below keeps its heel clear
+    # of the edge (it slides forward if it would land just past it, as far as its slide reaches), and
+    # the foot reaches over and lowers: at 240 fps no leg joint's velocity jumps by 0.5 m/s. Before,
+    # a heel landing flush with the riser dropped the 15 cm in the swing's last frames (9-14 m/s).
+    result = path_walk.walk(clip, PATH, FLAT, ground=_ledge(edge_y, 0.15), fps=240.0)
+    below = [s for s in result["footsteps"] if s["ground_z"] < 0.01]
+    assert below and below[0]["position"][1] > edge_y, below[:1]
+    sole = result["sole_m"][below[0]["foot"]]
+    gap = below[0]["position"][1] - sole["heel_m"] - edge_y
+    most = 0.15 * result["leg_length_m"]  # The planner's longest slide (kEdgeSlideLegs).
+    assert gap > 0.04 or abs(below[0]["slid_m"]) > most - 0.005 * result["leg_length_m"], (gap, below[0]["slid_m"])
+    roles = native.map_roles(clip.joint_names, clip.parents)
+    legs = [roles[side][part] for side in ("left", "right") for part in ("hip", "knee", "ankle", "toe")]
+    jumps = walk_checks.velocity_jumps(result["clip"].model_positions(), 240.0)[:, legs]
+    assert jumps.max() < 0.5, "largest jump %.2f m/s at frame %d" % (jumps.max(), np.argmax(jumps.max(axis=1)))
+
+
 def test_plan_gives_the_footprints_the_walk_stands_on(clip):
     from walktune import path_walk
 
