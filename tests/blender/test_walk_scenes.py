@@ -13,8 +13,10 @@ walls or the room's furniture.
 
 Each walk's smoothness figure (walk_checks.measure_smoothness: peak joint accelerations against the
 CMU walks in ../shared/mocap/ nearest its speed, velocity jumps at segment boundaries, start and stop)
-is printed (-s); only its own consistency is asserted, since today's walks miss its targets (see
-docs/walk.md). Without ../shared/mocap/ it is printed without the MoCap ratio.
+is printed (-s) with its own consistency asserted; so is the same walk generated at 240 fps, where a
+velocity jump is a kink and not a foot's quick landing, and there no joint jumps by 1 m/s (docs/walk.md,
+"Smoothness", has both against the targets). Without ../shared/mocap/ it is printed without the MoCap
+ratio.
 """
 
 import json
@@ -26,11 +28,17 @@ import pytest
 
 import support
 from walktune import path_walk, walk_checks
-from walktune.blender import ground_collection, rig_skeleton, walk_props
+from walktune.blender import ground_collection, rig_skeleton, walk_ops, walk_props
 
 GENERATE = os.path.join(support.REPO_ROOT, "sample_scenes", "generate.py")
 SCENES = ("stepping_stones", "obstacle", "stairs", "curved_path", "l_corridor", "u_turn", "start_stop", "terrain")
 FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
+# The rate the walk is also read at for its velocity jumps: at the scenes' 30 fps a foot's landing (3 m/s
+# to rest in 0.1 s) spans the three frames the jump measure needs to tell a kink from an acceleration.
+FINE_FPS = 240.0
+# What the fine-rate jumps stay under on every scene and rig (docs/walk.md, "Smoothness"; the target is
+# 0.5 m/s; before the swing's kinks were taken out they reached 3.5 m/s on the U-turn, 33 on the terrain).
+FINE_JUMP_BOUND_MPS = 1.0
 # A CMU subject whose walks are not in the default library (its provenance lists subjects 2, 5, 7, 8, 143).
 OTHER_SUBJECT_CLIP = "cmu_03_01_walk_uneven_terrain.bvh"
 
@@ -138,7 +146,23 @@ def measure_baked_smoothness(blend, rig_name="walker", path_name="path"):
     render = bpy.context.scene.render
     smoothness = walk_checks.measure_smoothness(world[:, len(keys):], render.fps / render.fps_base,
                                                 skeleton.roles, result, reference=_mocap_reference())
+    smoothness["fine_rate"] = _fine_rate_jumps(rig_name, path_name, bake)
     return metrics, result, world_joints, bake, smoothness
+
+
+def _fine_rate_jumps(rig_name, path_name, bake):
+    """The velocity-jump windows of the same walk (the bake's inputs, read from the scene as the bake
+    reads them) generated at FINE_FPS on the rig's skeleton: the procedure's motion, not the keys."""
+    inputs = walk_ops.WalkInputs(bpy.context, rig_name, path_name)
+    fine = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments, library=inputs.library,
+                          fps=FINE_FPS, clamp=inputs.clamp, preset=inputs.skeleton.preset, start=inputs.start,
+                          end=inputs.end, hold_start=inputs.hold_start, hold_end=inputs.hold_end,
+                          max_turn_deg=inputs.max_turn_deg, ground=inputs.ground, smoothing_s=inputs.smoothing_s)
+    measured = walk_checks.measure_smoothness(fine["clip"].model_positions(), FINE_FPS, inputs.skeleton.roles, fine,
+                                              scale=bake["scale"])
+    return {"fps": FINE_FPS, "velocity_jumps": measured["velocity_jumps"],
+            "largest_velocity_jump": measured["largest_velocity_jump"],
+            "segments": len(fine["segments"]), "duration_s": fine["frame_count"] / FINE_FPS}
 
 
 def _ground_options(entry):
@@ -176,6 +200,10 @@ def _smoothness_summary(name, smoothness):
         for w in smoothness["velocity_jumps"])
     line = "%s smoothness: %.2f m/s; largest velocity jump %.2f m/s (%s, %s, frame %d); jumps %s" % (
         name, smoothness["speed_mps"], jump["value"], jump["joint"], jump["event"], jump["frame"], windows)
+    fine = smoothness.get("fine_rate")
+    if fine is not None:
+        top = fine["largest_velocity_jump"]
+        line += "; at %g fps largest %.2f m/s (%s, %s)" % (fine["fps"], top["value"], top["joint"], top["event"])
     near = smoothness["reference"]
     if near is None:
         return line + "; no MoCap ratio: ../shared/mocap/ is absent"
@@ -208,6 +236,12 @@ def _assert_smoothness_consistent(name, smoothness, result, bake):
         assert window["value"] == max(v["value"] for v in window["per_role"].values()), window
         assert window["frames"][0] <= window["frame"] <= window["frames"][1], window
     assert smoothness["largest_velocity_jump"]["value"] == max(w["value"] for w in smoothness["velocity_jumps"])
+    # The same walk at the fine rate: the same events (the same segments and time), and no joint's
+    # velocity jumps by FINE_JUMP_BOUND_MPS there.
+    fine = smoothness["fine_rate"]
+    assert [w["event"] for w in fine["velocity_jumps"]] == events, fine["velocity_jumps"]
+    assert fine["duration_s"] == pytest.approx(result["frame_count"] / bake["fps"], abs=2.0 / bake["fps"])
+    assert fine["largest_velocity_jump"]["value"] < FINE_JUMP_BOUND_MPS, (name, fine["largest_velocity_jump"])
     paces = [s["step_length_m"] / s["seconds"] * bake["scale"] for s in result["steps"] if s["seconds"] > 0]
     assert 0.95 * min(paces) <= smoothness["speed_mps"] <= 1.05 * max(paces), (smoothness["speed_mps"], paces)
     near = smoothness["reference"]

@@ -839,6 +839,22 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         if (apex == swing_apex.end()) apex = swing_apex.emplace(key, smoothed_apex(step, s)).first;
         swing[1] /= apex->second;
       }
+      if (!tap_offset.empty()) {
+        // The foot's pitch and its toes' are smoothed through lift-off too, where the stance foot rolls
+        // off its toes as the step changes: between steps of different lengths the phase changes its
+        // rate there, and so would the roll's. The kernel narrows only towards a landing (the one the
+        // foot stands on, or the one it swings to), so the pitch a foot lands with is the procedure's.
+        const double landed = swinging ? contact_time[size_t(from + 2)] - t : t - contact_time[size_t(from)];
+        const double x = std::clamp(landed / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
+        double tap[kSwingChannels], pitch = 0.0, toe = 0.0;
+        for_each_tap(t, x * (2.0 - x), [&](double w, const GaitAt& tg) {
+          swing_channels(tg, tap_curves, tap_params, s, tap);
+          pitch += w * tap[3];
+          toe += w * tap[4];
+        });
+        swing[3] = pitch;
+        swing[4] = toe;
+      }
       const double progress = swinging ? std::clamp(swing[0] - cycle, 0.0, 1.0) : 0.0;
       // (Not clamped above: the scaled smoothed lift passes 1 by a hair beside its apex.)
       const double lift = swinging ? std::max(swing[1], 0.0) : 0.0;
