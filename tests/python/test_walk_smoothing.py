@@ -102,14 +102,13 @@ def test_smoothing_lowers_the_bodys_peak_accelerations_and_keeps_the_feet_plante
 def test_the_smoothing_does_not_depend_on_the_frame_rate(clip):
     from walktune import path_walk
 
-    # Sampled at fixed offsets in seconds: the same times at 30 and 60 fps give the same pose, to the
-    # two smoothings done on the frame grid, the reach limit's (a fraction of a millimetre) and the
-    # swing floors' lift (whose reach narrows frame by frame towards lift-off and landing: up to 2.3
-    # mm at an ankle, in the frames beside them).
+    # Sampled at fixed offsets in seconds, and the swing floors' lift smoothed on a fixed time grid: the
+    # same times at 30 and 60 fps give the same pose, to the reach limit's frame-grid smoothing and the
+    # lift's interpolation between grid points (about a millimetre).
     slow = path_walk.walk(clip, CORNER, SEGMENT, fps=30.0)["clip"].model_positions()
     fast = path_walk.walk(clip, CORNER, SEGMENT, fps=60.0)["clip"].model_positions()
     n = min(len(slow), (len(fast) + 1) // 2)
-    assert np.abs(slow[:n] - fast[:2 * n:2]).max() < 0.003
+    assert np.abs(slow[:n] - fast[:2 * n:2]).max() < 0.002
 
 
 @pytest.mark.parametrize("value", [-0.01, 0.3, float("nan"), "0.05", True])

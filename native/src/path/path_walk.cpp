@@ -38,6 +38,8 @@ constexpr double kToeFloorSoftness = 0.025;
 // Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
 // lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
 constexpr double kToeFloorSoftLift = 0.1;
+// Rate of the time grid the swing floors' lift is smoothed on, Hz (independent of the frame rate).
+constexpr double kRaiseGridHz = 240.0;
 // Step down (leg lengths, about 11 cm) at which a swing's way along it leads its progress the most
 // (see `along`).
 constexpr double kStepDownLegs = 0.12;
@@ -780,11 +782,205 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   double left[2][kChannelCount] = {}, centre[kChannelCount] = {};
   double tap_left[2][kChannelCount] = {}, tap_centre[kChannelCount] = {};
   std::vector<double> reach_drop(static_cast<size_t>(frame_count), 0.0);  // How far the reach limit lowered the pelvis.
-  // Per foot and frame of its swing: the swing it is in (its start footprint; -1 in stance) and how far
-  // the floors (clearance envelope, toe floor) lifted its ankle above the swing's own height curve.
-  std::vector<int> raise_swing[2] = {std::vector<int>(size_t(frame_count), -1), std::vector<int>(size_t(frame_count), -1)};
-  std::vector<double> raise[2] = {std::vector<double>(size_t(frame_count), 0.0),
-                                  std::vector<double>(size_t(frame_count), 0.0)};
+
+  // A foot's pose at time t of the gait `gait` (its parameters q and curves c): f->foot[s], f->toe[s]
+  // and f->ankle[s], and what the frame loop needs to know of it. swing_only: a stance foot is left
+  // untouched (only its footprint is returned).
+  struct FootPose {
+    int from = 0;            // The footprint it stands on, or swings from.
+    bool swinging = false;
+    double nominal_z = 0.0;  // A swing's own height curve, before the floors lift it.
+  };
+  auto pose_foot = [&](int s, double t, const GaitAt& gait, const ChannelCurves& curves,
+                       const std::vector<double>& params, bool swing_only, FrameTargets* fp) {
+    FrameTargets& f = *fp;
+    const int step = gait.step;
+    const double phase = gait.phase;
+    const FootGeometry& g = foot[s];
+    const double own = s == 0 ? phase : phase - 0.5;
+    const double cycle = std::floor(own + 1e-9);
+    const double frac = own - cycle;
+    const int from = s == 0 ? int(2 * cycle + 1) : int(2 * cycle + 2);
+    const bool swinging = frac >= 0.5 - 1e-12 && from + 2 < M;
+    if (swing_only && !swinging) {
+      FootPose out;
+      out.from = from;
+      return out;
+    }
+    double swing[kSwingChannels];
+    swing_channels(gait, curves, params, s, swing);
+    if (swinging && !tap_offset.empty()) {
+      smoothed_swing(t, step, s, swing);
+      // Smoothing lowers the apex, which is the step height the swing must clear: the lift is
+      // scaled so that its smoothed apex is the apex again.
+      auto key = std::make_pair(step, s);
+      auto apex = swing_apex.find(key);
+      if (apex == swing_apex.end()) apex = swing_apex.emplace(key, smoothed_apex(step, s)).first;
+      swing[1] /= apex->second;
+    }
+    if (!tap_offset.empty()) {
+      // The foot's pitch and its toes' are smoothed through lift-off too, where the stance foot rolls
+      // off its toes as the step changes: between steps of different lengths the phase changes its
+      // rate there, and so would the roll's. The kernel narrows only towards a landing (the one the
+      // foot stands on, or the one it swings to), so the pitch a foot lands with is the procedure's.
+      const double landed = swinging ? contact_time[size_t(from + 2)] - t : t - contact_time[size_t(from)];
+      const double x = std::clamp(landed / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
+      double tap[kSwingChannels], pitch = 0.0, toe = 0.0;
+      for_each_tap(t, x * (2.0 - x), [&](double w, const GaitAt& tg) {
+        swing_channels(tg, tap_curves, tap_params, s, tap);
+        pitch += w * tap[3];
+        toe += w * tap[4];
+      });
+      swing[3] = pitch;
+      swing[4] = toe;
+    }
+    const double progress = swinging ? std::clamp(swing[0] - cycle, 0.0, 1.0) : 0.0;
+    // (Not clamped above: the scaled smoothed lift passes 1 by a hair beside its apex.)
+    const double lift = swinging ? std::max(swing[1], 0.0) : 0.0;
+    // The standing pose has both feet flat. The foot standing at a standing start does not strike
+    // with its heel (it is already flat); a foot in its last stance before a standing end does not
+    // roll onto its toes (it will not push off again).
+    const bool first_stance = rest_start && !swinging && from == 1;
+    const bool last_stance = rest_end && !swinging && from + 2 >= M;
+    double pitch = swing[3];
+    if (first_stance) pitch = std::min(pitch, 0.0);
+    if (last_stance) pitch = std::max(pitch, 0.0);
+    // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
+    // onset, kRollOnsetRad): the heel starts to rise with zero speed instead of at the full roll
+    // rate. Applied to the pitch itself, so the rolling foot stays rigid and its toe exact.
+    // A swinging foot does not roll: where its pitch crosses zero in the air the onset would bend the
+    // pitch's rate there (a toe kink of about 0.7 m/s), so it fades out as the foot lifts.
+    if (foot[s].has_toe && pitch < 0.0) {
+      const double onset = Smoothstep(-pitch / procedure_internal::kRollOnsetRad);
+      const double rolling = swinging ? 1.0 - Smoothstep(lift / kToeFloorSoftLift) : 1.0;
+      pitch *= 1.0 - rolling * (1.0 - onset);
+    }
+    const Footprint& base = F[size_t(from)];
+    Eigen::Vector3d ankle;
+    double heading = base.heading_rad;
+    double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
+    double stands_z = base.ground_z;       // Where the foot stands, or the higher end of its swing.
+    double nominal_z = 0.0;  // The swing's own height curve, before the floors.
+    if (!swinging) {
+      ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
+    } else {
+      const SwingEnvelope& e = envelopes.at(from);
+      // Stepping down, the foot reaches over the edge and then lowers: its way along the swing leads
+      // the swing's progress towards landing, the more the deeper the step (up to kStepDownLegs), so
+      // a foot landing past a nosing comes down over the last part of the swing's time instead of
+      // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
+      // reaching over, made the forward motion too abrupt: lifting off stays as it is.)
+      double along = progress;
+      const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
+      if (down > 0.0) along = 1.0 - std::pow(1.0 - along, 1.0 + down);
+      const Eigen::Vector2d xy = e.Ground(along) +
+                                 e.outward * (swing[2] * leg);
+      double end_height = g.ankle_height;
+      if (e.pa != 0.0 || e.pb != 0.0) {
+        ground_pitch = e.pa + along * (e.pb - e.pa);
+        end_height = (1.0 - along) * OverPitched(g.ankle_height, e.pa) +
+                     along * OverPitched(g.ankle_height, e.pb);
+      }
+      // The ground under the height curve goes from one footprint's height to the other's with zero
+      // vertical speed at both ends: a foot stepping down (or up) does not start falling (rising)
+      // at lift-off, nor land still moving by the rise.
+      const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(along) * (e.zb - e.za)) +
+                             lift * (e.top + e.height);
+      nominal_z = nominal;
+      // The clearance envelope is a floor under the swing's own height curve: where one takes over
+      // from the other the ankle's vertical speed would change in one frame, so the maximum is a
+      // smooth one, exact at lift-off and landing and never below either.
+      // The width is at most half the lift above the footprints' own heights: where the envelope lies
+      // on those heights (flat ground, near the ends) the height curve is then exact, and the width
+      // closes towards lift-off and landing only as fast as the foot itself lifts or lands.
+      const double base = end_height + e.za + Smoothstep(along) * (e.zb - e.za);
+      const double width = std::min(kSwingFloorSoftness * leg, 0.5 * std::max(nominal - base, 0.0));
+      ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(along), width));
+      heading = e.ha + along * e.dh;
+      stands_z = std::max(e.za, e.zb);
+    }
+    const Eigen::Quaterniond turn =
+        ground_pitch == 0.0 ? AxisAngle(heading, Z) : AxisAngle(heading, Z) * AxisAngle(ground_pitch, X);
+    f.foot[s] = turn * AxisAngle(pitch, X);
+    const double toe = last_stance ? 0.0 : swing[4];
+    f.toe[s] = f.foot[s] * AxisAngle(toe, X);
+    if (g.has_toe) {
+      // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
+      // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor, exact
+      // in stance and softened once the foot has lifted (SoftFloor).
+      if (pitch < 0.0) {
+        Eigen::Vector3d shift = turn * (g.toe_offset - AxisAngle(pitch, X) * g.toe_offset);
+        shift.z() = 0.0;
+        ankle += (1.0 - lift) * shift;
+      }
+      const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
+      const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>(),
+                                          stands_z + kGroundReachLegs * leg) +
+                           OverPitched(g.toe_height, ground_pitch);
+      const double width = kToeFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
+      ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
+    }
+    f.ankle[s] = ankle;
+    FootPose out;
+    out.from = from;
+    out.swinging = swinging;
+    out.nominal_z = nominal_z;
+    return out;
+};
+  // The floors lift a swinging ankle where they bind, and they bend where the ground does (an edge
+  // under the toe, a block's corner, the envelope's slope), so the lift turned within a frame there. It
+  // is widened and smoothed over the body smoothing's reach like the reach drop, never below what a
+  // moment needs, within the swing: the reach narrows towards lift-off and landing, which stay exact.
+  // On a fixed time grid (kRaiseGridHz), so that a bake at any frame rate gets the same lift.
+  std::vector<double> raise_grid[2];
+  std::vector<int> raise_id[2];
+  if (!tap_offset.empty()) {
+    const int n = int(std::ceil(total * kRaiseGridHz)) + 2;
+    std::vector<double> grid_params(kParamCount);
+    ChannelCurves grid_curves;
+    FrameTargets scratch;
+    std::vector<double> up[2];
+    for (int s = 0; s < 2; ++s) {
+      up[s].assign(size_t(n), 0.0);
+      raise_id[s].assign(size_t(n), -1);
+    }
+    for (int k = 0; k < n; ++k) {
+      const double tk = double(k) / kRaiseGridHz;
+      GaitAt gk;
+      gait_at(tk, &gk, &grid_params, &grid_curves);
+      for (int s = 0; s < 2; ++s) {
+        const FootPose pose = pose_foot(s, tk, gk, grid_curves, grid_params, true, &scratch);
+        if (!pose.swinging) continue;
+        raise_id[s][size_t(k)] = pose.from;
+        up[s][size_t(k)] = scratch.ankle[s].z() - pose.nominal_z;
+      }
+    }
+    const double sigma = options.body_smoothing_s * kRaiseGridHz;
+    const int R = int(std::ceil(kSmoothingReach * sigma));
+    for (int s = 0; s < 2; ++s) {
+      const std::vector<int>& id = raise_id[s];
+      raise_grid[s].assign(size_t(n), 0.0);
+      for (int first = 0; first < n;) {
+        int last = first;
+        while (last + 1 < n && id[size_t(last + 1)] == id[size_t(first)]) ++last;
+        if (id[size_t(first)] >= 0) {
+          for (int k = first; k <= last; ++k) {
+            const int r = std::min({R, k - first, last - k});
+            double sum = 0.0, weight = 0.0;
+            for (int j = k - r; j <= k + r; ++j) {
+              double most = 0.0;
+              for (int i = std::max(first, j - r); i <= std::min(last, j + r); ++i) most = std::max(most, up[s][size_t(i)]);
+              const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
+              sum += w * most;
+              weight += w;
+            }
+            raise_grid[s][size_t(k)] = sum / weight;
+          }
+        }
+        first = last + 1;
+      }
+    }
+  }
 
   for (int frame = 0; frame < frame_count; ++frame) {
     // Holds repeat the first (last) walk frame; a standing end is clamped to the last contact.
@@ -794,7 +990,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     GaitAt gait;
     gait_at(t, &gait, &params, &curves);
     const int step = gait.step;
-    const double phase = gait.phase, blend = gait.blend;
+    const double blend = gait.blend;
     Eigen::Vector2d middle;  // The pelvis's horizontal position.
     double heading;          // The body's.
     if (tap_offset.empty()) {
@@ -822,134 +1018,29 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     }
 
     for (int s = 0; s < 2; ++s) {
+      const FootPose pose = pose_foot(s, t, gait, curves, params, false, &f);
+      const int from = pose.from;
+      const bool swinging = pose.swinging;
       const FootGeometry& g = foot[s];
-      const double own = s == 0 ? phase : phase - 0.5;
-      const double cycle = std::floor(own + 1e-9);
-      const double frac = own - cycle;
-      const int from = s == 0 ? int(2 * cycle + 1) : int(2 * cycle + 2);
-      const bool swinging = frac >= 0.5 - 1e-12 && from + 2 < M;
-      double swing[kSwingChannels];
-      swing_channels(gait, curves, params, s, swing);
-      if (swinging && !tap_offset.empty()) {
-        smoothed_swing(t, step, s, swing);
-        // Smoothing lowers the apex, which is the step height the swing must clear: the lift is
-        // scaled so that its smoothed apex is the apex again.
-        auto key = std::make_pair(step, s);
-        auto apex = swing_apex.find(key);
-        if (apex == swing_apex.end()) apex = swing_apex.emplace(key, smoothed_apex(step, s)).first;
-        swing[1] /= apex->second;
-      }
-      if (!tap_offset.empty()) {
-        // The foot's pitch and its toes' are smoothed through lift-off too, where the stance foot rolls
-        // off its toes as the step changes: between steps of different lengths the phase changes its
-        // rate there, and so would the roll's. The kernel narrows only towards a landing (the one the
-        // foot stands on, or the one it swings to), so the pitch a foot lands with is the procedure's.
-        const double landed = swinging ? contact_time[size_t(from + 2)] - t : t - contact_time[size_t(from)];
-        const double x = std::clamp(landed / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
-        double tap[kSwingChannels], pitch = 0.0, toe = 0.0;
-        for_each_tap(t, x * (2.0 - x), [&](double w, const GaitAt& tg) {
-          swing_channels(tg, tap_curves, tap_params, s, tap);
-          pitch += w * tap[3];
-          toe += w * tap[4];
-        });
-        swing[3] = pitch;
-        swing[4] = toe;
-      }
-      const double progress = swinging ? std::clamp(swing[0] - cycle, 0.0, 1.0) : 0.0;
-      // (Not clamped above: the scaled smoothed lift passes 1 by a hair beside its apex.)
-      const double lift = swinging ? std::max(swing[1], 0.0) : 0.0;
-      // The standing pose has both feet flat. The foot standing at a standing start does not strike
-      // with its heel (it is already flat); a foot in its last stance before a standing end does not
-      // roll onto its toes (it will not push off again).
-      const bool first_stance = rest_start && !swinging && from == 1;
-      const bool last_stance = rest_end && !swinging && from + 2 >= M;
-      double pitch = swing[3];
-      if (first_stance) pitch = std::min(pitch, 0.0);
-      if (last_stance) pitch = std::max(pitch, 0.0);
-      // The roll over the ball sets in over the first few degrees of toes-down pitch (the procedure's
-      // onset, kRollOnsetRad): the heel starts to rise with zero speed instead of at the full roll
-      // rate. Applied to the pitch itself, so the rolling foot stays rigid and its toe exact.
-      // A swinging foot does not roll: where its pitch crosses zero in the air the onset would bend the
-      // pitch's rate there (a toe kink of about 0.7 m/s), so it fades out as the foot lifts.
-      if (foot[s].has_toe && pitch < 0.0) {
-        const double onset = Smoothstep(-pitch / procedure_internal::kRollOnsetRad);
-        const double rolling = swinging ? 1.0 - Smoothstep(lift / kToeFloorSoftLift) : 1.0;
-        pitch *= 1.0 - rolling * (1.0 - onset);
-      }
       const Footprint& base = F[size_t(from)];
-      Eigen::Vector3d ankle;
-      double heading = base.heading_rad;
-      double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
-      double stands_z = base.ground_z;       // Where the foot stands, or the higher end of its swing.
-      double nominal_z = 0.0;  // The swing's own height curve, before the floors.
-      if (!swinging) {
-        ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
-      } else {
-        const SwingEnvelope& e = envelopes.at(from);
-        // Stepping down, the foot reaches over the edge and then lowers: its way along the swing leads
-        // the swing's progress towards landing, the more the deeper the step (up to kStepDownLegs), so
-        // a foot landing past a nosing comes down over the last part of the swing's time instead of
-        // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
-        // reaching over, made the forward motion too abrupt: lifting off stays as it is.)
-        double along = progress;
-        const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
-        if (down > 0.0) along = 1.0 - std::pow(1.0 - along, 1.0 + down);
-        const Eigen::Vector2d xy = e.Ground(along) +
-                                   e.outward * (swing[2] * leg);
-        double end_height = g.ankle_height;
-        if (e.pa != 0.0 || e.pb != 0.0) {
-          ground_pitch = e.pa + along * (e.pb - e.pa);
-          end_height = (1.0 - along) * OverPitched(g.ankle_height, e.pa) +
-                       along * OverPitched(g.ankle_height, e.pb);
-        }
-        // The ground under the height curve goes from one footprint's height to the other's with zero
-        // vertical speed at both ends: a foot stepping down (or up) does not start falling (rising)
-        // at lift-off, nor land still moving by the rise.
-        const double nominal = end_height + (1.0 - lift) * (e.za + Smoothstep(along) * (e.zb - e.za)) +
-                               lift * (e.top + e.height);
-        nominal_z = nominal;
-        // The clearance envelope is a floor under the swing's own height curve: where one takes over
-        // from the other the ankle's vertical speed would change in one frame, so the maximum is a
-        // smooth one, exact at lift-off and landing and never below either.
-        // The width is at most half the lift above the footprints' own heights: where the envelope lies
-        // on those heights (flat ground, near the ends) the height curve is then exact, and the width
-        // closes towards lift-off and landing only as fast as the foot itself lifts or lands.
-        const double base = end_height + e.za + Smoothstep(along) * (e.zb - e.za);
-        const double width = std::min(kSwingFloorSoftness * leg, 0.5 * std::max(nominal - base, 0.0));
-        ankle = Eigen::Vector3d(xy.x(), xy.y(), SoftFloor(nominal, e.Min(along), width));
-        heading = e.ha + along * e.dh;
-        stands_z = std::max(e.za, e.zb);
+      Eigen::Vector3d& ankle = f.ankle[s];
+      if (swinging) {
         std::array<int, 2>& sf = swing_frames[size_t(from + 2)];
         if (!holding) {
           sf[0] = std::min(sf[0], frame);
           sf[1] = std::max(sf[1], frame);
         }
-      }
-      const Eigen::Quaterniond turn =
-          ground_pitch == 0.0 ? AxisAngle(heading, Z) : AxisAngle(heading, Z) * AxisAngle(ground_pitch, X);
-      f.foot[s] = turn * AxisAngle(pitch, X);
-      const double toe = last_stance ? 0.0 : swing[4];
-      f.toe[s] = f.foot[s] * AxisAngle(toe, X);
-      if (g.has_toe) {
-        // Toes down: the foot rolls over its ball instead of pushing the toe into the ground. The
-        // horizontal part of the roll fades out as the foot lifts, the vertical part is a floor, exact
-        // in stance and softened once the foot has lifted (SoftFloor).
-        if (pitch < 0.0) {
-          Eigen::Vector3d shift = turn * (g.toe_offset - AxisAngle(pitch, X) * g.toe_offset);
-          shift.z() = 0.0;
-          ankle += (1.0 - lift) * shift;
+        if (!raise_grid[s].empty()) {
+          // The floors' lift, smoothed on the fixed time grid, where both grid points about t are in
+          // this swing (near its ends the grid's taper leaves the lift as it is anyway).
+          const double x = t * kRaiseGridHz;
+          const int g0 = std::clamp(int(std::floor(x)), 0, int(raise_grid[s].size()) - 2);
+          if (x >= 0.0 && raise_id[s][size_t(g0)] == from && raise_id[s][size_t(g0 + 1)] == from) {
+            const double u = std::clamp(x - g0, 0.0, 1.0);
+            const double lifted = raise_grid[s][size_t(g0)] * (1.0 - u) + raise_grid[s][size_t(g0 + 1)] * u;
+            ankle.z() = pose.nominal_z + std::max(ankle.z() - pose.nominal_z, lifted);
+          }
         }
-        const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
-        const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>(),
-                                            stands_z + kGroundReachLegs * leg) +
-                             OverPitched(g.toe_height, ground_pitch);
-        const double width = kToeFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
-        ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
-      }
-      f.ankle[s] = ankle;
-      if (swinging && !holding) {
-        raise_swing[s][size_t(frame)] = from;
-        raise[s][size_t(frame)] = ankle.z() - nominal_z;
       }
       procedure_internal::SetArmTargets(left[s], s, &f);
 
@@ -1012,39 +1103,6 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       for (int j = -R; j <= R; ++j) drop += weights[size_t(j + R)] * widened[size_t(std::clamp(k + j, 0, n - 1))];
       Eigen::Vector3d& pelvis = frame_targets[size_t(k)].pelvis;
       pelvis.z() += reach_drop[size_t(k)] - drop / sum;
-    }
-  }
-  // The floors lift a swinging ankle where they bind, and they bend where the ground does (an edge
-  // under the toe, a block's corner, the envelope's slope), so the lift turned within a frame there. It
-  // is widened and smoothed over the body smoothing's reach like the reach drop, never below what each
-  // frame needs, within the swing: the reach narrows towards lift-off and landing, which stay exact.
-  if (!tap_offset.empty()) {
-    const double sigma = options.body_smoothing_s * options.fps;
-    const int R = int(std::ceil(kSmoothingReach * sigma));
-    for (int s = 0; s < 2; ++s) {
-      const std::vector<int>& id = raise_swing[s];
-      std::vector<double>& up = raise[s];
-      std::vector<double> out(up.size(), 0.0);
-      for (int first = 0; first < frame_count;) {
-        int last = first;
-        while (last + 1 < frame_count && id[size_t(last + 1)] == id[size_t(first)]) ++last;
-        if (id[size_t(first)] >= 0) {
-          for (int k = first; k <= last; ++k) {
-            const int r = std::min({R, k - first, last - k});
-            double sum = 0.0, weight = 0.0;
-            for (int j = k - r; j <= k + r; ++j) {
-              double most = 0.0;
-              for (int i = std::max(first, j - r); i <= std::min(last, j + r); ++i) most = std::max(most, up[size_t(i)]);
-              const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
-              sum += w * most;
-              weight += w;
-            }
-            out[size_t(k)] = sum / weight;
-          }
-          for (int k = first; k <= last; ++k) frame_targets[size_t(k)].ankle[s].z() += out[size_t(k)] - up[size_t(k)];
-        }
-        first = last + 1;
-      }
     }
   }
   procedure_internal::PoseSink sink;
