@@ -68,6 +68,9 @@ struct WalkObjective::Data {
   std::vector<double> fk_rest;
   objective_internal::FkModel model;
   std::vector<int> fk_joints[kAllGroups + 1];            // By joint-group mask: groups + subtrees.
+  // By joint-group mask: the joints whose local poses the pose job writes (the groups' own; every
+  // joint for all groups), the only ones whose pose fields a proposal changes.
+  std::vector<int> pose_joints[kAllGroups + 1];
   // Per parameter, what a proposal re-evaluates (Influence()): joint groups, phase intervals and the
   // channels to resample.
   uint32_t groups_of[kParamCount] = {};
@@ -154,6 +157,8 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
       if (!marked[j] && parents[j] >= 0 && marked[parents[j]]) marked[j] = 1;
     for (int j = 0; j < J; ++j)
       if (marked[j]) d->fk_joints[mask].push_back(j);
+    for (int j = 0; j < J; ++j)
+      if (mask == kAllGroups || (d->rig.group[j] & mask)) d->pose_joints[mask].push_back(j);
   }
   for (int p = 0; p < kParamCount; ++p) {
     const ParamInfluence inf = Influence(p);
@@ -289,7 +294,8 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
 // Copies the pending frames and joints of `from` into `to`. The joints' fields are copied in whole
 // aligned blocks of kFkMaxWidth frames around each range: outside the pending frames both buffers hold
 // the same values (a proposal writes only inside them), so the frames a block adds change nothing, and
-// fixed-size blocks copy without a call per field and range.
+// fixed-size blocks copy without a call per field and range. Local poses are copied only for the joints
+// the pose job wrote (the FK subtrees below them keep their poses).
 void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
   const Data& d = *data_;
   const size_t S = size_t(d.stride);
@@ -301,10 +307,12 @@ void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
     const size_t n = size_t(r.end - r.first);
     const size_t first = size_t(r.first) / kBlock * kBlock;
     const size_t end = (size_t(r.end) + kBlock - 1) / kBlock * kBlock;
-    for (int j : *pending_joints_) {
+    for (int j : *pending_pose_joints_) {
       const double* pose_from = from.pose.data() + size_t(j) * kPoseFieldCount * S;
       double* pose_to = to->pose.data() + size_t(j) * kPoseFieldCount * S;
       for (int f = 0; f < kPoseFieldCount; ++f) copy_blocks(pose_from + f * S, pose_to + f * S, first, end);
+    }
+    for (int j : *pending_joints_) {
       // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
       const bool rotation = d.has_children[j] != 0;
       const double* fk_from = from.fk.data() + size_t(j) * kFkFields * S;
@@ -348,6 +356,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
   pending_frames_ = &d.interval_frames[groups ? intervals : 0];
   pending_ranges_ = &d.interval_ranges[groups ? intervals : 0];
   pending_joints_ = &d.fk_joints[groups];
+  pending_pose_joints_ = &d.pose_joints[groups];
   if (!pending_frames_->empty() && !pending_joints_->empty()) {
     WalkPoseJob job;
     job.rig = &d.rig;

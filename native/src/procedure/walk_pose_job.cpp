@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "channel_curves.h"
 #include "joint_pass_kernel.h"
@@ -35,14 +36,18 @@ void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, Walk
 }
 
 // Parts of a frame's plan, each computed from its own channels (and the parameters the plan reads
-// directly, which are all keyframe parameters).
+// directly, which are all keyframe parameters). The feet and the arms are planned per side: a sided
+// channel's timing moves one side's samples in a frame, and the other side's part stays as cached.
 enum PlanPart : uint32_t {
-  kPlanFeet = 1u << 0,
-  kPlanPelvis = 1u << 1,  // Also reads the feet: the pelvis is lowered to keep them in reach.
-  kPlanTrunk = 1u << 2,
-  kPlanLeftArm = 1u << 3,
-  kPlanRightArm = 1u << 4,
-  kPlanAll = (1u << 5) - 1,
+  kPlanLeftFoot = 1u << 0,
+  kPlanRightFoot = 1u << 1,
+  kPlanPelvis = 1u << 2,  // Also reads the feet: the pelvis is lowered to keep them in reach.
+  kPlanTrunk = 1u << 3,
+  kPlanLeftArm = 1u << 4,
+  kPlanRightArm = 1u << 5,
+  kPlanFeet = kPlanLeftFoot | kPlanRightFoot,
+  kPlanArms = kPlanLeftArm | kPlanRightArm,
+  kPlanAll = (1u << 6) - 1,
 };
 
 uint32_t ChannelRange(int first, int last) {
@@ -61,13 +66,18 @@ uint32_t PartsForGroups(uint32_t groups) {
   return parts;
 }
 
+// Part (of side 0; shift by one for side 1) that a sided channel's samples feed, and part that a
+// centre channel's sample feeds.
+uint32_t SidedPart(int channel) { return channel <= kChToePitch ? kPlanLeftFoot : kPlanLeftArm; }
+uint32_t CentrePart(int channel) { return channel <= kChPelvisTilt ? kPlanPelvis : kPlanTrunk; }
+
 // Parts whose channels are among `channels`.
 uint32_t PartsOfChannels(uint32_t channels) {
   uint32_t parts = 0;
   if (channels & ChannelRange(kChFootProgress, kChToePitch)) parts |= kPlanFeet | kPlanPelvis;
   if (channels & ChannelRange(kChPelvisSurge, kChPelvisTilt)) parts |= kPlanPelvis;
   if (channels & ChannelRange(kChSpinePitch, kChHeadYaw)) parts |= kPlanTrunk;
-  if (channels & ChannelRange(kChShoulderSwing, kChWristFlex)) parts |= kPlanLeftArm | kPlanRightArm;
+  if (channels & ChannelRange(kChShoulderSwing, kChWristFlex)) parts |= kPlanArms;
   return parts;
 }
 
@@ -76,8 +86,35 @@ uint32_t ChannelsOfParts(uint32_t parts) {
   uint32_t channels = 0;
   if (parts & (kPlanFeet | kPlanPelvis)) channels |= ChannelRange(kChFootProgress, kChPelvisTilt);
   if (parts & kPlanTrunk) channels |= ChannelRange(kChSpinePitch, kChHeadYaw);
-  if (parts & (kPlanLeftArm | kPlanRightArm)) channels |= ChannelRange(kChShoulderSwing, kChWristFlex);
+  if (parts & kPlanArms) channels |= ChannelRange(kChShoulderSwing, kChWristFlex);
   return channels;
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+// Resamples `channels` of the frame into the cached samples *v and returns the parts whose inputs
+// changed: the parts of every channel whose sample differs from the cached one in any bit (a part
+// planned from the same bits is the same bits, so the others keep their cached plan). The pelvis also
+// reads the feet.
+uint32_t ResampleChanged(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
+  WalkChannelSamples fresh;
+  SampleChannels(c, time, channels, &fresh);
+  uint32_t changed = 0;
+  for (int ch = 0; ch < kChannelCount; ++ch) {
+    if (!(channels & (1u << ch))) continue;
+    if (ChannelIsSided(ch)) {
+      for (int s = 0; s < 2; ++s) {
+        if (SameBits(fresh.side[s][ch], v->side[s][ch])) continue;
+        v->side[s][ch] = fresh.side[s][ch];
+        changed |= SidedPart(ch) << s;
+      }
+    } else if (!SameBits(fresh.centre[ch], v->centre[ch])) {
+      v->centre[ch] = fresh.centre[ch];
+      changed |= CentrePart(ch);
+    }
+  }
+  if (changed & kPlanFeet) changed |= kPlanPelvis;
+  return changed;
 }
 
 // Plans the `parts` of one frame from its channel values.
@@ -89,7 +126,8 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY();
 
   // Feet: the right side reads the left curves half a cycle later, mirrored in x.
-  for (int s = 0; s < 2 && (parts & kPlanFeet); ++s) {
+  for (int s = 0; s < 2; ++s) {
+    if (!(parts & (kPlanLeftFoot << s))) continue;
     const double sigma = s == 0 ? 1.0 : -1.0;
     const double base = s == 0 ? 0.0 : L;
     const double* left = v.side[s];
@@ -115,7 +153,7 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
     }
   }
   for (int s = 0; s < 2; ++s)
-    if (parts & (s == 0 ? kPlanLeftArm : kPlanRightArm)) procedure_internal::SetArmTargets(v.side[s], s, f);
+    if (parts & (kPlanLeftArm << s)) procedure_internal::SetArmTargets(v.side[s], s, f);
 
   // Pelvis: steady progression (the lead ahead of the left ankle at left mid-stance) plus the channel
   // offsets.
@@ -225,8 +263,10 @@ bool WalkPoseJob::Run() const {
   curves.Build(params);
   const int count = frames ? frame_count : output_frames;
   // With a target cache, only the parts whose channels move are planned again (all of them when a
-  // keyframe parameter may have moved); without, what the groups need, from freshly sampled channels.
+  // keyframe parameter may have moved), and of those only the ones whose samples changed in the frame;
+  // without, what the groups need, from freshly sampled channels.
   const bool cached = channel_cache != nullptr && target_cache != nullptr;
+  const bool only_changed = cached && !replan;
   const uint32_t parts = cached ? (replan ? kPlanAll : PartsOfChannels(resample_channels)) : PartsForGroups(groups);
   const uint32_t channels = channel_cache ? resample_channels : ChannelsOfParts(parts);
   procedure_internal::PoseSink sink;
@@ -250,9 +290,13 @@ bool WalkPoseJob::Run() const {
       const int frame = frames ? frames[first + i] : first + i;
       const double time = double(frame) / double(frames_per_cycle);
       WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
-      SampleChannels(curves, time, channels, samples);
+      uint32_t frame_parts = parts;
+      if (only_changed)
+        frame_parts &= ResampleChanged(curves, time, channels, samples);
+      else
+        SampleChannels(curves, time, channels, samples);
       FrameTargets* f = cached ? target_cache + frame : &targets[i];
-      PlanFrame(*rig, *samples, params, time, parts, f);
+      PlanFrame(*rig, *samples, params, time, frame_parts, f);
       planned[i] = f;
       block_frames[i] = frame;
     }

@@ -150,7 +150,8 @@ class WalkObjective final : public IncrementalObjective {
   bool pending_ = false;
   const std::vector<int>* pending_frames_ = nullptr;
   const std::vector<FrameRange>* pending_ranges_ = nullptr;
-  const std::vector<int>* pending_joints_ = nullptr;
+  const std::vector<int>* pending_joints_ = nullptr;       // FK joints (the groups' subtrees).
+  const std::vector<int>* pending_pose_joints_ = nullptr;  // Joints whose local poses it wrote.
   std::vector<int> pending_indices_;
 };
 
