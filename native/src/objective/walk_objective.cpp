@@ -71,6 +71,8 @@ struct WalkObjective::Data {
   // By joint-group mask: the joints whose local poses the pose job writes (the groups' own; every
   // joint for all groups), the only ones whose pose fields a proposal changes.
   std::vector<int> pose_joints[kAllGroups + 1];
+  // The same two sets as flags per joint, [mask][joint].
+  std::vector<uint8_t> in_fk_joints[kAllGroups + 1], in_pose_joints[kAllGroups + 1];
   // Per parameter, what a proposal re-evaluates (Influence()): joint groups, phase intervals and the
   // channels to resample.
   uint32_t groups_of[kParamCount] = {};
@@ -159,6 +161,10 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
       if (marked[j]) d->fk_joints[mask].push_back(j);
     for (int j = 0; j < J; ++j)
       if (mask == kAllGroups || (d->rig.group[j] & mask)) d->pose_joints[mask].push_back(j);
+    d->in_fk_joints[mask].assign(J, 0);
+    d->in_pose_joints[mask].assign(J, 0);
+    for (int j : d->fk_joints[mask]) d->in_fk_joints[mask][j] = 1;
+    for (int j : d->pose_joints[mask]) d->in_pose_joints[mask][j] = 1;
   }
   for (int p = 0; p < kParamCount; ++p) {
     const ParamInfluence inf = Influence(p);
@@ -291,46 +297,58 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
   return total;
 }
 
-// Copies the pending frames and joints of `from` into `to`. The joints' fields are copied in whole
-// aligned blocks of kFkMaxWidth frames around each range: outside the pending frames both buffers hold
-// the same values (a proposal writes only inside them), so the frames a block adds change nothing, and
-// fixed-size blocks copy without a call per field and range. Local poses are copied only for the joints
-// the pose job wrote (the FK subtrees below them keep their poses).
-void WalkObjective::CopyPending(const Buffers& from, Buffers* to) const {
+// Copies region `from_region` of `from` into `to`: its frames' caches and frame sums, the local poses
+// of the joints the pose job wrote and the FK of their subtrees; except the fields of `skip`, which the
+// caller is about to overwrite (a proposal writes every pose and FK field of its region, reading only
+// the caches of its frames and the FK and poses outside it). The joints' fields are copied in whole
+// aligned blocks of kFkMaxWidth frames around each range: outside the region both buffers hold the
+// same values (a proposal writes only inside it), so the frames a block adds change nothing, and
+// fixed-size blocks copy without a call per field and range.
+void WalkObjective::CopyRegion(const Buffers& from, Buffers* to, Region region, Region skip) const {
   const Data& d = *data_;
   const size_t S = size_t(d.stride);
   constexpr size_t kBlock = size_t(objective_internal::kFkMaxWidth);
-  auto copy_blocks = [](const double* src, double* dst, size_t first, size_t end) {
-    for (size_t at = first; at < end; at += kBlock) std::memcpy(dst + at, src + at, kBlock * sizeof(double));
+  auto copy_blocks = [&](const double* src, double* dst, const std::vector<FrameRange>& ranges) {
+    for (const FrameRange& r : ranges) {
+      const size_t first = size_t(r.first) / kBlock * kBlock;
+      const size_t end = (size_t(r.end) + kBlock - 1) / kBlock * kBlock;
+      for (size_t at = first; at < end; at += kBlock) std::memcpy(dst + at, src + at, kBlock * sizeof(double));
+    }
   };
-  for (const FrameRange& r : *pending_ranges_) {
+  const std::vector<FrameRange>& all = d.interval_ranges[region.intervals];
+  const std::vector<FrameRange>& outside = d.interval_ranges[region.intervals & ~skip.intervals];
+  const uint8_t* skip_pose = d.in_pose_joints[skip.groups].data();
+  const uint8_t* skip_fk = d.in_fk_joints[skip.groups].data();
+  for (int j : d.pose_joints[region.groups]) {
+    const std::vector<FrameRange>& ranges = skip_pose[j] ? outside : all;
+    const double* pose_from = from.pose.data() + size_t(j) * kPoseFieldCount * S;
+    double* pose_to = to->pose.data() + size_t(j) * kPoseFieldCount * S;
+    for (int f = 0; f < kPoseFieldCount; ++f) copy_blocks(pose_from + f * S, pose_to + f * S, ranges);
+  }
+  for (int j : d.fk_joints[region.groups]) {
+    const std::vector<FrameRange>& ranges = skip_fk[j] ? outside : all;
+    // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
+    const bool rotation = d.has_children[j] != 0;
+    const double* fk_from = from.fk.data() + size_t(j) * kFkFields * S;
+    double* fk_to = to->fk.data() + size_t(j) * kFkFields * S;
+    for (int f = 0; f < kFkFields; ++f) {
+      if (!rotation && f >= kQw && f <= kQz) continue;
+      copy_blocks(fk_from + f * S, fk_to + f * S, ranges);
+    }
+  }
+  for (const FrameRange& r : all) {
     const size_t n = size_t(r.end - r.first);
-    const size_t first = size_t(r.first) / kBlock * kBlock;
-    const size_t end = (size_t(r.end) + kBlock - 1) / kBlock * kBlock;
-    for (int j : *pending_pose_joints_) {
-      const double* pose_from = from.pose.data() + size_t(j) * kPoseFieldCount * S;
-      double* pose_to = to->pose.data() + size_t(j) * kPoseFieldCount * S;
-      for (int f = 0; f < kPoseFieldCount; ++f) copy_blocks(pose_from + f * S, pose_to + f * S, first, end);
-    }
-    for (int j : *pending_joints_) {
-      // A leaf's world rotation is never computed (nothing reads it), so only its position and term move.
-      const bool rotation = d.has_children[j] != 0;
-      const double* fk_from = from.fk.data() + size_t(j) * kFkFields * S;
-      double* fk_to = to->fk.data() + size_t(j) * kFkFields * S;
-      for (int f = 0; f < kFkFields; ++f) {
-        if (!rotation && f >= kQw && f <= kQz) continue;
-        copy_blocks(fk_from + f * S, fk_to + f * S, first, end);
-      }
-    }
     std::memcpy(to->frame_sum.data() + r.first, from.frame_sum.data() + r.first, n * sizeof(double));
     std::memcpy(to->channels.data() + r.first, from.channels.data() + r.first, n * sizeof(WalkChannelSamples));
     std::copy(from.targets.begin() + r.first, from.targets.begin() + r.end, to->targets.begin() + r.first);
   }
 }
 
-void WalkObjective::RestorePending() {
+// Undoes the pending proposal in prop_, except where `next` (the region of the proposal about to be
+// made) overwrites it anyway.
+void WalkObjective::RestorePending(Region next) {
   if (!pending_) return;
-  CopyPending(cur_, &prop_);
+  CopyRegion(cur_, &prop_, pending_region_, next);
   for (int i : pending_indices_) xp_[i] = x_[i];
   pending_ = false;
 }
@@ -340,30 +358,33 @@ void WalkObjective::RestorePending() {
 // cycle later) would be cheaper still, but they leave different last bits in the joints they skip
 // (a limb's local pose recomputed under a moved trunk), which would change every annealing path.
 double WalkObjective::Propose(const int* indices, const double* values, int count) {
-  RestorePending();
   const Data& d = *data_;
   uint32_t groups = 0, intervals = 0, channels = 0;
-  pending_indices_.clear();
   for (int c = 0; c < count; ++c) {
     const int i = indices[c];
-    xp_[i] = values[c];
-    pending_indices_.push_back(i);
     groups |= d.groups_of[i];
     intervals |= d.intervals_of[i];
     channels |= d.channels_of[i];
   }
+  // The frames and joints this proposal recomputes; none when either set is empty.
+  Region region;
+  if (groups && intervals && !d.fk_joints[groups].empty()) region = {intervals, groups};
+  RestorePending(region);
+  pending_indices_.clear();
+  for (int c = 0; c < count; ++c) {
+    xp_[indices[c]] = values[c];
+    pending_indices_.push_back(indices[c]);
+  }
   pending_ = true;
-  pending_frames_ = &d.interval_frames[groups ? intervals : 0];
-  pending_ranges_ = &d.interval_ranges[groups ? intervals : 0];
-  pending_joints_ = &d.fk_joints[groups];
-  pending_pose_joints_ = &d.pose_joints[groups];
-  if (!pending_frames_->empty() && !pending_joints_->empty()) {
+  pending_region_ = region;
+  if (region.groups) {
+    const std::vector<int>& frames = d.interval_frames[region.intervals];
     WalkPoseJob job;
     job.rig = &d.rig;
     job.params = xp_.data();
     job.frames_per_cycle = d.frames;
-    job.frames = pending_frames_->data();
-    job.frame_count = int(pending_frames_->size());
+    job.frames = frames.data();
+    job.frame_count = int(frames.size());
     job.groups = groups;
     job.output_frames = d.frames;
     job.out_fields = prop_.pose.data();
@@ -376,7 +397,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     for (int i : pending_indices_) job.replan |= PlanReadsParam(i);
     if (!job.Run()) throw Error("walk objective: the walk procedure rejected a proposal (a value out of bounds?)");
     const double L = StepLengthMetres(xp_);
-    UpdateFrames(*pending_ranges_, *pending_joints_, L, &prop_);
+    UpdateFrames(d.interval_ranges[region.intervals], d.fk_joints[region.groups], L, &prop_);
   }
   prop_total_ = 0.0;
   for (double s : prop_.frame_sum) prop_total_ += s;
@@ -385,7 +406,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
 
 void WalkObjective::Accept() {
   if (!pending_) return;
-  CopyPending(prop_, &cur_);
+  CopyRegion(prop_, &cur_, pending_region_, Region{});
   for (int i : pending_indices_) x_[i] = xp_[i];
   total_ = prop_total_;
   pending_ = false;

@@ -137,8 +137,13 @@ class WalkObjective final : public IncrementalObjective {
   void UpdateFrames(const std::vector<FrameRange>& ranges, const std::vector<int>& joints, double step_length_m,
                     Buffers* b) const;
   double StepLengthMetres(const std::vector<double>& x) const;
-  void CopyPending(const Buffers& from, Buffers* to) const;
-  void RestorePending();
+  // Frames (a phase-interval mask) and joints (a JointGroup mask: the groups' local poses, the FK of
+  // their subtrees) that a proposal recomputes.
+  struct Region {
+    uint32_t intervals = 0, groups = 0;
+  };
+  void CopyRegion(const Buffers& from, Buffers* to, Region region, Region skip) const;
+  void RestorePending(Region next);
 
   std::shared_ptr<const Data> data_;
   std::vector<double> lower_, upper_;  // The table's bounds, narrowed by Hold().
@@ -146,12 +151,9 @@ class WalkObjective final : public IncrementalObjective {
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
   double total_ = 0.0, prop_total_ = 0.0;
-  // The proposal not yet accepted or discarded: the frames and joints where prop_ differs from cur_.
+  // The proposal not yet accepted or discarded: where prop_ differs from cur_.
   bool pending_ = false;
-  const std::vector<int>* pending_frames_ = nullptr;
-  const std::vector<FrameRange>* pending_ranges_ = nullptr;
-  const std::vector<int>* pending_joints_ = nullptr;       // FK joints (the groups' subtrees).
-  const std::vector<int>* pending_pose_joints_ = nullptr;  // Joints whose local poses it wrote.
+  Region pending_region_;
   std::vector<int> pending_indices_;
 };
 
