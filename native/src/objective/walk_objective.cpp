@@ -281,7 +281,9 @@ double WalkObjective::Reset(const std::vector<double>& x) {
   x_ = x;
   xp_ = x;
   FullEvaluate(x_, &cur_);
-  prop_ = cur_;
+  // prop_ catches up with cur_ when the next proposal is made, and then only outside what that
+  // proposal overwrites: a run of full evaluations (a peer optimiser's, a fit report's) copies nothing.
+  prop_stale_ = true;
   pending_ = false;
   total_ = 0.0;
   for (double s : cur_.frame_sum) total_ += s;
@@ -369,6 +371,15 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
   // The frames and joints this proposal recomputes; none when either set is empty.
   Region region;
   if (groups && intervals && !d.fk_joints[groups].empty()) region = {intervals, groups};
+  if (prop_stale_) {
+    // Every frame and joint, except what this proposal overwrites (FK subtrees of all groups are all
+    // joints below the root; a skeleton with joints outside them is copied whole).
+    if (int(d.fk_joints[kAllGroups].size()) == d.joints)
+      CopyRegion(cur_, &prop_, Region{(1u << kIntervalCount) - 1, kAllGroups}, region);
+    else
+      prop_ = cur_;
+    prop_stale_ = false;
+  }
   RestorePending(region);
   pending_indices_.clear();
   for (int c = 0; c < count; ++c) {

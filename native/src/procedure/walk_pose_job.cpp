@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "channel_curves.h"
 #include "joint_pass_kernel.h"
@@ -18,19 +19,55 @@ using procedure_internal::AxisAngle;
 using procedure_internal::FrameTargets;
 using procedure_internal::kDeg;
 
-// Samples `channels` of the frame at cycle time `time`: the left side and the centre at `time`, the
-// right side half a cycle earlier, the centre's mirror half a cycle later.
-void SampleChannels(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
-  const procedure_internal::PhasePoint at = procedure_internal::AtPhase(time);
-  const procedure_internal::PhasePoint before = procedure_internal::AtPhase(time - 0.5);
-  const procedure_internal::PhasePoint after = procedure_internal::AtPhase(time + 0.5);
+// Where a frame's channels are sampled: the left side and the centre at the frame's time, the right
+// side half a cycle earlier, the centre's mirror half a cycle later.
+struct FramePhases {
+  procedure_internal::PhasePoint at, before, after;
+};
+
+FramePhases PhasesAt(double time) {
+  return {procedure_internal::AtPhase(time), procedure_internal::AtPhase(time - 0.5),
+          procedure_internal::AtPhase(time + 0.5)};
+}
+
+// The phases of frame `frame` of a walk with `frames_per_cycle` frames per cycle (time frame / K). They
+// do not depend on the parameters, so the first cycle's are kept per thread for the last K used.
+const FramePhases& PhasesOfFrame(int frame, int frames_per_cycle, FramePhases* scratch) {
+  thread_local std::vector<FramePhases> first_cycle;
+  thread_local int cycle_frames = 0;
+  const double time = double(frame) / double(frames_per_cycle);
+  if (frame >= frames_per_cycle) return *scratch = PhasesAt(time);
+  if (cycle_frames != frames_per_cycle) {
+    first_cycle.resize(size_t(frames_per_cycle));
+    for (int k = 0; k < frames_per_cycle; ++k) first_cycle[size_t(k)] = PhasesAt(double(k) / double(frames_per_cycle));
+    cycle_frames = frames_per_cycle;
+  }
+  return first_cycle[size_t(frame)];
+}
+
+// Samples `channels` of a frame at its phases: a sided channel's left curve at each side's own phase,
+// a centre channel as ChannelCurves::Value combines it.
+void SampleChannels(const ChannelCurves& c, const FramePhases& ph, uint32_t channels, WalkChannelSamples* v) {
+  static const uint32_t sided = [] {
+    uint32_t m = 0;
+    for (int ch = 0; ch < kChannelCount; ++ch) m |= ChannelIsSided(ch) ? 1u << ch : 0u;
+    return m;
+  }();
+  static const uint32_t odd = [] {
+    uint32_t m = 0;
+    for (int ch = 0; ch < kChannelCount; ++ch) m |= procedure_internal::ChannelIsOdd(ch) ? 1u << ch : 0u;
+    return m;
+  }();
   for (int ch = 0; ch < kChannelCount; ++ch) {
-    if (!(channels & (1u << ch))) continue;
-    if (ChannelIsSided(ch)) {
-      v->side[0][ch] = c.Left(ch, at);
-      v->side[1][ch] = c.Left(ch, before);
+    const uint32_t bit = 1u << ch;
+    if (!(channels & bit)) continue;
+    if (sided & bit) {
+      v->side[0][ch] = c.Left(ch, ph.at);
+      v->side[1][ch] = c.Left(ch, ph.before);
     } else {
-      v->centre[ch] = c.Value(ch, at, after);
+      // ChannelCurves::Value, operation for operation.
+      const double mirrored = c.Left(ch, ph.after);
+      v->centre[ch] = 0.5 * (c.Left(ch, ph.at) + ((odd & bit) ? -mirrored : mirrored));
     }
   }
 }
@@ -96,9 +133,9 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) =
 // changed: the parts of every channel whose sample differs from the cached one in any bit (a part
 // planned from the same bits is the same bits, so the others keep their cached plan). The pelvis also
 // reads the feet.
-uint32_t ResampleChanged(const ChannelCurves& c, double time, uint32_t channels, WalkChannelSamples* v) {
+uint32_t ResampleChanged(const ChannelCurves& c, const FramePhases& ph, uint32_t channels, WalkChannelSamples* v) {
   WalkChannelSamples fresh;
-  SampleChannels(c, time, channels, &fresh);
+  SampleChannels(c, ph, channels, &fresh);
   uint32_t changed = 0;
   for (int ch = 0; ch < kChannelCount; ++ch) {
     if (!(channels & (1u << ch))) continue;
@@ -291,10 +328,12 @@ bool WalkPoseJob::Run() const {
       const double time = double(frame) / double(frames_per_cycle);
       WalkChannelSamples* samples = channel_cache ? channel_cache + frame : &local;
       uint32_t frame_parts = parts;
+      FramePhases scratch;
+      const FramePhases& phases = PhasesOfFrame(frame, frames_per_cycle, &scratch);
       if (only_changed)
-        frame_parts &= ResampleChanged(curves, time, channels, samples);
+        frame_parts &= ResampleChanged(curves, phases, channels, samples);
       else
-        SampleChannels(curves, time, channels, samples);
+        SampleChannels(curves, phases, channels, samples);
       FrameTargets* f = cached ? target_cache + frame : &targets[i];
       PlanFrame(*rig, *samples, params, time, frame_parts, f);
       planned[i] = f;

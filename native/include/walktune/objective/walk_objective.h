@@ -151,6 +151,8 @@ class WalkObjective final : public IncrementalObjective {
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
   double total_ = 0.0, prop_total_ = 0.0;
+  // Since Reset, prop_ may differ from cur_ anywhere (it is brought up to date by the next Propose).
+  bool prop_stale_ = false;
   // The proposal not yet accepted or discarded: where prop_ differs from cur_.
   bool pending_ = false;
   Region pending_region_;
