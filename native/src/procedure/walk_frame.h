@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "channel_curves.h"
 #include "walktune/procedure/walk_procedure.h"
@@ -24,6 +25,63 @@ constexpr double kReachSoftness = 0.02;
 
 inline Eigen::Quaterniond AxisAngle(double angle, const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+}
+
+// The rotations of a frame's plan that AxisAngle builds from a channel's angle, numbered for
+// HalfAngleMemo.
+enum PlanRotation : int {
+  kRotFootPitch = 0,     // + side
+  kRotToePitch = 2,      // + side
+  kRotClavicle = 4,      // + side
+  kRotAbduction = 6,     // + side
+  kRotArmFlex = 8,       // + 3 * side + joint (shoulder, elbow, wrist)
+  kRotPelvisYaw = 14,
+  kRotPelvisRoll,
+  kRotPelvisTilt,
+  kRotSpineTwist,
+  kRotSpineSideBend,
+  kRotSpinePitch,
+  kRotHeadYaw,
+  kRotHeadPitch,
+  kPlanRotationCount,
+};
+
+// Sines and cosines of the half angles one frame's plan used last, two per rotation. A proposal that
+// moves one channel replans a part whose other rotations keep their angles, and the same half angle
+// gives the same sine and cosine bits, so those are looked up instead of recomputed (the C library's
+// sincos is most of a plan's cost). A pure cache: an entry is used only when its key matches to the bit.
+struct HalfAngleMemo {
+  struct Entry {
+    uint64_t key[2] = {~0ull, ~0ull};  // Bits of the half angle (never a NaN's: angles are finite).
+    double sin[2] = {0, 0}, cos[2] = {0, 0};
+    int next = 0;
+  };
+  Entry rotation[kPlanRotationCount];
+  bool lookup = false;  // Stored always, looked up only when set.
+};
+
+// AxisAngle(angle, axis) as Eigen builds it (w = cos(angle / 2), vec = sin(angle / 2) * axis), its sine
+// and cosine taken from `memo` when it holds them for rotation `r` (memo may be null).
+inline Eigen::Quaterniond AxisAngle(double angle, const Eigen::Vector3d& axis, HalfAngleMemo* memo, int r) {
+  if (memo == nullptr) return AxisAngle(angle, axis);
+  const double ha = 0.5 * angle;
+  uint64_t key;
+  std::memcpy(&key, &ha, sizeof(key));
+  HalfAngleMemo::Entry& e = memo->rotation[r];
+  double s, c;
+  if (memo->lookup && e.key[0] == key) {
+    s = e.sin[0], c = e.cos[0];
+  } else if (memo->lookup && e.key[1] == key) {
+    s = e.sin[1], c = e.cos[1];
+  } else {
+    s = std::sin(ha), c = std::cos(ha);
+    e.key[e.next] = key, e.sin[e.next] = s, e.cos[e.next] = c;
+    e.next ^= 1;
+  }
+  Eigen::Quaterniond q;
+  q.w() = c;
+  q.vec() = s * axis;
+  return q;
 }
 
 // Smooth minimum: never above min(a, b), within k/2 of it, infinitely differentiable. A hard min would
@@ -60,12 +118,13 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
 
 // Arm targets of side s (0 left, 1 right) from the left curves' values at that side's own phase,
 // left[channel] (ChannelCurves::Left; mirrored for the right side).
-void SetArmTargets(const double* left, int s, FrameTargets* f);
+void SetArmTargets(const double* left, int s, FrameTargets* f, HalfAngleMemo* memo = nullptr);
 // Pelvis rotation in the walking frame from the centre channels' values at a cycle time,
 // value[channel] (ChannelCurves::Value); *yaw_rotation gets its yaw part, which the knee poles follow.
-Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation);
+Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation,
+                                  HalfAngleMemo* memo = nullptr);
 // Trunk targets (spine and neck shares of the chest and head rotations) from the same values.
-void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f);
+void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f, HalfAngleMemo* memo = nullptr);
 
 // Where EvaluateFrames writes local poses: Eigen arrays [frame * joint_count + joint], or (when those
 // are null) joint-major fields as WalkPoseJob::out_fields lays them out.

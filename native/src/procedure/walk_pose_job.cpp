@@ -156,7 +156,7 @@ uint32_t ResampleChanged(const ChannelCurves& c, const FramePhases& ph, uint32_t
 
 // Plans the `parts` of one frame from its channel values.
 void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p, double time, uint32_t parts,
-               FrameTargets* f) {
+               FrameTargets* f, procedure_internal::HalfAngleMemo* memo) {
   const double leg = rig.leg_length_m;
   const double L = p[kStepLength] * leg;
   const double half_width = 0.5 * p[kStepWidth] * leg;
@@ -174,8 +174,8 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
     f->ankle[s] = Eigen::Vector3d(-sigma * (half_width + lateral), base + 2.0 * L * progress,
                                   rig.ankle_height_m[s] + lift);
     const double pitch = left[kChFootPitch] * kDeg;
-    f->foot[s] = AxisAngle(pitch, X);
-    f->toe[s] = f->foot[s] * AxisAngle(left[kChToePitch] * kDeg, X);
+    f->foot[s] = AxisAngle(pitch, X, memo, procedure_internal::kRotFootPitch + s);
+    f->toe[s] = f->foot[s] * AxisAngle(left[kChToePitch] * kDeg, X, memo, procedure_internal::kRotToePitch + s);
     const int toe_joint = rig.roles.side[s].toe;
     if (toe_joint >= 0 && pitch < 0.0) {
       // Toes down, the foot rolls over its ball (heel off) instead of pushing the toe into the ground.
@@ -190,13 +190,13 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
     }
   }
   for (int s = 0; s < 2; ++s)
-    if (parts & (kPlanLeftArm << s)) procedure_internal::SetArmTargets(v.side[s], s, f);
+    if (parts & (kPlanLeftArm << s)) procedure_internal::SetArmTargets(v.side[s], s, f, memo);
 
   // Pelvis: steady progression (the lead ahead of the left ankle at left mid-stance) plus the channel
   // offsets.
   if (parts & kPlanPelvis) {
     Eigen::Quaterniond yaw_rotation;
-    f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation);
+    f->pelvis_delta = procedure_internal::PelvisRotation(v.centre, &yaw_rotation, memo);
     Eigen::Vector3d pelvis(-v.centre[kChPelvisSway] * leg,
                            2.0 * L * time - 0.5 * L + (v.centre[kChPelvisSurge] + p[kPelvisLead]) * leg,
                            rig.rest_pelvis_height_m + v.centre[kChPelvisHeight] * leg);
@@ -208,7 +208,7 @@ void PlanFrame(const WalkRig& rig, const WalkChannelSamples& v, const double* p,
 
   // Trunk: chest relative to the pelvis, shared evenly by the spine joints; head relative to the chest,
   // shared by the neck joints and the head.
-  if (parts & kPlanTrunk) procedure_internal::SetTrunkTargets(rig, v.centre, f);
+  if (parts & kPlanTrunk) procedure_internal::SetTrunkTargets(rig, v.centre, f, memo);
 }
 
 }  // namespace
@@ -233,34 +233,36 @@ void LimitPelvisReach(const WalkRig& rig, const Eigen::Quaterniond& pelvis_delta
   pelvis->z() = SoftMin(pelvis->z(), SoftMin(z_limit[0], z_limit[1], k), k);
 }
 
-void SetArmTargets(const double* left, int s, FrameTargets* f) {
+void SetArmTargets(const double* left, int s, FrameTargets* f, HalfAngleMemo* memo) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   const double sigma = s == 0 ? 1.0 : -1.0;
   f->clavicle[s] = sigma * left[kChClavicleSwing] * kDeg;
   f->swing[s] = left[kChShoulderSwing] * kDeg;
   f->abduction[s] = sigma * left[kChShoulderAbduction] * kDeg;
-  f->abducted_down[s] = AxisAngle(f->abduction[s], Y) * Eigen::Vector3d(-Z);
+  f->abducted_down[s] = AxisAngle(f->abduction[s], Y, memo, kRotAbduction + s) * Eigen::Vector3d(-Z);
   f->elbow[s] = left[kChElbowFlex] * kDeg;
   f->wrist[s] = left[kChWristFlex] * kDeg;
-  f->clavicle_rotation[s] = AxisAngle(-f->clavicle[s], Z);
+  f->clavicle_rotation[s] = AxisAngle(-f->clavicle[s], Z, memo, kRotClavicle + s);
   // Shoulder, elbow and wrist flex by the swing plus the joints above them.
   const double flex[3] = {f->swing[s], f->swing[s] + f->elbow[s], f->swing[s] + f->elbow[s] + f->wrist[s]};
-  for (int a = 0; a < 3; ++a) f->arm_dir[s][a] = AxisAngle(flex[a], X) * f->abducted_down[s];
+  for (int a = 0; a < 3; ++a) f->arm_dir[s][a] = AxisAngle(flex[a], X, memo, kRotArmFlex + 3 * s + a) * f->abducted_down[s];
 }
 
-Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation) {
+Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation, HalfAngleMemo* memo) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   // Computed once: the pelvis and the knee pole both turn by the yaw.
-  *yaw_rotation = AxisAngle(-value[kChPelvisYaw] * kDeg, Z);
-  return *yaw_rotation * AxisAngle(value[kChPelvisRoll] * kDeg, Y) * AxisAngle(-value[kChPelvisTilt] * kDeg, X);
+  *yaw_rotation = AxisAngle(-value[kChPelvisYaw] * kDeg, Z, memo, kRotPelvisYaw);
+  return *yaw_rotation * AxisAngle(value[kChPelvisRoll] * kDeg, Y, memo, kRotPelvisRoll) *
+         AxisAngle(-value[kChPelvisTilt] * kDeg, X, memo, kRotPelvisTilt);
 }
 
-void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f) {
+void SetTrunkTargets(const WalkRig& rig, const double* value, FrameTargets* f, HalfAngleMemo* memo) {
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
-  const Eigen::Quaterniond chest = AxisAngle(-value[kChSpineTwist] * kDeg, Z) *
-                                   AxisAngle(-value[kChSpineSideBend] * kDeg, Y) *
-                                   AxisAngle(-value[kChSpinePitch] * kDeg, X);
-  const Eigen::Quaterniond head = AxisAngle(-value[kChHeadYaw] * kDeg, Z) * AxisAngle(-value[kChHeadPitch] * kDeg, X);
+  const Eigen::Quaterniond chest = AxisAngle(-value[kChSpineTwist] * kDeg, Z, memo, kRotSpineTwist) *
+                                   AxisAngle(-value[kChSpineSideBend] * kDeg, Y, memo, kRotSpineSideBend) *
+                                   AxisAngle(-value[kChSpinePitch] * kDeg, X, memo, kRotSpinePitch);
+  const Eigen::Quaterniond head = AxisAngle(-value[kChHeadYaw] * kDeg, Z, memo, kRotHeadYaw) *
+                                  AxisAngle(-value[kChHeadPitch] * kDeg, X, memo, kRotHeadPitch);
   f->spine_total = chest;
   const Eigen::AngleAxisd chest_aa(chest), head_aa(head);
   const double spine_n = rig.roles.spine.empty() ? 1.0 : double(rig.roles.spine.size());
@@ -315,6 +317,15 @@ bool WalkPoseJob::Run() const {
     sink.fields = out_fields;
     sink.stride = size_t(field_stride);
   }
+  // With caches, the plan's rotations go through a per-thread memo per frame (filled by every run,
+  // read by the runs that replan only what changed: a proposal's).
+  constexpr int kMemoFrames = 1024;
+  thread_local std::vector<procedure_internal::HalfAngleMemo> memo_of_frame;
+  std::vector<procedure_internal::HalfAngleMemo>* memos = nullptr;
+  if (cached && output_frames <= kMemoFrames) {
+    if (memo_of_frame.size() < size_t(output_frames)) memo_of_frame.resize(size_t(output_frames));
+    memos = &memo_of_frame;
+  }
   // Frames are planned one by one and posed a block at a time.
   constexpr int kBlock = 4 * procedure_internal::kPassLanes;
   FrameTargets targets[kBlock];
@@ -335,7 +346,12 @@ bool WalkPoseJob::Run() const {
       else
         SampleChannels(curves, phases, channels, samples);
       FrameTargets* f = cached ? target_cache + frame : &targets[i];
-      PlanFrame(*rig, *samples, params, time, frame_parts, f);
+      procedure_internal::HalfAngleMemo* memo = nullptr;
+      if (memos) {
+        memo = &(*memos)[size_t(frame)];
+        memo->lookup = only_changed;
+      }
+      PlanFrame(*rig, *samples, params, time, frame_parts, f, memo);
       planned[i] = f;
       block_frames[i] = frame;
     }
