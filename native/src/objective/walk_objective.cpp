@@ -56,6 +56,9 @@ struct WalkObjective::Data {
   int stride = 0;  // Field stride S of every buffer: K rounded up to whole FK registers.
   std::vector<int> interval_frames[1 << kIntervalCount];  // By phase-interval mask.
   std::vector<FrameRange> interval_ranges[1 << kIntervalCount];  // The same frames as contiguous ranges.
+  // The same ranges widened to whole FK registers (within the cycle), what a proposal's FK runs over:
+  // the frames a register adds hold the poses they were computed from, so their FK comes out as it is.
+  std::vector<FrameRange> fk_ranges[1 << kIntervalCount];
   std::vector<FrameRange> all_ranges;
   std::vector<int> all_joints;
   // Per joint, for the FK loop: whether any joint hangs below it (leaves need no world rotation),
@@ -116,6 +119,15 @@ WalkObjective::WalkObjective(const Skeleton& skeleton, const RoleMap& roles, Cyc
     for (size_t i = 0; i < frames.size(); ++i) {
       if (i == 0 || frames[i] != frames[i - 1] + 1) d->interval_ranges[mask].push_back({frames[i], frames[i]});
       d->interval_ranges[mask].back().end = frames[i] + 1;
+    }
+    for (const FrameRange& r : d->interval_ranges[mask]) {
+      const int w = objective_internal::kFkMaxWidth;
+      const FrameRange wide = {r.first / w * w, std::min(K, (r.end + w - 1) / w * w)};
+      std::vector<FrameRange>& out = d->fk_ranges[mask];
+      if (!out.empty() && wide.first <= out.back().end)
+        out.back().end = std::max(out.back().end, wide.end);
+      else
+        out.push_back(wide);
     }
   }
   d->all_ranges.push_back({0, K});
@@ -299,7 +311,7 @@ double WalkObjective::Evaluate(const std::vector<double>& x) const {
   return total;
 }
 
-// Copies region `from_region` of `from` into `to`: its frames' caches and frame sums, the local poses
+// Copies `region` of `from` into `to`: its frames' caches and frame sums, the local poses
 // of the joints the pose job wrote and the FK of their subtrees; except the fields of `skip`, which the
 // caller is about to overwrite (a proposal writes every pose and FK field of its region, reading only
 // the caches of its frames and the FK and poses outside it). The joints' fields are copied in whole
@@ -408,7 +420,7 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
     for (int i : pending_indices_) job.replan |= PlanReadsParam(i);
     if (!job.Run()) throw Error("walk objective: the walk procedure rejected a proposal (a value out of bounds?)");
     const double L = StepLengthMetres(xp_);
-    UpdateFrames(d.interval_ranges[region.intervals], d.fk_joints[region.groups], L, &prop_);
+    UpdateFrames(d.fk_ranges[region.intervals], d.fk_joints[region.groups], L, &prop_);
   }
   prop_total_ = 0.0;
   for (double s : prop_.frame_sum) prop_total_ += s;
