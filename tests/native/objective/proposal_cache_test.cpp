@@ -4,6 +4,7 @@
 // gives, and accepting and rejecting must leave caches that a fresh evaluation reproduces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "objective_fixture.h"
@@ -79,6 +80,61 @@ TEST(ProposalCache, ARejectedProposalLeavesNoTrace) {
   o->Accept();
   EXPECT_EQ(o->value(), f0);
   EXPECT_EQ(o->ProcedurePositions(), p0);
+}
+
+// A discarded proposal is undone only where the next proposal does not overwrite it, and a Reset's
+// state reaches the proposal buffers only with the next proposal: neither may leave a trace. An
+// objective that makes a random extra proposal before each real one (sometimes after a Reset) must
+// give every real proposal, and end in, exactly the bits of a clone that makes only the real ones.
+TEST(ProposalCache, DiscardedProposalsAndResetsChangeNoLaterBit) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const std::string& name : testing::FixtureSkeletonNames())
+    for (int frames : {30, 61}) {
+      SCOPED_TRACE(name + ", " + std::to_string(frames) + " frames");
+      const auto s = LoadBvhSkeleton(FixtureSkeleton(name));
+      auto a = ObjectiveOn(s, frames, rng);
+      std::unique_ptr<IncrementalObjective> b = a->Clone();
+      auto random_move = [&](std::vector<int>* indices, std::vector<double>* values) {
+        indices->clear();
+        values->clear();
+        const int count = 1 + int(rng() % 3);
+        for (int c = 0; c < count; ++c) {
+          const int i = rng() % 5 == 0 ? int(rng() % kKeyParamCount) : kKeyParamCount + int(rng() % kTimingParamCount);
+          if (std::find(indices->begin(), indices->end(), i) != indices->end()) continue;
+          indices->push_back(i);
+          values->push_back(a->lower()[i] + u(rng) * (a->upper()[i] - a->lower()[i]));
+        }
+      };
+      std::vector<int> junk_i, real_i;
+      std::vector<double> junk_v, real_v;
+      for (int step = 0; step < 300; ++step) {
+        if (step % 100 == 50) {
+          std::vector<double> x = a->state();
+          for (int i = 0; i < kParamCount; ++i) x[i] = a->lower()[i] + u(rng) * (a->upper()[i] - a->lower()[i]);
+          ASSERT_EQ(a->Reset(x), b->Reset(x));
+        }
+        random_move(&junk_i, &junk_v);
+        random_move(&real_i, &real_v);
+        a->Propose(junk_i.data(), junk_v.data(), int(junk_i.size()));
+        const double fa = a->Propose(real_i.data(), real_v.data(), int(real_i.size()));
+        const double fb = b->Propose(real_i.data(), real_v.data(), int(real_i.size()));
+        ASSERT_EQ(fa, fb) << "step " << step;
+        if (rng() % 2) {
+          a->Accept();
+          b->Accept();
+        }
+      }
+      // A last no-op proposal restores the pending one; then both hold the same state to the bit.
+      const int i = kStepHeight;
+      const double v = a->state()[i];
+      ASSERT_EQ(a->Propose(&i, &v, 1), b->Propose(&i, &v, 1));
+      const auto& wb = static_cast<const WalkObjective&>(*b);
+      EXPECT_EQ(a->ProcedurePositions(), wb.ProcedurePositions());
+      const auto qa = a->local_rotations(), qb = wb.local_rotations();
+      for (size_t k = 0; k < qa.size(); ++k) ASSERT_EQ(qa[k].coeffs(), qb[k].coeffs()) << k;
+      EXPECT_EQ(a->local_translations(), wb.local_translations());
+    }
 }
 
 }  // namespace
