@@ -296,6 +296,7 @@ double WalkObjective::Reset(const std::vector<double>& x) {
   // prop_ catches up with cur_ when the next proposal is made, and then only outside what that
   // proposal overwrites: a run of full evaluations (a peer optimiser's, a fit report's) copies nothing.
   prop_stale_ = true;
+  dirty_ = Region{};
   pending_ = false;
   total_ = 0.0;
   for (double s : cur_.frame_sum) total_ += s;
@@ -358,11 +359,22 @@ void WalkObjective::CopyRegion(const Buffers& from, Buffers* to, Region region, 
   }
 }
 
-// Undoes the pending proposal in prop_, except where `next` (the region of the proposal about to be
-// made) overwrites it anyway.
-void WalkObjective::RestorePending(Region next) {
-  if (!pending_) return;
-  CopyRegion(cur_, &prop_, pending_region_, next);
+// Brings prop_ up to date with cur_ before a proposal, except where `next` (the region of the proposal
+// about to be made) overwrites it anyway.
+void WalkObjective::SyncProposalBuffers(Region next) {
+  const Data& d = *data_;
+  if (prop_stale_) {
+    // Every frame and joint (FK subtrees of all groups are all joints below the root; a skeleton with
+    // joints outside them is copied whole).
+    if (int(d.fk_joints[kAllGroups].size()) == d.joints)
+      CopyRegion(cur_, &prop_, Region{(1u << kIntervalCount) - 1, kAllGroups}, next);
+    else
+      prop_ = cur_;
+    prop_stale_ = false;
+  } else if (dirty_.groups) {
+    CopyRegion(cur_, &prop_, dirty_, next);
+  }
+  dirty_ = Region{};
   for (int i : pending_indices_) xp_[i] = x_[i];
   pending_ = false;
 }
@@ -383,23 +395,14 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
   // The frames and joints this proposal recomputes; none when either set is empty.
   Region region;
   if (groups && intervals && !d.fk_joints[groups].empty()) region = {intervals, groups};
-  if (prop_stale_) {
-    // Every frame and joint, except what this proposal overwrites (FK subtrees of all groups are all
-    // joints below the root; a skeleton with joints outside them is copied whole).
-    if (int(d.fk_joints[kAllGroups].size()) == d.joints)
-      CopyRegion(cur_, &prop_, Region{(1u << kIntervalCount) - 1, kAllGroups}, region);
-    else
-      prop_ = cur_;
-    prop_stale_ = false;
-  }
-  RestorePending(region);
+  SyncProposalBuffers(region);
   pending_indices_.clear();
   for (int c = 0; c < count; ++c) {
     xp_[indices[c]] = values[c];
     pending_indices_.push_back(indices[c]);
   }
   pending_ = true;
-  pending_region_ = region;
+  dirty_ = region;
   if (region.groups) {
     const std::vector<int>& frames = d.interval_frames[region.intervals];
     WalkPoseJob job;
@@ -429,7 +432,9 @@ double WalkObjective::Propose(const int* indices, const double* values, int coun
 
 void WalkObjective::Accept() {
   if (!pending_) return;
-  CopyRegion(prop_, &cur_, pending_region_, Region{});
+  // The buffers trade places: prop_ keeps the state before the move, which differs from the new one
+  // only in the proposal's region (dirty_, brought up to date by the next proposal).
+  std::swap(cur_, prop_);
   for (int i : pending_indices_) x_[i] = xp_[i];
   total_ = prop_total_;
   pending_ = false;

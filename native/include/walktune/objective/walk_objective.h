@@ -143,7 +143,7 @@ class WalkObjective final : public IncrementalObjective {
     uint32_t intervals = 0, groups = 0;
   };
   void CopyRegion(const Buffers& from, Buffers* to, Region region, Region skip) const;
-  void RestorePending(Region next);
+  void SyncProposalBuffers(Region next);
 
   std::shared_ptr<const Data> data_;
   std::vector<double> lower_, upper_;  // The table's bounds, narrowed by Hold().
@@ -151,11 +151,12 @@ class WalkObjective final : public IncrementalObjective {
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
   double total_ = 0.0, prop_total_ = 0.0;
-  // Since Reset, prop_ may differ from cur_ anywhere (it is brought up to date by the next Propose).
+  // Since Reset, prop_ may differ from cur_ anywhere.
   bool prop_stale_ = false;
-  // The proposal not yet accepted or discarded: where prop_ differs from cur_.
-  bool pending_ = false;
-  Region pending_region_;
+  // Else where it may differ: the last proposal's region (its values if it is pending, the state
+  // before it if it was accepted). The next proposal brings prop_ up to date there.
+  Region dirty_;
+  bool pending_ = false;  // A proposal not yet accepted or discarded.
   std::vector<int> pending_indices_;
 };
 
