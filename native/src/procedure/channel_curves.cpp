@@ -30,8 +30,9 @@ bool ChannelIsOdd(int channel) {
   }
 }
 
-void ChannelCurves::Build(const double* params) {
+void ChannelCurves::Build(const double* params, uint32_t channels) {
   for (int c = 0; c < kChannelCount; ++c) {
+    if (!(channels & (1u << c))) continue;
     ChannelKeys(params, c, keys[c]);
     const double period_step = c == kChFootProgress ? 1.0 : 0.0;
     keys[c][kKeyCount] = keys[c][0] + period_step;

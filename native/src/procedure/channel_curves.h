@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+
 #include "walktune/procedure/params.h"
 #include "walktune/procedure/timing_curve.h"
 
@@ -25,7 +27,8 @@ struct ChannelCurves {
   double tangents[kChannelCount][kKeyCount + 1];
   double ease[kChannelCount][kIntervalCount][2];  // [ease_out, ease_in] of each interval.
 
-  void Build(const double* params);
+  // Builds the channels of the mask `channels` (bit c = channel c); the others are left unset.
+  void Build(const double* params, uint32_t channels = (1u << kChannelCount) - 1);
   // The left-side curve of a channel at any phase.
   double Left(int channel, double phase) const;
   double Left(int channel, const PhasePoint& at) const;

@@ -298,8 +298,6 @@ bool WalkPoseJob::Validate() const {
 
 bool WalkPoseJob::Run() const {
   if (!Validate()) return false;
-  ChannelCurves curves;
-  curves.Build(params);
   const int count = frames ? frame_count : output_frames;
   // With a target cache, only the parts whose channels move are planned again (all of them when a
   // keyframe parameter may have moved), and of those only the ones whose samples changed in the frame;
@@ -308,6 +306,8 @@ bool WalkPoseJob::Run() const {
   const bool only_changed = cached && !replan;
   const uint32_t parts = cached ? (replan ? kPlanAll : PartsOfChannels(resample_channels)) : PartsForGroups(groups);
   const uint32_t channels = channel_cache ? resample_channels : ChannelsOfParts(parts);
+  ChannelCurves curves;
+  curves.Build(params, channels);  // Only the channels sampled.
   procedure_internal::PoseSink sink;
   if (out_translations) {
     sink.t = out_translations;
