@@ -45,19 +45,21 @@ const FramePhases& PhasesOfFrame(int frame, int frames_per_cycle, FramePhases* s
   return first_cycle[size_t(frame)];
 }
 
+// Channels (bit c = channel c) for which `is` holds, computed once per predicate.
+template <bool (*is)(int)>
+uint32_t ChannelMask() {
+  static const uint32_t mask = [] {
+    uint32_t m = 0;
+    for (int ch = 0; ch < kChannelCount; ++ch) m |= is(ch) ? 1u << ch : 0u;
+    return m;
+  }();
+  return mask;
+}
+
 // Samples `channels` of a frame at its phases: a sided channel's left curve at each side's own phase,
 // a centre channel as ChannelCurves::Value combines it.
 void SampleChannels(const ChannelCurves& c, const FramePhases& ph, uint32_t channels, WalkChannelSamples* v) {
-  static const uint32_t sided = [] {
-    uint32_t m = 0;
-    for (int ch = 0; ch < kChannelCount; ++ch) m |= ChannelIsSided(ch) ? 1u << ch : 0u;
-    return m;
-  }();
-  static const uint32_t odd = [] {
-    uint32_t m = 0;
-    for (int ch = 0; ch < kChannelCount; ++ch) m |= procedure_internal::ChannelIsOdd(ch) ? 1u << ch : 0u;
-    return m;
-  }();
+  const uint32_t sided = ChannelMask<ChannelIsSided>(), odd = ChannelMask<procedure_internal::ChannelIsOdd>();
   for (int ch = 0; ch < kChannelCount; ++ch) {
     const uint32_t bit = 1u << ch;
     if (!(channels & bit)) continue;
@@ -136,10 +138,11 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) =
 uint32_t ResampleChanged(const ChannelCurves& c, const FramePhases& ph, uint32_t channels, WalkChannelSamples* v) {
   WalkChannelSamples fresh;
   SampleChannels(c, ph, channels, &fresh);
+  const uint32_t sided = ChannelMask<ChannelIsSided>();
   uint32_t changed = 0;
   for (int ch = 0; ch < kChannelCount; ++ch) {
     if (!(channels & (1u << ch))) continue;
-    if (ChannelIsSided(ch)) {
+    if (sided & (1u << ch)) {
       for (int s = 0; s < 2; ++s) {
         if (SameBits(fresh.side[s][ch], v->side[s][ch])) continue;
         v->side[s][ch] = fresh.side[s][ch];
@@ -245,7 +248,8 @@ void SetArmTargets(const double* left, int s, FrameTargets* f, HalfAngleMemo* me
   f->clavicle_rotation[s] = AxisAngle(-f->clavicle[s], Z, memo, kRotClavicle + s);
   // Shoulder, elbow and wrist flex by the swing plus the joints above them.
   const double flex[3] = {f->swing[s], f->swing[s] + f->elbow[s], f->swing[s] + f->elbow[s] + f->wrist[s]};
-  for (int a = 0; a < 3; ++a) f->arm_dir[s][a] = AxisAngle(flex[a], X, memo, kRotArmFlex + 3 * s + a) * f->abducted_down[s];
+  for (int a = 0; a < 3; ++a)
+    f->arm_dir[s][a] = AxisAngle(flex[a], X, memo, kRotArmFlex + 3 * s + a) * f->abducted_down[s];
 }
 
 Eigen::Quaterniond PelvisRotation(const double* value, Eigen::Quaterniond* yaw_rotation, HalfAngleMemo* memo) {

@@ -118,7 +118,8 @@ TEST(PlanCache, ReplanningWhatChangedGivesTheBitsOfAFullPlan) {
               ASSERT_TRUE(SameBits(a.side[0][ch], b.side[0][ch]) && SameBits(a.side[1][ch], b.side[1][ch]))
                   << "step " << step << " frame " << f << " channel " << ch;
             else
-              ASSERT_TRUE(SameBits(a.centre[ch], b.centre[ch])) << "step " << step << " frame " << f << " channel " << ch;
+              ASSERT_TRUE(SameBits(a.centre[ch], b.centre[ch]))
+                  << "step " << step << " frame " << f << " channel " << ch;
           }
         }
         // The joints the job wrote, on its frames, are the full job's.
@@ -128,7 +129,8 @@ TEST(PlanCache, ReplanningWhatChangedGivesTheBitsOfAFullPlan) {
             for (int f : frames) {
               const size_t at = (size_t(j) * kPoseFieldCount + field) * kStride + f;
               ASSERT_TRUE(SameBits(walk.fields[at], full.fields[at]))
-                  << "step " << step << " joint " << s.clip.skeleton.names[size_t(j)] << " field " << field << " frame " << f;
+                  << "step " << step << " joint " << s.clip.skeleton.names[size_t(j)] << " field " << field
+                  << " frame " << f;
             }
         }
         // Now and then everything from scratch, as an objective's Reset does.
