@@ -21,7 +21,8 @@
 // A proposal that changes a few parameters recomputes only what they influence (see
 // walktune::Influence): the frames of their phase intervals, the joint groups they drive and the FK
 // subtrees below those groups, resampling only the channels the parameters enter (the others come
-// from per-frame channel samples kept with the state). Per-frame sums are kept and the total is always
+// from per-frame channel samples kept with the state). It works in a second set of buffers; accepting
+// it swaps the two sets, and the next proposal brings the other set up to date outside its own region. Per-frame sums are kept and the total is always
 // re-added in frame order from them, so a proposal's value is a full evaluation's to rounding (1e-16
 // relative measured) and nothing drifts over millions of accepted moves.
 namespace walktune {

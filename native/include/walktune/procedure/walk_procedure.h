@@ -124,9 +124,11 @@ struct WalkPoseJob {
   WalkChannelSamples* channel_cache = nullptr;
   uint32_t resample_channels = kAllChannels;
   // Optional, with channel_cache: each frame's plan (output_frames entries, [frame]), kept the same
-  // way. A run plans again, in the evaluated frames, only the parts of the plan that read the
-  // resampled channels, or every part when `replan` is set, which it must be when a keyframe
-  // parameter PlanReadsParam() names changed and on the run that fills the cache.
+  // way. A run plans again, in the evaluated frames, only the parts of the plan (per side for the feet
+  // and the arms) whose resampled channels changed in some bit, or every part when `replan` is set,
+  // which it must be when a keyframe parameter PlanReadsParam() names changed and on the run that fills
+  // the cache. Such runs also keep the sines and cosines of the plan's rotations in a per-thread memo,
+  // which the runs without `replan` read (the same angle, the same bits).
   procedure_internal::FrameTargets* target_cache = nullptr;
   bool replan = true;
 
