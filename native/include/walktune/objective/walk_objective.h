@@ -21,7 +21,8 @@
 // A proposal that changes a few parameters recomputes only what they influence (see
 // walktune::Influence): the frames of their phase intervals, the joint groups they drive and the FK
 // subtrees below those groups, resampling only the channels the parameters enter (the others come
-// from per-frame channel samples kept with the state). Per-frame sums are kept and the total is always
+// from per-frame channel samples kept with the state). It works in a second set of buffers; accepting
+// it swaps the two sets, and the next proposal brings the other set up to date outside its own region. Per-frame sums are kept and the total is always
 // re-added in frame order from them, so a proposal's value is a full evaluation's to rounding (1e-16
 // relative measured) and nothing drifts over millions of accepted moves.
 namespace walktune {
@@ -137,8 +138,13 @@ class WalkObjective final : public IncrementalObjective {
   void UpdateFrames(const std::vector<FrameRange>& ranges, const std::vector<int>& joints, double step_length_m,
                     Buffers* b) const;
   double StepLengthMetres(const std::vector<double>& x) const;
-  void CopyPending(const Buffers& from, Buffers* to) const;
-  void RestorePending();
+  // Frames (a phase-interval mask) and joints (a JointGroup mask: the groups' local poses, the FK of
+  // their subtrees) that a proposal recomputes.
+  struct Region {
+    uint32_t intervals = 0, groups = 0;
+  };
+  void CopyRegion(const Buffers& from, Buffers* to, Region region, Region skip) const;
+  void SyncProposalBuffers(Region next);
 
   std::shared_ptr<const Data> data_;
   std::vector<double> lower_, upper_;  // The table's bounds, narrowed by Hold().
@@ -146,11 +152,12 @@ class WalkObjective final : public IncrementalObjective {
   std::vector<double> x_, xp_;
   Buffers cur_, prop_;
   double total_ = 0.0, prop_total_ = 0.0;
-  // The proposal not yet accepted or discarded: the frames and joints where prop_ differs from cur_.
-  bool pending_ = false;
-  const std::vector<int>* pending_frames_ = nullptr;
-  const std::vector<FrameRange>* pending_ranges_ = nullptr;
-  const std::vector<int>* pending_joints_ = nullptr;
+  // Since Reset, prop_ may differ from cur_ anywhere.
+  bool prop_stale_ = false;
+  // Else where it may differ: the last proposal's region (its values if it is pending, the state
+  // before it if it was accepted). The next proposal brings prop_ up to date there.
+  Region dirty_;
+  bool pending_ = false;  // A proposal not yet accepted or discarded.
   std::vector<int> pending_indices_;
 };
 
