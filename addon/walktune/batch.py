@@ -65,7 +65,13 @@ def main(argv=None):
     """Runs the batch command(s); returns the process exit code."""
     import importlib
 
-    in_blender = _in_blender()
+    try:
+        in_blender = _in_blender()
+    except ImportError:
+        print("walktune batch: needs Blender or the bpy module: run it as `blender -b [FILE.blend] --python "
+              "addon/walktune/batch.py -- COMMAND ...`, or with a Python that has `pip install bpy` "
+              "(scripts/setup.sh makes one per Blender version)", file=sys.stderr)
+        return 2
     args = _script_args(sys.argv if argv is None else argv, in_blender)
     package = _package()
     batch_commands = importlib.import_module(package.__name__ + ".blender.batch_commands")
@@ -79,7 +85,7 @@ def main(argv=None):
 
 if __name__ == "__main__":
     status = main()
-    if _in_blender():
+    if "bpy" not in sys.modules or _in_blender():
         sys.exit(status)
     # The bpy module hangs (4.5) or crashes (4.2) in Python's shut-down while add-on classes are
     # registered (the user's enabled add-ons among them), so a plain Python leaves without it, as the
