@@ -13,7 +13,7 @@ _HINT = (
 
 
 class NativeModuleError(ImportError):
-    """The compiled module is missing or was built for another Python."""
+    """The compiled module is missing, was built for another Python, or cannot read this NumPy's arrays."""
 
 
 def _load():
@@ -35,7 +35,22 @@ def _load():
         from . import _native
     except ImportError as exc:
         raise NativeModuleError("walktune's native module failed to load: %s. %s" % (exc, _HINT)) from None
+    _check_arrays(_native)
     return _native
+
+
+def _check_arrays(module):
+    # A module built with a pybind11 that predates NumPy 2 (2.12) loads under NumPy 2 but returns arrays
+    # of their first value repeated: refused here rather than computing with them.
+    import numpy
+
+    got = [float(v) for v in module._array_self_check()]
+    if got != [1.0, 2.0, 3.0]:
+        raise NativeModuleError(
+            "walktune's native module returns wrong arrays with NumPy %s (an array of 1, 2, 3 reads back as "
+            "%s): it was built with pybind11 %s, which cannot read NumPy 2's arrays before pybind11 2.12. "
+            "Use it with NumPy 1.x, or rebuild it with pybind11 2.12 or later." % (numpy.__version__, got,
+                                                                                  module.PYBIND11_VERSION))
 
 
 _native = _load()
