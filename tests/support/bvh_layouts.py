@@ -23,7 +23,7 @@ same world motion as q''_j = R_p^-1 q_j R_j and t''_j = R_p^-1 t_j (end sites R_
 return a RawClip (RawClip.replaced) for walktune's BVH writer. Run as a script, the module writes
 such a copy of a file (the fixtures in tests/data/bvh/layouts/ are made so):
 
-    PYTHONPATH=addon python3 tests/support/bvh_layouts.py SOURCE.bvh OUT.bvh --scale 5.6444 --z-up --fold
+    PYTHONPATH=addon /usr/bin/python3 tests/support/bvh_layouts.py SOURCE.bvh OUT.bvh --scale 5.6444 --z-up --fold
 
 Only numpy and walktune are needed, so the bpy-free tests and the Blender tests share it.
 """
