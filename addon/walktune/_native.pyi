@@ -2,7 +2,8 @@
 tuner, gait library, footstep planner and path walk, bone bases (tests/python/test_native_stub.py
 checks that it names every public attribute of the module and nothing else).
 
-Import it as ``from walktune.native import _native``, which checks the Python version first.
+Import it as ``from walktune.native import _native``, which checks the Python version first and
+that the module's arrays read back under this NumPy.
 Arrays are numpy float64; quaternions are (w, x, y, z); the core works in metres, Z up.
 """
 
@@ -18,6 +19,8 @@ IntArray = npt.NDArray[np.int32]
 
 PYTHON_VERSION: str
 __version__: str
+# The pybind11 the module was built with ("2.10.3"); walktune.native checks its arrays read back.
+PYBIND11_VERSION: str
 
 
 class Error(ValueError):
