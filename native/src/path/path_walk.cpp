@@ -73,6 +73,32 @@ double SoftFloor(double height, double floor, double width) {
 // zero speed and zero acceleration, so every joint is at rest on the walk's first (last) frame, and
 // joins the neighbouring step at its ordinary rate. Starting: g(u) = 3u^3 - 2u^4 (g'(1) = 1);
 // stopping: 1 - g(1 - u); both: the quintic smoothstep.
+// v[first..last] widened to its largest within `reach` samples either side and then smoothed by a
+// Gaussian of `sigma` samples over that reach: never below any sample's own value. With
+// narrow_at_ends the reach shrinks to nothing at first and last, which keep their values; without,
+// the samples beyond the ends repeat the end ones. Writes out[first..last].
+void SmoothUpperEnvelope(const std::vector<double>& v, int first, int last, double sigma, int reach,
+                         bool narrow_at_ends, std::vector<double>* out) {
+  auto widest = [&](int at, int r) {
+    double most = 0.0;
+    for (int i = std::max(first, at - r); i <= std::min(last, at + r); ++i) most = std::max(most, v[size_t(i)]);
+    return most;
+  };
+  std::vector<double> widened(size_t(last - first + 1));
+  for (int k = first; k <= last; ++k) widened[size_t(k - first)] = widest(k, reach);
+  for (int k = first; k <= last; ++k) {
+    const int r = narrow_at_ends ? std::min({reach, k - first, last - k}) : reach;
+    double sum = 0.0, weight = 0.0;
+    for (int j = k - r; j <= k + r; ++j) {
+      const int at = std::clamp(j, first, last);
+      const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
+      sum += w * (r == reach ? widened[size_t(at - first)] : widest(at, r));
+      weight += w;
+    }
+    (*out)[size_t(k)] = sum / weight;
+  }
+}
+
 double EaseStep(double u, bool from_rest, bool to_rest) {
   if (from_rest && to_rest) return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
   if (from_rest) return u * u * u * (3.0 - 2.0 * u);
@@ -747,13 +773,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       take(tap_weight[j], g);
     }
   };
-  // A swing is smoothed like the body, but the kernel narrows to nothing towards lift-off and landing
-  // (the swing of the foot that swings in a step spans that step), so both stay exactly where and when
-  // they were.
-  auto smoothed_swing = [&](double t, int step, int s, double out[kSwingChannels]) {
-    const double room = std::min(t - contact_time[size_t(step)], contact_time[size_t(step + 1)] - t);
-    // Eased in, not clamped: where the kernel starts to narrow its rate of change would step from 0,
-    // which bends the foot's speed there by about the smoothing's width times its acceleration.
+  // A foot's channels are smoothed like the body, but the kernel narrows to nothing as `room` (seconds
+  // to the contact it must keep exact) runs out. Eased in, not clamped: where the kernel starts to
+  // narrow its rate of change would step from 0, which bends the foot's speed there by about the
+  // smoothing's width times its acceleration.
+  auto smoothed_foot = [&](double t, double room, int s, double out[kSwingChannels]) {
     const double x = std::clamp(room / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
     const double narrow = x * (2.0 - x);
     double tap[kSwingChannels];
@@ -762,6 +786,11 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       swing_channels(g, tap_curves, tap_params, s, tap);
       for (int k = 0; k < kSwingChannels; ++k) out[k] += w * tap[k];
     });
+  };
+  // A swing keeps its lift-off and landing exact (the swing of the foot that swings in a step spans
+  // that step): its room is the time to the nearer of the two.
+  auto smoothed_swing = [&](double t, int step, int s, double out[kSwingChannels]) {
+    smoothed_foot(t, std::min(t - contact_time[size_t(step)], contact_time[size_t(step + 1)] - t), s, out);
   };
   // The smoothed lift at the swing's apex (its own phase three quarters through the cycle, where the
   // lift's key is the step height), found by bisection on the step's time.
@@ -824,15 +853,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // rate there, and so would the roll's. The kernel narrows only towards a landing (the one the
       // foot stands on, or the one it swings to), so the pitch a foot lands with is the procedure's.
       const double landed = swinging ? contact_time[size_t(from + 2)] - t : t - contact_time[size_t(from)];
-      const double x = std::clamp(landed / (kSmoothingReach * options.body_smoothing_s), 0.0, 1.0);
-      double tap[kSwingChannels], pitch = 0.0, toe = 0.0;
-      for_each_tap(t, x * (2.0 - x), [&](double w, const GaitAt& tg) {
-        swing_channels(tg, tap_curves, tap_params, s, tap);
-        pitch += w * tap[3];
-        toe += w * tap[4];
-      });
-      swing[3] = pitch;
-      swing[4] = toe;
+      double through[kSwingChannels];
+      smoothed_foot(t, landed, s, through);
+      swing[3] = through[3];
+      swing[4] = through[4];
     }
     const double progress = swinging ? std::clamp(swing[0] - cycle, 0.0, 1.0) : 0.0;
     // (Not clamped above: the scaled smoothed lift passes 1 by a hair beside its apex.)
@@ -963,20 +987,7 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       for (int first = 0; first < n;) {
         int last = first;
         while (last + 1 < n && id[size_t(last + 1)] == id[size_t(first)]) ++last;
-        if (id[size_t(first)] >= 0) {
-          for (int k = first; k <= last; ++k) {
-            const int r = std::min({R, k - first, last - k});
-            double sum = 0.0, weight = 0.0;
-            for (int j = k - r; j <= k + r; ++j) {
-              double most = 0.0;
-              for (int i = std::max(first, j - r); i <= std::min(last, j + r); ++i) most = std::max(most, up[s][size_t(i)]);
-              const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
-              sum += w * most;
-              weight += w;
-            }
-            raise_grid[s][size_t(k)] = sum / weight;
-          }
-        }
+        if (id[size_t(first)] >= 0) SmoothUpperEnvelope(up[s], first, last, sigma, R, true, &raise_grid[s]);
         first = last + 1;
       }
     }
@@ -1087,23 +1098,9 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   // what each frame needs, so the feet stay in reach.
   if (!tap_offset.empty()) {
     const double sigma = options.body_smoothing_s * options.fps;
-    const int R = int(std::ceil(kSmoothingReach * sigma));
-    std::vector<double> widened(reach_drop.size()), weights;
-    for (int k = -R; k <= R; ++k) weights.push_back(std::exp(-0.5 * (k / sigma) * (k / sigma)));
-    double sum = 0.0;
-    for (double w : weights) sum += w;
-    const int n = frame_count;
-    for (int k = 0; k < n; ++k) {
-      double most = 0.0;
-      for (int j = std::max(0, k - R); j <= std::min(n - 1, k + R); ++j) most = std::max(most, reach_drop[size_t(j)]);
-      widened[size_t(k)] = most;
-    }
-    for (int k = 0; k < n; ++k) {
-      double drop = 0.0;
-      for (int j = -R; j <= R; ++j) drop += weights[size_t(j + R)] * widened[size_t(std::clamp(k + j, 0, n - 1))];
-      Eigen::Vector3d& pelvis = frame_targets[size_t(k)].pelvis;
-      pelvis.z() += reach_drop[size_t(k)] - drop / sum;
-    }
+    std::vector<double> drop(reach_drop.size());
+    SmoothUpperEnvelope(reach_drop, 0, frame_count - 1, sigma, int(std::ceil(kSmoothingReach * sigma)), false, &drop);
+    for (int k = 0; k < frame_count; ++k) frame_targets[size_t(k)].pelvis.z() += reach_drop[size_t(k)] - drop[size_t(k)];
   }
   procedure_internal::PoseSink sink;
   sink.t = m.translations.data();
