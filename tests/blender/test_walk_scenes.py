@@ -154,10 +154,7 @@ def _fine_rate_jumps(rig_name, path_name, bake):
     """The velocity-jump windows of the same walk (the bake's inputs, read from the scene as the bake
     reads them) generated at FINE_FPS on the rig's skeleton: the procedure's motion, not the keys."""
     inputs = walk_ops.WalkInputs(bpy.context, rig_name, path_name)
-    fine = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments, library=inputs.library,
-                          fps=FINE_FPS, clamp=inputs.clamp, preset=inputs.skeleton.preset, start=inputs.start,
-                          end=inputs.end, hold_start=inputs.hold_start, hold_end=inputs.hold_end,
-                          max_turn_deg=inputs.max_turn_deg, ground=inputs.ground, smoothing_s=inputs.smoothing_s)
+    fine = inputs.walk(fps=FINE_FPS)
     measured = walk_checks.measure_smoothness(fine["clip"].model_positions(), FINE_FPS, inputs.skeleton.roles, fine,
                                               scale=bake["scale"])
     return {"fps": FINE_FPS, "velocity_jumps": measured["velocity_jumps"],

@@ -5,10 +5,7 @@ import sys
 
 from conftest import run_python
 
-_SIMULATE = r'''
-import sys
-import walktune._build_info as info
-info.PYTHON_VERSION = "2.7.18"
+_LOAD = r'''
 try:
     import walktune.native
 except ImportError as exc:
@@ -19,10 +16,17 @@ else:
 '''
 
 
-def test_version_mismatch_message_names_both_versions():
-    result = run_python(_SIMULATE)
+def _load_after(setup):
+    """(kind, message) of loading walktune.native in a fresh Python after `setup` ran there: the error's
+    class name and text, or "loaded"."""
+    result = run_python(setup + _LOAD)
     assert result.returncode == 0, result.stderr
     kind, message = result.stdout.split("\n", 1)
+    return kind, message
+
+
+def test_version_mismatch_message_names_both_versions():
+    kind, message = _load_after("import walktune._build_info as info\ninfo.PYTHON_VERSION = \"2.7.18\"\n")
     assert kind == "NativeModuleError"
     assert "2.7.18" in message
     assert "%d.%d.%d" % sys.version_info[:3] in message
@@ -34,28 +38,14 @@ def test_matching_version_loads():
     assert result.stdout.strip().startswith("%d.%d" % sys.version_info[:2])
 
 
-_BROKEN_ARRAYS = r'''
-import walktune._native as raw
-raw._array_self_check = lambda: [1.0, 1.0, 1.0]  # what pybind11 2.10 under NumPy 2 returns
-try:
-    import walktune.native
-except ImportError as exc:
-    print(type(exc).__name__)
-    print(exc)
-else:
-    print("loaded")
-'''
-
-
 def test_a_module_whose_arrays_read_back_wrong_is_refused():
     import numpy
 
     from walktune.native import _native
 
-    result = run_python(_BROKEN_ARRAYS)
-    assert result.returncode == 0, result.stderr
-    kind, message = result.stdout.split("\n", 1)
-    assert kind == "NativeModuleError", result.stdout
+    # What pybind11 2.10 under NumPy 2 returns.
+    kind, message = _load_after("import walktune._native as raw\nraw._array_self_check = lambda: [1.0, 1.0, 1.0]\n")
+    assert kind == "NativeModuleError", (kind, message)
     assert "NumPy %s" % numpy.__version__ in message and "pybind11 %s" % _native.PYBIND11_VERSION in message
     assert "[1.0, 1.0, 1.0]" in message
 

@@ -110,6 +110,15 @@ class WalkInputs:
         render = context.scene.render
         self.fps = render.fps / render.fps_base
 
+    def walk(self, fps=None):
+        """path_walk.walk with these inputs, at the scene's frame rate or at `fps`."""
+        from .. import path_walk
+
+        return path_walk.walk(self.skeleton.clip, self.points, self.armature_segments, library=self.library,
+                              fps=self.fps if fps is None else fps, clamp=self.clamp, preset=self.skeleton.preset,
+                              start=self.start, end=self.end, hold_start=self.hold_start, hold_end=self.hold_end,
+                              max_turn_deg=self.max_turn_deg, ground=self.ground, smoothing_s=self.smoothing_s)
+
 
 class Progress:
     """Reports a long job's progress through the window manager's cursor counter and, headless, as
@@ -245,7 +254,6 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
         return _run(self, context, "Bake", lambda: self._bake(context))
 
     def _bake(self, context):
-        from .. import path_walk
         from . import walk_bake
 
         settings = context.scene.walktune_path_walk
@@ -254,12 +262,7 @@ class WALKTUNE_OT_walk_bake(bpy.types.Operator):
             progress.update(0.0, "reading the rig, the path and its segments")
             inputs = WalkInputs(context, self.rig, self.path, self.library_file)
             progress.update(0.05, "synthesising the walk (%s)" % inputs.library_label)
-            result = path_walk.walk(inputs.skeleton.clip, inputs.points, inputs.armature_segments,
-                                    library=inputs.library, fps=inputs.fps, clamp=inputs.clamp,
-                                    preset=inputs.skeleton.preset, start=inputs.start, end=inputs.end,
-                                    hold_start=inputs.hold_start, hold_end=inputs.hold_end,
-                                    max_turn_deg=inputs.max_turn_deg, ground=inputs.ground,
-                                    smoothing_s=inputs.smoothing_s)
+            result = inputs.walk()
             _note_ground(result, inputs)
             frames = result["frame_count"]
             progress.update(0.4, "keying %d frames on %d bones" % (frames, len(inputs.skeleton.bone_names)))
