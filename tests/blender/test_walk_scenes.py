@@ -14,7 +14,7 @@ walls or the room's furniture.
 Each walk's smoothness figure (walk_checks.measure_smoothness: peak joint accelerations against the
 CMU walks in ../shared/mocap/ nearest its speed, velocity jumps at segment boundaries, start and stop)
 is printed (-s) with its own consistency asserted; so is the same walk generated at 240 fps, where a
-velocity jump is a kink and not a foot's quick landing, and there no joint jumps by 1 m/s (docs/walk.md,
+velocity jump is a kink and not a foot's quick landing, and there no joint jumps by 0.5 m/s (docs/walk.md,
 "Smoothness", has both against the targets). Without ../shared/mocap/ it is printed without the MoCap
 ratio.
 """
@@ -36,9 +36,10 @@ FIXTURES = os.path.join(support.REPO_ROOT, "tests", "data", "bvh", "skeletons")
 # The rate the walk is also read at for its velocity jumps: at the scenes' 30 fps a foot's landing (3 m/s
 # to rest in 0.1 s) spans the three frames the jump measure needs to tell a kink from an acceleration.
 FINE_FPS = 240.0
-# What the fine-rate jumps stay under on every scene and rig (docs/walk.md, "Smoothness"; the target is
-# 0.5 m/s; before the swing's kinks were taken out they reached 3.5 m/s on the U-turn, 33 on the terrain).
-FINE_JUMP_BOUND_MPS = 1.0
+# What the fine-rate jumps stay under on every scene and rig: the issue's 0.5 m/s (docs/walk.md,
+# "Smoothness"; before the swing's kinks were taken out they reached 3.5 m/s on the U-turn, 33 on the
+# terrain, and 0.82 there until the floors' lift stopped turning where a riser came into its reach).
+FINE_JUMP_BOUND_MPS = 0.5
 # A CMU subject whose walks are not in the default library (its provenance lists subjects 2, 5, 7, 8, 143).
 OTHER_SUBJECT_CLIP = "cmu_03_01_walk_uneven_terrain.bvh"
 

@@ -155,16 +155,26 @@ def test_a_staircase_the_segments_do_not_know_is_climbed(native, clip):
     assert any("through the ground" in p for p in problems)
 
 
-def _ledge(edge_y, height):
-    """A floor of `height` up to edge_y and the ground beyond it, as a mesh document: one step down."""
+def _ledge(edge_y, height, beyond=0.0):
+    """A floor of `height` up to edge_y and one of `beyond` after it, as a mesh document: one step down
+    (or up)."""
     return {"mesh": {"vertices": [[-1, -1, height], [1, -1, height], [1, edge_y, height], [-1, edge_y, height],
-                                  [-1, edge_y, 0], [1, edge_y, 0], [1, 7, 0], [-1, 7, 0]],
+                                  [-1, edge_y, beyond], [1, edge_y, beyond], [1, 7, beyond], [-1, 7, beyond]],
                      "triangles": [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]}}
+
+
+def _largest_leg_jump(native, clip, result, fps):
+    from walktune import walk_checks
+
+    roles = native.map_roles(clip.joint_names, clip.parents)
+    legs = [roles[side][part] for side in ("left", "right") for part in ("hip", "knee", "ankle", "toe")]
+    jumps = walk_checks.velocity_jumps(result["clip"].model_positions(), fps)[:, legs]
+    return jumps.max(), int(np.argmax(jumps.max(axis=1)))
 
 
 @pytest.mark.parametrize("edge_y", np.round(np.arange(1.9, 2.6, 0.06), 2))
 def test_a_step_down_is_landed_past_its_edge_and_walked_without_a_velocity_jump(native, clip, edge_y):
-    from walktune import path_walk, walk_checks
+    from walktune import path_walk
 
     # Wherever the edge falls between two footprints: the first footprint below keeps its heel clear
     # of the edge (it slides forward if it would land just past it, as far as its slide reaches), and
@@ -177,10 +187,82 @@ def test_a_step_down_is_landed_past_its_edge_and_walked_without_a_velocity_jump(
     gap = below[0]["position"][1] - sole["heel_m"] - edge_y
     most = 0.15 * result["leg_length_m"]  # The planner's longest slide (kEdgeSlideLegs).
     assert gap > 0.04 or abs(below[0]["slid_m"]) > most - 0.005 * result["leg_length_m"], (gap, below[0]["slid_m"])
-    roles = native.map_roles(clip.joint_names, clip.parents)
-    legs = [roles[side][part] for side in ("left", "right") for part in ("hip", "knee", "ankle", "toe")]
-    jumps = walk_checks.velocity_jumps(result["clip"].model_positions(), 240.0)[:, legs]
-    assert jumps.max() < 0.5, "largest jump %.2f m/s at frame %d" % (jumps.max(), np.argmax(jumps.max(axis=1)))
+    jump, frame = _largest_leg_jump(native, clip, result, 240.0)
+    assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
+
+
+RISE_UP_M = 0.18
+# The toes' room before a riser that rise needs: the swing climbs at most 1.2 m up per metre forward
+# (the path walk's climbing slope), so 18 cm up wants 15 cm of level ground ahead of the toes' tip.
+TOE_ROOM_M = RISE_UP_M / 1.2
+
+
+@pytest.mark.parametrize("edge_y", np.round(np.arange(1.9, 2.6, 0.06), 2))
+def test_a_step_up_leaves_the_toes_room_and_is_climbed_without_a_velocity_jump(native, clip, edge_y):
+    from walktune import path_walk
+
+    # Wherever the riser falls between two footprints, with a flat segment that knows nothing of it:
+    # every footprint below keeps the tip of its toes room before the riser (it slides back, or onto
+    # the step), and at 240 fps no leg joint's velocity jumps by 0.5 m/s. Before, a toe planted at the
+    # riser lifted its 18 cm in a few frames (2-4 m/s at the worst positions).
+    result = path_walk.walk(clip, PATH, FLAT, ground=_ledge(edge_y, 0.0, RISE_UP_M), fps=240.0)
+    for k, step in enumerate(result["footsteps"]):
+        if step["ground_z"] < 0.01:
+            tip = step["position"][1] + result["sole_m"][step["foot"]]["front_m"]
+            assert edge_y - tip > TOE_ROOM_M - 0.005, (k, edge_y - tip, step["slid_m"])
+    assert max(s["ground_z"] for s in result["footsteps"]) == pytest.approx(RISE_UP_M)
+    jump, frame = _largest_leg_jump(native, clip, result, 240.0)
+    assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
+
+
+def boxes(*corners):
+    """Axis-aligned boxes (each (min, max) corners) as one mesh document: their tops and sides."""
+    vertices, triangles = [], []
+    for lo, hi in corners:
+        k = len(vertices)
+        for z in (lo[2], hi[2]):
+            vertices += [[lo[0], lo[1], z], [hi[0], lo[1], z], [hi[0], hi[1], z], [lo[0], hi[1], z]]
+        triangles += [[k + 4, k + 5, k + 6], [k + 4, k + 6, k + 7]]
+        for a, b in ((0, 1), (1, 2), (2, 3), (3, 0)):
+            triangles += [[k + a, k + b, k + 4 + b], [k + a, k + 4 + b, k + 4 + a]]
+    return {"mesh": {"vertices": vertices, "triangles": triangles}}
+
+
+def blocks_and_stairs():
+    """A 9 m run over four low blocks and three steps up to a landing and two down: the terrain sample
+    scene's layout (sample_scenes/generate.py), which that scene builds in Blender."""
+    run = [((-1.5, -1.5, -0.2), (1.5, 10.5, 0.0)),
+           ((-0.5, 1.4, 0.0), (0.4, 2.0, 0.04)), ((-0.3, 2.0, 0.0), (0.6, 2.5, 0.08)),
+           ((-0.6, 2.5, 0.0), (0.2, 3.3, 0.03)), ((-0.4, 3.3, 0.0), (0.5, 3.8, 0.06))]
+    y, tread = 5.2, 0.32
+    for height, depth in ((0.12, tread), (0.24, tread), (0.36, tread), (0.36, 1.0), (0.24, tread), (0.12, tread)):
+        run.append(((-0.6, y, 0.0), (0.6, y + depth, height)))
+        y += depth
+    return boxes(*run)
+
+
+TERRAIN_SEGMENT = {"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.12, "rise_m": 0.0}
+
+
+@pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
+def test_blocks_and_stairs_with_segments_from_the_ground_are_walked_without_a_velocity_jump(native, skeleton):
+    from walktune import path_walk, walk_checks
+
+    # At 240 fps, where a jump is a kink and not a foot's landing, no joint's velocity jumps by 0.5 m/s
+    # at a segment boundary, the start or the stop. Before, the swing leaving the floor for the first
+    # stair turned the floors' lift within two frames there (0.7-0.9 m/s at a knee).
+    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
+    leg = native.leg_length(clip)
+    ground, path = blocks_and_stairs(), [[0.0, 0.0, 0.0], [0.0, 9.0, 0.0]]
+    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
+                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
+                                              reach_m=native.GROUND_REACH_LEGS * leg)
+    assert len(segments) > 10
+    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
+    measured = walk_checks.measure_smoothness(result["clip"].model_positions(), 240.0,
+                                              native.map_roles(clip.joint_names, clip.parents), result)
+    assert len(measured["velocity_jumps"]) == len(segments) + 1  # Each boundary, the start and the stop.
+    assert measured["largest_velocity_jump"]["value"] < 0.5, measured["largest_velocity_jump"]
 
 
 def test_plan_gives_the_footprints_the_walk_stands_on(clip):
@@ -267,3 +349,25 @@ def test_walk_cli_refuses_a_bad_ground_naming_the_field(tmp_path):
     result = run_cli("walk", "--path", str(path), "--skeleton", CMU_LIKE, "-o", str(out))
     assert result.returncode == 2 and "ground: footprint" in result.stderr and "steeper than the 20.0" in result.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
+def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
+    from walktune import path_walk
+
+    # 28 cm treads and 17 cm risers, one step per tread from the ground: a footprint that wants room for
+    # its toes before the next riser does not slide onto that tread (a step of two risers, which the
+    # planner refuses), so the walk is planned and no step climbs more than one riser.
+    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
+    leg = native.leg_length(clip)
+    tread, riser = 0.28, 0.17
+    flights = [((-0.6, 2.0 + k * tread, 0.0), (0.6, 2.0 + (k + 1) * tread, riser * (k + 1))) for k in range(5)]
+    ground = boxes(((-1.5, -1.5, -0.2), (1.5, 6.5, 0.0)), *flights, ((-0.6, 3.4, 0.0), (0.6, 6.5, 5 * riser)))
+    path = [[0.0, 0.0, 0.0], [0.0, 5.0, 0.0]]
+    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
+                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
+                                              reach_m=native.GROUND_REACH_LEGS * leg)
+    result = path_walk.walk(clip, path, segments, ground=ground)
+    heights = [f["ground_z"] for f in result["footsteps"]]
+    assert max(heights) == pytest.approx(5 * riser)
+    assert max(abs(b - a) for a, b in zip(heights, heights[1:])) < riser + 0.005, heights

@@ -137,6 +137,10 @@ constexpr double kEdgeSlideLegs = 0.15;
 // passes the nosing earlier. Tried in kHeelRoomSteps steps down to none.
 constexpr double kHeelRoomLegs = 0.07;
 constexpr int kHeelRoomSteps = 4;
+// Ground ahead of the toes kept below kSwingClimbSlope, leg lengths (about 18 cm): a riser up to about
+// a quarter of a leg high in front of them is far enough away for the swing to climb it.
+constexpr double kToeRoomLegs = 0.2;
+constexpr int kToeRoomSamples = 16;
 // A sole is on one level when the ground under it departs from a plane by at most this, metres.
 constexpr double kSoleFlatness = 0.005;
 
@@ -173,16 +177,51 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
     return SoleUnevenness(path, r, *plan, f->position.head<2>() + (mid + d - 0.5 * room) * dir, dir, length + room,
                           top) <= kSoleFlatness;
   };
+  // Stepping up, the toes want room before the riser as the heel does stepping down: a foot whose
+  // toes stand at a riser must lift its height before it moves forward, a pop of several metres a
+  // second at 240 fps. The footprint slides for it (as far as both rooms together) on the level under
+  // its ankle, where the planner put it, or onto the other level its sole spans where the step from
+  // the footprint before stays within a step's climb (a slide onto the next tread of a stair would
+  // make a step of two risers). Where no slide gives the room, it is placed as without it.
+  const double ahead = kToeRoomLegs * r.leg_length_m;
+  // Ground at `along` metres from the footprint's position along its heading.
+  auto ground_at = [&](double along) {
+    return GroundHeightAt(path, plan->segments, r.ground, f->position.head<2>() + along * dir, top);
+  };
+  const double own_level = ground_at(0.0), heel_level = ground_at(-sole.heel_m), toe_level = ground_at(sole.front_m);
+  auto on_level = [](double a, double b) { return std::abs(a - b) <= kSoleFlatness; };
+  auto allowed = [&](double level) {
+    if (on_level(level, own_level)) return true;
+    return (on_level(level, heel_level) || on_level(level, toe_level)) &&
+           std::abs(level - below_z) <= r.limits.max_rise_per_step * r.leg_length_m;
+  };
+  auto climbable = [&](double d) {
+    const double level = ground_at(mid + d);
+    if (!allowed(level)) return false;
+    for (int k = 1; k <= kToeRoomSamples; ++k) {
+      const double x = ahead * k / kToeRoomSamples;
+      if (ground_at(sole.front_m + d + x) - level > kSwingClimbSlope * x + kSoleFlatness) return false;
+    }
+    return true;
+  };
   const double room = kHeelRoomLegs * r.leg_length_m;
-  if (length > 0.0 && !flat(0.0, room)) {
+  if (length > 0.0 && !(flat(0.0, room) && climbable(0.0))) {
     const double step = 0.005 * r.leg_length_m, most = kEdgeSlideLegs * r.leg_length_m;
     double found = 0.0;
-    for (int k = kHeelRoomSteps; k >= 0 && found == 0.0; --k) {
-      const double behind = room * k / kHeelRoomSteps;
-      if (k < kHeelRoomSteps && flat(0.0, behind)) break;  // As much room as this tread gives, in place.
-      for (double d = step; d <= most + 1e-12 && found == 0.0; d += step)
-        for (double signed_d : {-d, d})
-          if (found == 0.0 && flat(signed_d, behind)) found = signed_d;
+    bool placed = false;
+    for (int toes = 1; toes >= 0 && !placed; --toes) {
+      auto fits = [&](double d, double behind) { return flat(d, behind) && (!toes || climbable(d)); };
+      for (int k = kHeelRoomSteps; k >= 0 && !placed; --k) {
+        const double behind = room * k / kHeelRoomSteps;
+        if (fits(0.0, behind)) {  // As much room as this tread gives, in place.
+          placed = true;
+          break;
+        }
+        const double reach = toes ? ahead + room : most;
+        for (double d = step; d <= reach + 1e-12 && !placed; d += step)
+          for (double signed_d : {-d, d})
+            if (!placed && fits(signed_d, behind)) found = signed_d, placed = true;
+      }
     }
     if (found != 0.0) {
       f->position.head<2>() += found * dir;

@@ -22,9 +22,6 @@ using procedure_internal::kDeg;
 constexpr int kEnvelopeSamples = 64;
 // Samples of a swing's route through a turn (about a degree of its turn each at the turn limit).
 constexpr int kRouteSamples = 48;
-// Steepest rise of the envelope, metres up per metre forward. The foot starts lifting well before a
-// riser: a steeper envelope would lift it at the speed it moves forward in mid-swing, a visible pop.
-constexpr double kEnvelopeSlope = 1.2;
 // Part of the swing at each end over which the envelope blends into the footprints' own heights, so a
 // riser right in front of a planted toe cannot make the foot jump at lift-off.
 constexpr double kEnvelopeEndBlend = 0.08;
@@ -59,6 +56,10 @@ double Smoothstep(double u) {
   return u * u * (3.0 - 2.0 * u);
 }
 
+// How far a swing's clearance envelope is its own (1) rather than the footprints' heights (0) at
+// progress p: it blends into them over kEnvelopeEndBlend at each end.
+double EndBlend(double p) { return Smoothstep(p / kEnvelopeEndBlend) * Smoothstep((1.0 - p) / kEnvelopeEndBlend); }
+
 // Smooth maximum of a height and a floor: the floor itself while it binds by more than `width`, the
 // height once it is more than `width` above, and a parabola between (never below either; C1). A
 // zero width is the hard maximum.
@@ -69,14 +70,13 @@ double SoftFloor(double height, double floor, double width) {
   return floor + (x + width) * (x + width) / (4.0 * width);
 }
 
-// Time warp of a step next to a standing end (u in [0, 1]): the gait's phase starts (or stops) with
-// zero speed and zero acceleration, so every joint is at rest on the walk's first (last) frame, and
-// joins the neighbouring step at its ordinary rate. Starting: g(u) = 3u^3 - 2u^4 (g'(1) = 1);
-// stopping: 1 - g(1 - u); both: the quintic smoothstep.
 // v[first..last] widened to its largest within `reach` samples either side and then smoothed by a
 // Gaussian of `sigma` samples over that reach: never below any sample's own value. With
-// narrow_at_ends the reach shrinks to nothing at first and last, which keep their values; without,
-// the samples beyond the ends repeat the end ones. Writes out[first..last].
+// narrow_at_ends the reach shrinks to nothing at first and last, which keep their values, and the
+// Gaussian narrows with it (the same number of deviations in reach): a kernel cut short at its
+// full width would take in each sample its reach grows to with a weight near its peak, so a high
+// value ahead (a riser a toe must clear) would turn the result within a sample once it came into
+// reach. Without narrow_at_ends the samples beyond the ends repeat the end ones. Writes out[first..last].
 void SmoothUpperEnvelope(const std::vector<double>& v, int first, int last, double sigma, int reach,
                          bool narrow_at_ends, std::vector<double>* out) {
   auto widest = [&](int at, int r) {
@@ -88,10 +88,11 @@ void SmoothUpperEnvelope(const std::vector<double>& v, int first, int last, doub
   for (int k = first; k <= last; ++k) widened[size_t(k - first)] = widest(k, reach);
   for (int k = first; k <= last; ++k) {
     const int r = narrow_at_ends ? std::min({reach, k - first, last - k}) : reach;
+    const double deviation = r == reach ? sigma : sigma * double(r) / double(reach);
     double sum = 0.0, weight = 0.0;
     for (int j = k - r; j <= k + r; ++j) {
       const int at = std::clamp(j, first, last);
-      const double w = std::exp(-0.5 * ((j - k) / sigma) * ((j - k) / sigma));
+      const double w = r == 0 ? 1.0 : std::exp(-0.5 * ((j - k) / deviation) * ((j - k) / deviation));
       sum += w * (r == reach ? widened[size_t(at - first)] : widest(at, r));
       weight += w;
     }
@@ -99,6 +100,10 @@ void SmoothUpperEnvelope(const std::vector<double>& v, int first, int last, doub
   }
 }
 
+// Time warp of a step next to a standing end (u in [0, 1]): the gait's phase starts (or stops) with
+// zero speed and zero acceleration, so every joint is at rest on the walk's first (last) frame, and
+// joins the neighbouring step at its ordinary rate. Starting: g(u) = 3u^3 - 2u^4 (g'(1) = 1);
+// stopping: 1 - g(1 - u); both: the quintic smoothstep.
 double EaseStep(double u, bool from_rest, bool to_rest) {
   if (from_rest && to_rest) return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
   if (from_rest) return u * u * u * (3.0 - 2.0 * u);
@@ -325,10 +330,14 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     // Where the swing foot goes (SwingGround), not the chord: through a turn they differ.
     const Eigen::Vector2d centre = e.Ground(p);
     const Eigen::Vector2d dir = DirectionOf(e.ha + p * e.dh);
+    // The margin ahead of the toes fades out towards the footprints as the envelope blends into them:
+    // a sole the planner stood just short of the next riser (a stair tread) would otherwise see that
+    // riser in the swing's last frames and be lifted as it lands.
+    const double ahead = sole.front_m + kGroundMargin * EndBlend(p);
     double g = -1e300;
     constexpr int kSpanSamples = 7;
     for (int k = 0; k < kSpanSamples; ++k) {
-      const double d = -sole.heel_m + (sole.heel_m + sole.front_m + kGroundMargin) * k / (kSpanSamples - 1);
+      const double d = -sole.heel_m + (sole.heel_m + ahead) * k / (kSpanSamples - 1);
       g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top));
     }
     ground[size_t(i)] = g;
@@ -345,9 +354,9 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     double need = -1e300;
     for (int k = 0; k <= kEnvelopeSamples; ++k) {
       const double q = double(k) / kEnvelopeSamples;
-      need = std::max(need, ground[size_t(k)] - kEnvelopeSlope * std::abs(p - q) * length);
+      need = std::max(need, ground[size_t(k)] - kSwingClimbSlope * std::abs(p - q) * length);
     }
-    const double w = Smoothstep(p / kEnvelopeEndBlend) * Smoothstep((1.0 - p) / kEnvelopeEndBlend);
+    const double w = EndBlend(p);
     // Near its ends the swing foot stands over its own footprint: on a ground from the scene, over
     // that footprint's height (a straight line from one to the other would dip into the landing tread).
     const double ends = surface == nullptr ? e.za + p * (e.zb - e.za) : (p < 0.5 ? e.za : e.zb);
@@ -364,7 +373,8 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
       // not a riser's height within a sample; near the ends only as far as there is room.
       double cone = below;
       for (int k = 0; k <= kEnvelopeSamples; ++k)
-        cone = std::max(cone, under[size_t(k)] - kEnvelopeSlope * std::abs(p - double(k) / kEnvelopeSamples) * length);
+        cone = std::max(cone,
+                        under[size_t(k)] - kSwingClimbSlope * std::abs(p - double(k) / kEnvelopeSamples) * length);
       floor = std::max(floor, below + w * (cone - below));
     }
     e.ankle_min[size_t(i)] = foot.ankle_height + floor;

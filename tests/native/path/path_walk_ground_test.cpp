@@ -240,8 +240,10 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeSlidesOffItAndTooHighAClimbIsRefused)
   r.start = r.end = WalkEnd::kMidStride;  // Footprints every 0.5 m from the start, none at the ends.
   const FootstepPlan plan = PlanFootsteps(path, r);
   EXPECT_TRUE(plan.warnings.empty()) << plan.warnings.front();
-  // The footprint at y = 0.7 (sole 0.65-0.85) slides back along its heading, as little as it can, until
-  // its sole is off the edge; no sole straddles it and every one stands on its level.
+  // The footprint at y = 0.7 (sole 0.65-0.85) slides back along its heading until its sole is off the
+  // edge and its toes have the room to climb the 10 cm the swing needs (at kSwingClimbSlope, within
+  // the 5 mm a level allows and the spacing of the samples ahead); no sole straddles it and every one
+  // stands on its level.
   int straddling = 0, slid = 0;
   for (const Footprint& f : plan.footprints) {
     const double heel = f.position.y() - 0.05, tip = f.position.y() + 0.15;
@@ -250,7 +252,7 @@ TEST(PathWalkGround, APlannedSoleOverAnEdgeSlidesOffItAndTooHighAClimbIsRefused)
     if (f.slid_m != 0.0) {
       ++slid;
       EXPECT_LT(f.slid_m, 0.0);
-      EXPECT_NEAR(tip, 0.8, 0.005) << "slid by " << f.slid_m;
+      EXPECT_NEAR(0.8 - tip, (0.1 - 0.005) / kSwingClimbSlope, 0.012) << "slid by " << f.slid_m;
     }
   }
   EXPECT_EQ(straddling, 0);

@@ -131,6 +131,11 @@ double GroundHeight(const PathPolyline& path, const std::vector<SegmentPlan>& se
 // A ground from the scene is looked for at most this many leg lengths above where the foot stands (or
 // last stood): what is higher is overhead (a ceiling, a lintel, a bridge over the path) and ignored.
 constexpr double kGroundReachLegs = 1.0;
+// Steepest a swing foot climbs, metres up per metre forward. Its clearance envelope rises no faster in
+// front of a riser, so the foot starts lifting well before it (steeper, it would lift at the speed it
+// moves forward in mid-swing, a visible pop); the planner keeps the ground ahead of a planted foot's
+// toes under this slope where it can, so the foot need not lift a riser's height before moving on.
+constexpr double kSwingClimbSlope = 1.2;
 
 // The one ground height of the path module under a point of the ground plane. Without a surface it is
 // GroundHeight at the point's projection on the path; with one, the surface's highest point there at or
