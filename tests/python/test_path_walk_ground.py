@@ -357,7 +357,11 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
 
     # 28 cm treads and 17 cm risers, one step per tread from the ground: a footprint that wants room for
     # its toes before the next riser does not slide onto that tread (a step of two risers, which the
-    # planner refuses), so the walk is planned and no step climbs more than one riser.
+    # planner refuses), so the walk is planned and no step climbs more than one riser. The treads are
+    # too short for that room, so a foot lifts off with its toes near the next riser: their floor rises
+    # ahead of it at the swing's climbing slope, and at 240 fps no leg joint jumps by 1 m/s (0.48-0.77
+    # m/s on the three skeletons; 1.06 and 1.23 on two of them with the floor rising at the riser's
+    # face; not yet under the 0.5 m/s the sample scenes keep: docs/walk.md, "Smoothing").
     clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
     leg = native.leg_length(clip)
     tread, riser = 0.28, 0.17
@@ -367,7 +371,9 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
                                               margin_m=native.GROUND_CLEARANCE_LEGS * leg,
                                               reach_m=native.GROUND_REACH_LEGS * leg)
-    result = path_walk.walk(clip, path, segments, ground=ground)
+    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
     heights = [f["ground_z"] for f in result["footsteps"]]
     assert max(heights) == pytest.approx(5 * riser)
     assert max(abs(b - a) for a, b in zip(heights, heights[1:])) < riser + 0.005, heights
+    jump, frame = _largest_leg_jump(native, clip, result, 240.0)
+    assert jump < 1.0, "largest jump %.2f m/s at frame %d" % (jump, frame)

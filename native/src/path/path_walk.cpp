@@ -35,6 +35,9 @@ constexpr double kToeFloorSoftness = 0.025;
 // Lift (fraction of the step height) over which that smoothing widens from none: in stance and at
 // lift-off the floor is exact, so a rolling toe stays exactly on its planted point.
 constexpr double kToeFloorSoftLift = 0.1;
+// How far ahead of a swinging foot's toes their floor looks for a riser, leg lengths, in samples.
+constexpr double kToeConeLegs = 0.2;
+constexpr int kToeConeSamples = 8;
 // Rate of the time grid the swing floors' lift is smoothed on, Hz (independent of the frame rate).
 constexpr double kRaiseGridHz = 240.0;
 // Step down (leg lengths, about 11 cm) at which a swing's way along it leads its progress the most
@@ -895,6 +898,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
     double ground_pitch = base.pitch_rad;  // The foot stands (and lands) pitched to the ground.
     double stands_z = base.ground_z;       // Where the foot stands, or the higher end of its swing.
     double nominal_z = 0.0;  // The swing's own height curve, before the floors.
+    double along = 0.0;      // A swing's way along its route (0 in stance).
+    double to_go = 0.0;      // And how far it has still to go, metres (along its chord).
     if (!swinging) {
       ankle = base.position + Eigen::Vector3d(0, 0, OverPitched(g.ankle_height, ground_pitch));
     } else {
@@ -904,9 +909,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // a foot landing past a nosing comes down over the last part of the swing's time instead of
       // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
       // reaching over, made the forward motion too abrupt: lifting off stays as it is.)
-      double along = progress;
+      along = progress;
       const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
       if (down > 0.0) along = 1.0 - std::pow(1.0 - along, 1.0 + down);
+      to_go = (1.0 - along) * (e.b - e.a).norm();
       const Eigen::Vector2d xy = e.Ground(along) +
                                  e.outward * (swing[2] * leg);
       double end_height = g.ankle_height;
@@ -948,9 +954,25 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         ankle += (1.0 - lift) * shift;
       }
       const Eigen::Vector3d ball = ankle + f.foot[s] * g.toe_offset;
-      const double floor = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>(),
-                                          stands_z + kGroundReachLegs * leg) +
-                           OverPitched(g.toe_height, ground_pitch);
+      const double top = stands_z + kGroundReachLegs * leg;
+      double under = GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>(), top);
+      if (swinging && options.ground != nullptr) {
+        // A swinging foot pitched toes-down carries its toes below the sole the clearance envelope
+        // keeps clear: their floor rises before a riser ahead no steeper than the swing climbs, as the
+        // envelope does, instead of the riser's height at its face; only over ground the toes will
+        // pass (not the riser beyond the footprint they land on). Blended in as the envelope is, so
+        // the toes leave and reach their footprints on the ground itself.
+        const Eigen::Vector2d dir = DirectionOf(heading);
+        const double reach_ahead = std::min(kToeConeLegs * leg, to_go);
+        double cone = under;
+        for (int k = 1; k <= kToeConeSamples; ++k) {
+          const double x = reach_ahead * k / kToeConeSamples;
+          cone = std::max(cone, GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>() + x * dir, top) -
+                                    kSwingClimbSlope * x);
+        }
+        under += EndBlend(along) * (cone - under);
+      }
+      const double floor = under + OverPitched(g.toe_height, ground_pitch);
       const double width = kToeFloorSoftness * leg * Smoothstep(lift / kToeFloorSoftLift);
       ankle.z() += SoftFloor(ball.z(), floor, width) - ball.z();
     }
