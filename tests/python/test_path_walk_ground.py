@@ -359,7 +359,7 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     # its toes before the next riser does not slide onto that tread (a step of two risers, which the
     # planner refuses), so the walk is planned and no step climbs more than one riser. The treads are
     # too short for that room, so a foot lifts off with its toes near the next riser: their floor rises
-    # ahead of it at the swing's climbing slope, and at 240 fps no leg joint jumps by 1 m/s (0.48-0.77
+    # ahead of it at the swing's climbing slope, and at 240 fps no leg joint jumps by 1 m/s (0.48-0.76
     # m/s on the three skeletons; 1.06 and 1.23 on two of them with the floor rising at the riser's
     # face; not yet under the 0.5 m/s the sample scenes keep: docs/walk.md, "Smoothing").
     clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))

@@ -126,9 +126,12 @@ constexpr int kStandingCentre[] = {kChPelvisSurge, kChPelvisHeight, kChPelvisSwa
 constexpr int kStandingArm[] = {kChClavicleSwing, kChShoulderSwing, kChShoulderAbduction, kChElbowFlex,
                                 kChWristFlex};
 constexpr int kMeanSamples = 32;
-// The body smoothing's taps: 2 kSmoothingTaps + 1 offsets spread evenly over kSmoothingReach standard
-// deviations either side (the Gaussian's weight beyond is under 1%).
-constexpr int kSmoothingTaps = 6;
+// The body smoothing's taps: offsets spread evenly over kSmoothingReach standard deviations either side
+// (the Gaussian's weight beyond is under 1%), no farther apart than the floors' time grid
+// (kRaiseGridHz) and at least kMinSmoothingTaps a side. Where a channel's curve turns sharply (at an
+// extreme key), coarser taps crossed the turn one by one and the smoothed curve turned in steps, one
+// per tap: 6 a side, 21 ms apart, made a toe jump 1.2 m/s going down stairs.
+constexpr int kMinSmoothingTaps = 6;
 constexpr double kSmoothingReach = 2.5;
 constexpr int kSwingChannels = 5;
 
@@ -765,8 +768,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
   // sharply at their extremes, each within a frame or two.
   std::vector<double> tap_offset, tap_weight;
   if (options.body_smoothing_s > 0.0) {
-    for (int j = -kSmoothingTaps; j <= kSmoothingTaps; ++j) {
-      const double x = kSmoothingReach * double(j) / kSmoothingTaps;
+    const int taps = std::max(kMinSmoothingTaps,
+                              int(std::ceil(kSmoothingReach * options.body_smoothing_s * kRaiseGridHz)));
+    for (int j = -taps; j <= taps; ++j) {
+      const double x = kSmoothingReach * double(j) / taps;
       tap_offset.push_back(x * options.body_smoothing_s);
       tap_weight.push_back(std::exp(-0.5 * x * x));
     }
