@@ -377,3 +377,27 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     assert max(abs(b - a) for a, b in zip(heights, heights[1:])) < riser + 0.005, heights
     jump, frame = _largest_leg_jump(native, clip, result, 240.0)
     assert jump < 1.0, "largest jump %.2f m/s at frame %d" % (jump, frame)
+
+
+@pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
+def test_shallow_stairs_up_and_down_are_walked_without_a_velocity_jump(native, skeleton):
+    from walktune import path_walk
+
+    # 40 cm treads and 10 cm risers, five up to a landing and four down, segments from the ground: at
+    # 240 fps no leg joint jumps by 0.5 m/s. With the smoothing's taps 21 ms apart, a toe going down
+    # turned its pitch in steps, one per tap, and jumped 1.13 m/s (`cmu_like`).
+    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
+    leg = native.leg_length(clip)
+    tread, riser, y, run = 0.40, 0.10, 2.0, [((-1.5, -1.5, -0.2), (1.5, 10.5, 0.0))]
+    for height, depth in [(riser * k, tread) for k in range(1, 6)] + [(5 * riser, 1.0)] + \
+            [(riser * k, tread) for k in range(4, 0, -1)]:
+        run.append(((-0.6, y, 0.0), (0.6, y + depth, height)))
+        y += depth
+    ground, path = boxes(*run), [[0.0, 0.0, 0.0], [0.0, y + 1.5, 0.0]]
+    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
+                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
+                                              reach_m=native.GROUND_REACH_LEGS * leg)
+    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
+    assert max(f["ground_z"] for f in result["footsteps"]) == pytest.approx(5 * riser)
+    jump, frame = _largest_leg_jump(native, clip, result, 240.0)
+    assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
