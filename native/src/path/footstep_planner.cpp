@@ -197,12 +197,9 @@ void PlaceOnGround(const PathPolyline& path, const FootstepRequest& r, size_t in
   };
   auto climbable = [&](double d) {
     const double level = ground_at(mid + d);
-    if (!allowed(level)) return false;
-    for (int k = 1; k <= kToeRoomSamples; ++k) {
-      const double x = ahead * k / kToeRoomSamples;
-      if (ground_at(sole.front_m + d + x) - level > kSwingClimbSlope * x + kSoleFlatness) return false;
-    }
-    return true;
+    const Eigen::Vector2d tip = f->position.head<2>() + (sole.front_m + d) * dir;
+    return allowed(level) &&
+           ClimbFloor(path, plan->segments, r.ground, tip, dir, ahead, kToeRoomSamples, top) - level <= kSoleFlatness;
   };
   const double room = kHeelRoomLegs * r.leg_length_m;
   if (length > 0.0 && !(flat(0.0, room) && climbable(0.0))) {
@@ -285,6 +282,16 @@ double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& 
   if (!hit.hit) return path.At(path.Project(xy)).position.z();
   if (normal != nullptr) *normal = hit.normal;
   return hit.z;
+}
+
+double ClimbFloor(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
+                  const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double reach, int samples, double top) {
+  double floor = -std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= samples; ++k) {
+    const double x = reach * k / samples;
+    floor = std::max(floor, GroundHeightAt(path, segments, ground, from + x * dir, top) - kSwingClimbSlope * x);
+  }
+  return floor;
 }
 
 FootstepPlan PlanFootsteps(const PathPolyline& path, const FootstepRequest& r) {

@@ -967,14 +967,9 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
         // envelope does, instead of the riser's height at its face; only over ground the toes will
         // pass (not the riser beyond the footprint they land on). Blended in as the envelope is, so
         // the toes leave and reach their footprints on the ground itself.
-        const Eigen::Vector2d dir = DirectionOf(heading);
-        const double reach_ahead = std::min(kToeConeLegs * leg, to_go);
-        double cone = under;
-        for (int k = 1; k <= kToeConeSamples; ++k) {
-          const double x = reach_ahead * k / kToeConeSamples;
-          cone = std::max(cone, GroundHeightAt(path, walk.plan.segments, options.ground, ball.head<2>() + x * dir, top) -
-                                    kSwingClimbSlope * x);
-        }
+        const double cone = std::max(under, ClimbFloor(path, walk.plan.segments, options.ground, ball.head<2>(),
+                                                       DirectionOf(heading), std::min(kToeConeLegs * leg, to_go),
+                                                       kToeConeSamples, top));
         under += EndBlend(along) * (cone - under);
       }
       const double floor = under + OverPitched(g.toe_height, ground_pitch);

@@ -144,6 +144,12 @@ constexpr double kSwingClimbSlope = 1.2;
 double GroundHeightAt(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
                       const Eigen::Vector2d& xy, double top = std::numeric_limits<double>::infinity(),
                       Eigen::Vector3d* normal = nullptr);
+// How high the ground ahead of `from` (along the unit `dir`, at `samples` points spread evenly up to
+// `reach` metres) rises above what a swing climbs to there at kSwingClimbSlope: the floor a foot
+// leaving `from` must rise to so that it climbs no steeper than the swing does. `top` as for
+// GroundHeightAt.
+double ClimbFloor(const PathPolyline& path, const std::vector<SegmentPlan>& segments, const GroundSurface* ground,
+                  const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double reach, int samples, double top);
 // Index of the segment holding arc length s.
 int SegmentAt(const std::vector<SegmentPlan>& segments, double s);
 
