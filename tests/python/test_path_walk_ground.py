@@ -228,37 +228,53 @@ def boxes(*corners):
     return {"mesh": {"vertices": vertices, "triangles": triangles}}
 
 
+def treads(y, rows):
+    """Boxes 1.2 m wide along +Y from y, one per (height, depth) row, each beginning where the last ends:
+    treads, landings, blocks. Returns the boxes and the y after the last."""
+    run = []
+    for height, depth in rows:
+        run.append(((-0.6, y, 0.0), (0.6, y + depth, height)))
+        y += depth
+    return run, y
+
+
 def blocks_and_stairs():
     """A 9 m run over four low blocks and three steps up to a landing and two down: the terrain sample
     scene's layout (sample_scenes/generate.py), which that scene builds in Blender."""
     run = [((-1.5, -1.5, -0.2), (1.5, 10.5, 0.0)),
            ((-0.5, 1.4, 0.0), (0.4, 2.0, 0.04)), ((-0.3, 2.0, 0.0), (0.6, 2.5, 0.08)),
            ((-0.6, 2.5, 0.0), (0.2, 3.3, 0.03)), ((-0.4, 3.3, 0.0), (0.5, 3.8, 0.06))]
-    y, tread = 5.2, 0.32
-    for height, depth in ((0.12, tread), (0.24, tread), (0.36, tread), (0.36, 1.0), (0.24, tread), (0.12, tread)):
-        run.append(((-0.6, y, 0.0), (0.6, y + depth, height)))
-        y += depth
-    return boxes(*run)
+    tread = 0.32
+    stairs, _ = treads(5.2, ((0.12, tread), (0.24, tread), (0.36, tread), (0.36, 1.0), (0.24, tread), (0.12, tread)))
+    return boxes(*run, *stairs)
 
 
 TERRAIN_SEGMENT = {"start_m": 0.0, "step_length_m": 0.65, "step_height_m": 0.12, "rise_m": 0.0}
 
 
+def _walk_from_the_ground(native, skeleton, ground, path):
+    """(clip, segments, result): the fixture skeleton `skeleton` walked along `path` at 240 fps on
+    `ground`, its segments filled from the ground as the panel's Segments from Ground does."""
+    from walktune import path_walk
+
+    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
+    leg = native.leg_length(clip)
+    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
+                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
+                                              reach_m=native.GROUND_REACH_LEGS * leg)
+    return clip, segments, path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
+
+
 @pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
 def test_blocks_and_stairs_with_segments_from_the_ground_are_walked_without_a_velocity_jump(native, skeleton):
-    from walktune import path_walk, walk_checks
+    from walktune import walk_checks
 
     # At 240 fps, where a jump is a kink and not a foot's landing, no joint's velocity jumps by 0.5 m/s
     # at a segment boundary, the start or the stop. Before, the swing leaving the floor for the first
     # stair turned the floors' lift within two frames there (0.7-0.9 m/s at a knee).
-    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
-    leg = native.leg_length(clip)
-    ground, path = blocks_and_stairs(), [[0.0, 0.0, 0.0], [0.0, 9.0, 0.0]]
-    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
-                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
-                                              reach_m=native.GROUND_REACH_LEGS * leg)
+    clip, segments, result = _walk_from_the_ground(native, skeleton, blocks_and_stairs(),
+                                                   [[0.0, 0.0, 0.0], [0.0, 9.0, 0.0]])
     assert len(segments) > 10
-    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
     measured = walk_checks.measure_smoothness(result["clip"].model_positions(), 240.0,
                                               native.map_roles(clip.joint_names, clip.parents), result)
     assert len(measured["velocity_jumps"]) == len(segments) + 1  # Each boundary, the start and the stop.
@@ -353,8 +369,6 @@ def test_walk_cli_refuses_a_bad_ground_naming_the_field(tmp_path):
 
 @pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
 def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
-    from walktune import path_walk
-
     # 28 cm treads and 17 cm risers, one step per tread from the ground: a footprint that wants room for
     # its toes before the next riser does not slide onto that tread (a step of two risers, which the
     # planner refuses), so the walk is planned and no step climbs more than one riser. The treads are
@@ -362,16 +376,10 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     # ahead of it at the swing's climbing slope, and at 240 fps no leg joint jumps by 1 m/s (0.48-0.76
     # m/s on the three skeletons; 1.06 and 1.23 on two of them with the floor rising at the riser's
     # face; not yet under the 0.5 m/s the sample scenes keep: docs/walk.md, "Smoothing").
-    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
-    leg = native.leg_length(clip)
     tread, riser = 0.28, 0.17
-    flights = [((-0.6, 2.0 + k * tread, 0.0), (0.6, 2.0 + (k + 1) * tread, riser * (k + 1))) for k in range(5)]
-    ground = boxes(((-1.5, -1.5, -0.2), (1.5, 6.5, 0.0)), *flights, ((-0.6, 3.4, 0.0), (0.6, 6.5, 5 * riser)))
-    path = [[0.0, 0.0, 0.0], [0.0, 5.0, 0.0]]
-    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
-                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
-                                              reach_m=native.GROUND_REACH_LEGS * leg)
-    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
+    flight, _ = treads(2.0, [(riser * (k + 1), tread) for k in range(5)] + [(5 * riser, 3.1)])
+    ground = boxes(((-1.5, -1.5, -0.2), (1.5, 6.5, 0.0)), *flight)
+    clip, _, result = _walk_from_the_ground(native, skeleton, ground, [[0.0, 0.0, 0.0], [0.0, 5.0, 0.0]])
     heights = [f["ground_z"] for f in result["footsteps"]]
     assert max(heights) == pytest.approx(5 * riser)
     assert max(abs(b - a) for a, b in zip(heights, heights[1:])) < riser + 0.005, heights
@@ -381,23 +389,14 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
 
 @pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
 def test_shallow_stairs_up_and_down_are_walked_without_a_velocity_jump(native, skeleton):
-    from walktune import path_walk
-
     # 40 cm treads and 10 cm risers, five up to a landing and four down, segments from the ground: at
     # 240 fps no leg joint jumps by 0.5 m/s. With the smoothing's taps 21 ms apart, a toe going down
     # turned its pitch in steps, one per tap, and jumped 1.13 m/s (`cmu_like`).
-    clip = native.import_clip(native.read_bvh(os.path.join(TEST_DATA_DIR, "bvh", "skeletons", skeleton)))
-    leg = native.leg_length(clip)
-    tread, riser, y, run = 0.40, 0.10, 2.0, [((-1.5, -1.5, -0.2), (1.5, 10.5, 0.0))]
-    for height, depth in [(riser * k, tread) for k in range(1, 6)] + [(5 * riser, 1.0)] + \
-            [(riser * k, tread) for k in range(4, 0, -1)]:
-        run.append(((-0.6, y, 0.0), (0.6, y + depth, height)))
-        y += depth
-    ground, path = boxes(*run), [[0.0, 0.0, 0.0], [0.0, y + 1.5, 0.0]]
-    segments = path_walk.segments_from_ground(path, ground, template=[TERRAIN_SEGMENT],
-                                              margin_m=native.GROUND_CLEARANCE_LEGS * leg,
-                                              reach_m=native.GROUND_REACH_LEGS * leg)
-    result = path_walk.walk(clip, path, segments, ground=ground, fps=240.0)
+    tread, riser = 0.40, 0.10
+    flights, end = treads(2.0, [(riser * k, tread) for k in range(1, 6)] + [(5 * riser, 1.0)] +
+                          [(riser * k, tread) for k in range(4, 0, -1)])
+    ground = boxes(((-1.5, -1.5, -0.2), (1.5, 10.5, 0.0)), *flights)
+    clip, _, result = _walk_from_the_ground(native, skeleton, ground, [[0.0, 0.0, 0.0], [0.0, end + 1.5, 0.0]])
     assert max(f["ground_z"] for f in result["footsteps"]) == pytest.approx(5 * riser)
     jump, frame = _largest_leg_jump(native, clip, result, 240.0)
     assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
