@@ -2,10 +2,11 @@
 steadiest cycle of each clip (what `walktune tune` tunes by default) and every cycle of every clip.
 
     PYTHONPATH=addon /usr/bin/python3 bench/fit_all_clips.py [--cycles all|steadiest] [--threads 2]
-                                                            [--budget N] [--mocap ../shared/mocap] [CLIP.bvh ...]
+                                                            [--budget N] [--seeds 1 [2 ...]]
+                                                            [--mocap ../shared/mocap] [CLIP.bvh ...]
 
-One `walktune tune` process per clip (default budget and seed, 2 threads); MPJPE and worst-joint error
-come from the written parameter-set files.
+One `walktune tune` process per clip (default budget, seed 1 unless --seeds says, 2 threads); MPJPE and
+worst-joint error come from the written parameter-set files.
 
 --cycles all (default): `tune --all-cycles`, every gait cycle of the clip tuned from the defaults with
 the same seed and budget. The steadiest cycle's row is that cycle's result, which is the plain `tune`'s
@@ -15,6 +16,11 @@ median and 90th percentile over every cycle of every clip.
 
 --cycles steadiest: the plain `tune` of each clip, timed from outside (wall time a user waits,
 interpreter start included); prints a row per clip, the median and worst MPJPE and the slowest clip.
+
+--seeds with more than one seed (steadiest cycles only): each clip tuned once per seed, its MPJPE per
+seed in mm and their spread, and how many clips move by more than 0.1 mm from the first seed's result.
+A change of arithmetic sends the annealer down another path as another seed does, so this spread is
+what such a change's MPJPE differences are to be read against.
 """
 
 import argparse
@@ -39,8 +45,10 @@ def percentile(values, q):
     return v[lo] + (v[hi] - v[lo]) * (pos - lo)
 
 
-def _tune(clip, out, args, env, all_cycles):
-    command = [sys.executable, "-m", "walktune", "tune", clip, "-o", out, "--threads", str(args.threads), "--quiet"]
+def _tune(clip, out, args, env, all_cycles, seed=None):
+    seed = args.seeds[0] if seed is None else seed
+    command = [sys.executable, "-m", "walktune", "tune", clip, "-o", out, "--threads", str(args.threads), "--quiet",
+               "--seed", str(seed)]
     command += ["--budget", str(args.budget)] if args.budget else []
     command += ["--all-cycles", "--json"] if all_cycles else []
     started = time.perf_counter()
@@ -79,6 +87,33 @@ def run_steadiest(clips, args, env, tmp):
           % (statistics.median(mpjpes), len(rows), max(mpjpes), max(rows, key=lambda r: r[1])[0]))
     slowest = max(rows, key=lambda r: r[4])
     print("slowest clip %.2f s wall (%s; target <= 10 s)" % (slowest[4], slowest[0]))
+
+
+def run_seeds(clips, args, env, tmp):
+    rows = []
+    for clip in clips:
+        mpjpes = []
+        for seed in args.seeds:
+            out = os.path.join(tmp, "%s.seed%d.json" % (os.path.basename(clip), seed))
+            stdout, _ = _tune(clip, out, args, env, False, seed)
+            if stdout is None:
+                break
+            with open(out) as handle:
+                mpjpes.append(json.load(handle)["fit"]["mpjpe_m"] * 1000)
+        if len(mpjpes) != len(args.seeds):
+            continue
+        rows.append((os.path.basename(clip), mpjpes))
+        print("%-40s %s   spread %.3f mm" % (rows[-1][0], " ".join("%9.3f" % m for m in mpjpes),
+                                             max(mpjpes) - min(mpjpes)), flush=True)
+    if not rows:
+        return
+    spreads = [max(m) - min(m) for _, m in rows]
+    moved = [max(abs(v - m[0]) for v in m[1:]) for _, m in rows]
+    print("MPJPE in mm per seed (%s); spread over the seeds: median %.3f mm, largest %.3f mm (%s)"
+          % (" ".join(str(s) for s in args.seeds), statistics.median(spreads), max(spreads),
+             rows[spreads.index(max(spreads))][0]))
+    print("clips whose MPJPE moves by more than 0.1 mm from seed %d's with another seed: %d of %d"
+          % (args.seeds[0], sum(d > 0.1 for d in moved), len(rows)))
 
 
 def run_all(clips, args, env, tmp):
@@ -125,8 +160,17 @@ def main():
                              "steadiest: only the cycle `tune` picks, timed from outside")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--budget", type=int, default=0, help="evaluations per cycle (default: the CLI's)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1], metavar="SEED",
+                        help="random seeds of the tune (default 1); more than one: every clip tuned once per seed "
+                             "and the MPJPE's spread over them (steadiest cycles only)")
     parser.add_argument("--mocap", default=os.path.join(ROOT, "..", "shared", "mocap"))
     args = parser.parse_args()
+    if any(seed < 0 for seed in args.seeds):
+        parser.error("--seeds: a seed must not be negative")
+    if len(set(args.seeds)) != len(args.seeds):
+        parser.error("--seeds: each seed once")
+    if len(args.seeds) > 1 and args.cycles != "steadiest":
+        parser.error("--seeds: more than one seed needs --cycles steadiest")
     clips = args.clips or sorted(glob.glob(os.path.join(args.mocap, "*.bvh")))
     if not clips:
         sys.exit("fit_all_clips: no .bvh files in %s" % args.mocap)
@@ -136,7 +180,10 @@ def main():
     sys.path.insert(0, os.path.join(ROOT, "addon"))
     env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
     with tempfile.TemporaryDirectory() as tmp:
-        (run_all if args.cycles == "all" else run_steadiest)(clips, args, env, tmp)
+        if len(args.seeds) > 1:
+            run_seeds(clips, args, env, tmp)
+        else:
+            (run_all if args.cycles == "all" else run_steadiest)(clips, args, env, tmp)
 
 
 if __name__ == "__main__":
