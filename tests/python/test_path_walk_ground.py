@@ -281,6 +281,27 @@ def test_blocks_and_stairs_with_segments_from_the_ground_are_walked_without_a_ve
     assert measured["largest_velocity_jump"]["value"] < 0.5, measured["largest_velocity_jump"]
 
 
+@pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])
+@pytest.mark.parametrize("depth", [0.60, 0.65, 0.70, 0.75])
+def test_a_swing_over_a_block_comes_down_onto_the_lower_ground_beyond_it_without_a_velocity_jump(native, skeleton,
+                                                                                                 depth):
+    # A 17 cm block, one step deep, with 6 cm ground beyond it: one foot stands on the block while the
+    # other swings from the floor over it and lands past its far edge, below the block but above its
+    # own take-off. That swing steps down as much as one leaving the block would, so it reaches over
+    # the edge and lowers as they do: at 240 fps no leg joint jumps by 0.5 m/s. Before, only a take-off
+    # higher than the landing counted as a step down; this foot came down in the swing's last frames
+    # (0.65-0.89 m/s on a fixture at each of these depths).
+    run, _ = treads(2.0, [(0.17, depth), (0.06, 3.0)])
+    ground = boxes(((-1.5, -1.5, -0.2), (1.5, 8.0, 0.0)), *run)
+    clip, _, result = _walk_from_the_ground(native, skeleton, ground, [[0.0, 0.0, 0.0], [0.0, 5.5, 0.0]])
+    edge = 2.0 + depth
+    over = [s for s in result["swings"] if result["footsteps"][s["from_step"]]["position"][1] < 2.0 < edge
+            < result["footsteps"][s["to_step"]]["position"][1]]
+    assert over and result["footsteps"][over[0]["to_step"]]["ground_z"] == pytest.approx(0.06), over
+    jump, frame = _largest_leg_jump(native, clip, result, 240.0)
+    assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
+
+
 def test_plan_gives_the_footprints_the_walk_stands_on(clip):
     from walktune import path_walk
 

@@ -43,6 +43,10 @@ constexpr double kRaiseGridHz = 240.0;
 // Step down (leg lengths, about 11 cm) at which a swing's way along it leads its progress the most
 // (see `along`).
 constexpr double kStepDownLegs = 0.12;
+// Length of a swing's approach to its landing, leg lengths (about 27 cm): ground its sole passes over
+// there, higher than the landing, makes the swing a step down however low the take-off was, the more
+// the closer that ground is to the landing (see SwingEnvelope::landing_drop).
+constexpr double kLandingApproachLegs = 0.3;
 // Largest half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope,
 // in leg lengths (about 4 cm).
 constexpr double kSwingFloorSoftness = 0.05;
@@ -249,6 +253,12 @@ struct SwingEnvelope {
   double ha = 0.0, dh = 0.0;       // Heading at the start and its change.
   double pa = 0.0, pb = 0.0;       // Ground pitch of the two footprints.
   double top = 0.0;                // Highest ground under the swing (footprints included).
+  // How far the swing steps down onto its landing: from its take-off, or from ground its sole passes
+  // over in its last kLandingApproachLegs where that is more, each sample's height over the landing
+  // scaled down in proportion to its distance from it. Scaled, so that a low block a step before
+  // the landing (which the swing's apex clears) counts little, and the lead does not start or stop
+  // as an edge moves into or out of the approach.
+  double landing_drop = 0.0;
   double height = 0.0;             // Asked-for apex above `top`.
   Eigen::Vector2d outward = Eigen::Vector2d::Zero();  // Away from the body, for the lateral swing.
   std::array<double, kEnvelopeSamples + 1> ankle_min{};
@@ -349,7 +359,10 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     ground[size_t(i)] = g;
     under[size_t(i)] = GroundHeightAt(path, plan.segments, surface, centre, reach_top);
     e.top = std::max(e.top, g);
+    const double nearness = 1.0 - (1.0 - p) * length / (kLandingApproachLegs * leg);
+    if (nearness > 0.0) e.landing_drop = std::max(e.landing_drop, nearness * (g - e.zb));
   }
+  e.landing_drop = std::max(e.landing_drop, e.za - e.zb);
   if (surface != nullptr) {
     // The apex clears the highest geometry by the margin, or the segment's height if that is more.
     const double over = e.top - std::max(e.za, e.zb);
@@ -913,10 +926,16 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // the swing's progress towards landing, the more the deeper the step (up to kStepDownLegs), so
       // a foot landing past a nosing comes down over the last part of the swing's time instead of
       // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
-      // reaching over, made the forward motion too abrupt: lifting off stays as it is.)
+      // reaching over, made the forward motion too abrupt: lifting off stays as it is.) A swing that
+      // steps down only from ground it passes over near its landing (from the floor over a block onto
+      // lower ground beyond it) leads by as much, growing from none at lift-off: its take-off may be
+      // next to the block's riser, where a faster start would lift the toes over it in a few frames.
       along = progress;
+      auto lead = [&](double down) { return 1.0 - std::pow(1.0 - progress, 1.0 + down); };
       const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
-      if (down > 0.0) along = 1.0 - std::pow(1.0 - along, 1.0 + down);
+      if (down > 0.0) along = lead(down);
+      const double approach = std::clamp(e.landing_drop / (kStepDownLegs * leg), 0.0, 1.0);
+      if (approach > down) along += Smoothstep(progress) * (lead(approach) - along);
       to_go = (1.0 - along) * (e.b - e.a).norm();
       const Eigen::Vector2d xy = e.Ground(along) +
                                  e.outward * (swing[2] * leg);
