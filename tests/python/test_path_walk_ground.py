@@ -394,9 +394,10 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     # its toes before the next riser does not slide onto that tread (a step of two risers, which the
     # planner refuses), so the walk is planned and no step climbs more than one riser. The treads are
     # too short for that room, so a foot lifts off with its toes near the next riser: their floor rises
-    # ahead of it at the swing's climbing slope, and at 240 fps no leg joint jumps by 1 m/s (0.48-0.76
-    # m/s on the three skeletons; 1.06 and 1.23 on two of them with the floor rising at the riser's
-    # face; not yet under the 0.5 m/s the sample scenes keep: docs/walk.md, "Smoothing").
+    # ahead of it at the swing's climbing slope, and the foot lifts before it moves forward. At 240 fps
+    # no leg joint jumps by 0.5 m/s. Moving forward at once, the toes rose the riser's height in a few
+    # frames (0.48-0.76 m/s on the three skeletons; 1.06 and 1.23 on two of them with the floor rising
+    # at the riser's face).
     tread, riser = 0.28, 0.17
     flight, _ = treads(2.0, [(riser * (k + 1), tread) for k in range(5)] + [(5 * riser, 3.1)])
     ground = boxes(((-1.5, -1.5, -0.2), (1.5, 6.5, 0.0)), *flight)
@@ -405,7 +406,7 @@ def test_stairs_of_ordinary_treads_are_climbed_a_riser_a_step(native, skeleton):
     assert max(heights) == pytest.approx(5 * riser)
     assert max(abs(b - a) for a, b in zip(heights, heights[1:])) < riser + 0.005, heights
     jump, frame = _largest_leg_jump(native, clip, result, 240.0)
-    assert jump < 1.0, "largest jump %.2f m/s at frame %d" % (jump, frame)
+    assert jump < 0.5, "largest jump %.2f m/s at frame %d" % (jump, frame)
 
 
 @pytest.mark.parametrize("skeleton", ["cmu_like.bvh", "mixamo_like.bvh", "rigify_metarig.bvh"])

@@ -47,6 +47,15 @@ constexpr double kStepDownLegs = 0.12;
 // there, higher than the landing, makes the swing a step down however low the take-off was, the more
 // the closer that ground is to the landing (see SwingEnvelope::landing_drop).
 constexpr double kLandingApproachLegs = 0.3;
+// The same ahead of a swing's toes at lift-off, leg lengths (about 7 cm): a riser closer than this,
+// which a tread too short for the toes' room leaves (footstep_planner.cpp, kToeRoomLegs), makes the
+// swing lift before it moves forward, at most by kTakeOffLag (see SwingEnvelope::takeoff_climb).
+constexpr double kTakeOffApproachLegs = 0.08;
+// Largest lag of a swing's way along behind its progress at lift-off, as the exponent's excess over 1
+// (the way goes as progress^1.5 at first). A square (1) took the toes over such a riser as smoothly,
+// but the forward motion caught up harder: the terrain's peak ankle acceleration on the Rigify
+// metarig went from 1.13 to 1.37 times MoCap's.
+constexpr double kTakeOffLag = 0.5;
 // Largest half-width of the smooth maximum of a swing ankle's height curve and its clearance envelope,
 // in leg lengths (about 4 cm).
 constexpr double kSwingFloorSoftness = 0.05;
@@ -259,6 +268,9 @@ struct SwingEnvelope {
   // the landing (which the swing's apex clears) counts little, and the lead does not start or stop
   // as an edge moves into or out of the approach.
   double landing_drop = 0.0;
+  // How far the ground ahead of the toes rises at lift-off: the ground under the sole's tip over the
+  // swing's first kTakeOffApproachLegs, above the take-off, scaled down as landing_drop is.
+  double takeoff_climb = 0.0;
   double height = 0.0;             // Asked-for apex above `top`.
   Eigen::Vector2d outward = Eigen::Vector2d::Zero();  // Away from the body, for the lateral swing.
   std::array<double, kEnvelopeSamples + 1> ankle_min{};
@@ -350,17 +362,20 @@ SwingEnvelope BuildEnvelope(const PathPolyline& path, const FootstepPlan& plan, 
     // a sole the planner stood just short of the next riser (a stair tread) would otherwise see that
     // riser in the swing's last frames and be lifted as it lands.
     const double ahead = sole.front_m + kGroundMargin * EndBlend(p);
-    double g = -1e300;
+    double g = -1e300, tip = 0.0;
     constexpr int kSpanSamples = 7;
     for (int k = 0; k < kSpanSamples; ++k) {
       const double d = -sole.heel_m + (sole.heel_m + ahead) * k / (kSpanSamples - 1);
-      g = std::max(g, GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top));
+      tip = GroundHeightAt(path, plan.segments, surface, centre + d * dir, reach_top);
+      g = std::max(g, tip);
     }
     ground[size_t(i)] = g;
     under[size_t(i)] = GroundHeightAt(path, plan.segments, surface, centre, reach_top);
     e.top = std::max(e.top, g);
     const double nearness = 1.0 - (1.0 - p) * length / (kLandingApproachLegs * leg);
     if (nearness > 0.0) e.landing_drop = std::max(e.landing_drop, nearness * (g - e.zb));
+    const double near_start = 1.0 - p * length / (kTakeOffApproachLegs * leg);
+    if (near_start > 0.0) e.takeoff_climb = std::max(e.takeoff_climb, near_start * (tip - e.za));
   }
   e.landing_drop = std::max(e.landing_drop, e.za - e.zb);
   if (surface != nullptr) {
@@ -926,7 +941,8 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // the swing's progress towards landing, the more the deeper the step (up to kStepDownLegs), so
       // a foot landing past a nosing comes down over the last part of the swing's time instead of
       // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
-      // reaching over, made the forward motion too abrupt: lifting off stays as it is.) A swing that
+      // reaching over, made the forward motion too abrupt for every step up; only a riser right in
+      // front of the toes gets a little of it, below.) A swing that
       // steps down only from ground it passes over near its landing (from the floor over a block onto
       // lower ground beyond it) leads by as much, growing from none at lift-off: its take-off may be
       // next to the block's riser, where a faster start would lift the toes over it in a few frames.
@@ -936,6 +952,13 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       if (down > 0.0) along = lead(down);
       const double approach = std::clamp(e.landing_drop / (kStepDownLegs * leg), 0.0, 1.0);
       if (approach > down) along += Smoothstep(progress) * (lead(approach) - along);
+      // With a riser right in front of its toes the foot lifts before it moves forward: its way lags its
+      // progress at first, the more the higher the riser (fully at kStepDownLegs), and is its progress
+      // again by landing. Moving forward at once, the toes' floor (the riser less the climbing slope)
+      // lifted them the riser's height in a few frames.
+      const double climb = std::clamp(e.takeoff_climb / (kStepDownLegs * leg), 0.0, 1.0);
+      if (climb > 0.0)
+        along += (1.0 - Smoothstep(progress)) * (std::pow(progress, 1.0 + kTakeOffLag * climb) - progress);
       to_go = (1.0 - along) * (e.b - e.a).norm();
       const Eigen::Vector2d xy = e.Ground(along) +
                                  e.outward * (swing[2] * leg);
