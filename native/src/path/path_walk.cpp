@@ -942,10 +942,10 @@ PathWalk SynthesizePathWalk(const WalkRig& rig, const PathPolyline& path, const 
       // a foot landing past a nosing comes down over the last part of the swing's time instead of
       // in the frames after its heel clears the nosing. (Stepping up, the mirror image, a rise before
       // reaching over, made the forward motion too abrupt for every step up; only a riser right in
-      // front of the toes gets a little of it, below.) A swing that
-      // steps down only from ground it passes over near its landing (from the floor over a block onto
-      // lower ground beyond it) leads by as much, growing from none at lift-off: its take-off may be
-      // next to the block's riser, where a faster start would lift the toes over it in a few frames.
+      // front of the toes gets a little of it, below.) A swing that steps down only from ground it
+      // passes over near its landing (from the floor over a block onto lower ground beyond it) leads
+      // by as much, growing from none at lift-off: its take-off may be next to the block's riser,
+      // where a faster start would lift the toes over it in a few frames.
       along = progress;
       auto lead = [&](double down) { return 1.0 - std::pow(1.0 - progress, 1.0 + down); };
       const double down = std::clamp((e.za - e.zb) / (kStepDownLegs * leg), 0.0, 1.0);
