@@ -290,7 +290,7 @@ def test_a_swing_over_a_block_comes_down_onto_the_lower_ground_beyond_it_without
     # own take-off. That swing steps down as much as one leaving the block would, so it reaches over
     # the edge and lowers as they do: at 240 fps no leg joint jumps by 0.5 m/s. Before, only a take-off
     # higher than the landing counted as a step down; this foot came down in the swing's last frames
-    # (0.65-0.89 m/s on a fixture at each of these depths).
+    # (0.65-0.89 m/s, the worst fixture at each depth from 65 to 75 cm).
     run, _ = treads(2.0, [(0.17, depth), (0.06, 3.0)])
     ground = boxes(((-1.5, -1.5, -0.2), (1.5, 8.0, 0.0)), *run)
     clip, _, result = _walk_from_the_ground(native, skeleton, ground, [[0.0, 0.0, 0.0], [0.0, 5.5, 0.0]])
